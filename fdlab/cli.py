@@ -1,0 +1,77 @@
+"""The ``fdlab`` command: thin argument parsing over the sub-command modules.
+
+Each sub-command lives in ``fdlab/commands/<name>.py`` and defines ``HELP`` (one line),
+``add_arguments(parser)`` and ``run(args) -> int``. Those modules import only the
+standard library at import time, so ``fdlab --help`` stays fast; the heavy imports
+(scipy, matplotlib, …) happen inside ``run``.
+
+Bad input (``ValueError`` from validation) becomes a one-line error and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+__all__ = ["main", "COMMANDS", "build_parser"]
+
+# name -> module; a module that does not exist (yet) is skipped.
+COMMANDS = {
+    "simulate": "fdlab.commands.simulate",
+    "reproduce": "fdlab.commands.reproduce",
+    "mc": "fdlab.commands.mc",
+    "linearize": "fdlab.commands.linearize",
+    "estimate": "fdlab.commands.estimate",
+    "rul": "fdlab.commands.rul",
+    "control": "fdlab.commands.control",
+    "check": "fdlab.commands.check",
+    "grade": "fdlab.commands.grade",
+}
+
+
+def _available() -> dict[str, object]:
+    mods = {}
+    for name, path in COMMANDS.items():
+        try:
+            mods[name] = importlib.import_module(path)
+        except ModuleNotFoundError as exc:
+            if exc.name != path:
+                raise
+    return mods
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="fdlab",
+        description="Friction-drive deterioration workbench (ESREL 2016 roller-on-tire model).",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, mod in _available().items():
+        p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)  # type: ignore[attr-defined]
+        mod.add_arguments(p)  # type: ignore[attr-defined]
+        p.set_defaults(_run=mod.run)  # type: ignore[attr-defined]
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "_run", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args._run(args) or 0)
+    except ValueError as exc:
+        print(f"fdlab {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # e.g. `fdlab ... --json | head`
+        return 0
+    except KeyboardInterrupt:
+        print(f"fdlab {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,58 @@
+"""Helpers shared by the sub-commands: JSON output, ``--set`` parsing, number parsing."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from typing import Any
+
+__all__ = ["to_jsonable", "emit_json", "parse_set", "finite_float"]
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Convert numpy scalars/arrays, tuples and non-finite floats (→ null) for JSON."""
+    if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):
+        obj = obj.tolist()
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def emit_json(obj: Any) -> None:
+    """Print one JSON object on stdout."""
+    json.dump(to_jsonable(obj), sys.stdout, indent=2, allow_nan=False)
+    sys.stdout.write("\n")
+
+
+def finite_float(text: str, name: str) -> float:
+    """Parse a finite float or raise ValueError naming ``name``."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"{name} must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {text!r}")
+    return value
+
+
+def parse_set(items: list[str] | None) -> dict[str, float]:
+    """Parse ``NAME=VALUE`` pairs from ``--set`` (validated later by DriveParams)."""
+    from ..params import SETTABLE_FIELDS
+
+    out: dict[str, float] = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
+        if name not in SETTABLE_FIELDS:
+            raise ValueError(
+                f"--set: unknown parameter {name!r}; valid names: {', '.join(SETTABLE_FIELDS)}"
+            )
+        out[name] = finite_float(value, name)
+    return out

@@ -1,0 +1,241 @@
+"""Motor-current schedules I(t): step, square, ramps and arbitrary piecewise schedules.
+
+A schedule is piecewise affine in time. It exposes its *breakpoints* (the instants
+where the current or its slope jumps) so that the simulator can integrate segment by
+segment and never step over a switch. The model assumes no motion reversal, so a
+negative current is rejected.
+
+All schedules satisfy :class:`Schedule`; the concrete one is :class:`PiecewiseSchedule`
+(optionally periodic), built by :func:`step`, :func:`square`, :func:`ramp` and
+:func:`from_arrays`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .params import check_positive
+
+__all__ = [
+    "Schedule",
+    "PiecewiseSchedule",
+    "INTERPOLATIONS",
+    "step",
+    "square",
+    "ramp",
+    "from_arrays",
+    "check_current",
+]
+
+INTERPOLATIONS = ("previous", "linear")
+
+
+def check_current(name: str, value: float) -> float:
+    """Return ``value`` if it is a finite current ≥ 0 [A], else raise ValueError."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a current in [0, inf) A, got {value!r}") from None
+    if not math.isfinite(v) or v < 0.0:
+        raise ValueError(
+            f"{name} must be finite and in [0, inf) A (the model assumes no motion reversal), "
+            f"got {value!r}"
+        )
+    return v
+
+
+@runtime_checkable
+class Schedule(Protocol):
+    """What the simulator needs from a current schedule."""
+
+    def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
+        """Motor current I(t) [A], right-continuous at breakpoints."""
+        ...
+
+    def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
+        """Sorted instants strictly inside ``(t_start, t_stop)`` where I or dI/dt jumps [s]."""
+        ...
+
+    def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
+        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no breakpoint inside."""
+        ...
+
+
+@dataclass(frozen=True, eq=False)
+class PiecewiseSchedule:
+    """Current through knots ``(times, values)``, held or interpolated, optionally periodic.
+
+    Parameters
+    ----------
+    times : array_like
+        Knot instants [s], strictly increasing, starting at 0.
+    values : array_like
+        Current at each knot [A], finite and ≥ 0.
+    interpolation : {"previous", "linear"}
+        ``"previous"``: piecewise constant, ``I = values[k]`` on ``[times[k], times[k+1])``.
+        ``"linear"``: linear between knots. After the last knot the last value holds,
+        unless ``period`` is set.
+    period : float, optional
+        Repeat the pattern every ``period`` seconds [s]; must exceed ``times[-1]``. For a
+        linear periodic schedule the last knot interpolates back to ``values[0]`` at
+        ``period``.
+    """
+
+    times: NDArray[np.float64]
+    values: NDArray[np.float64]
+    interpolation: Literal["previous", "linear"] = "previous"
+    period: float | None = None
+
+    def __post_init__(self) -> None:
+        times = np.atleast_1d(np.asarray(self.times, dtype=float))
+        values = np.atleast_1d(np.asarray(self.values, dtype=float))
+        if times.ndim != 1 or times.shape != values.shape or times.size == 0:
+            raise ValueError(
+                f"times and values must be 1-D arrays of the same non-zero length, got "
+                f"shapes {times.shape} and {values.shape}"
+            )
+        if not np.all(np.isfinite(times)):
+            raise ValueError("times must be finite")
+        if times[0] != 0.0:
+            raise ValueError(f"times must start at 0 s, got times[0] = {times[0]!r}")
+        if np.any(np.diff(times) <= 0):
+            raise ValueError("times must be strictly increasing")
+        for k, v in enumerate(values):
+            check_current(f"values[{k}]", v)
+        if self.interpolation not in INTERPOLATIONS:
+            raise ValueError(
+                f"interpolation must be one of {INTERPOLATIONS}, got {self.interpolation!r}"
+            )
+        if self.period is not None:
+            period = check_positive("period", self.period)
+            if period <= times[-1]:
+                raise ValueError(
+                    f"period must exceed the last knot time {times[-1]!r} s, got {period!r}"
+                )
+            object.__setattr__(self, "period", period)
+        times.setflags(write=False)
+        values.setflags(write=False)
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "values", values)
+
+    # --- evaluation -----------------------------------------------------------
+    def _knots(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        if self.period is not None and self.interpolation == "linear":
+            return np.append(self.times, self.period), np.append(self.values, self.values[0])
+        return self.times, self.values
+
+    def _phase(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
+        if self.period is None:
+            return t
+        return np.mod(t, self.period)
+
+    def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
+        """Motor current I(t) [A]; zero before t = 0."""
+        t_arr = np.asarray(t, dtype=float)
+        tau = self._phase(np.maximum(t_arr, 0.0))
+        knots_t, knots_v = self._knots()
+        if self.interpolation == "previous":
+            idx = np.searchsorted(knots_t, tau, side="right") - 1
+            out = knots_v[np.clip(idx, 0, knots_v.size - 1)]
+        else:
+            out = np.interp(tau, knots_t, knots_v)
+        out = np.where(t_arr < 0.0, 0.0, out)
+        return float(out) if out.ndim == 0 else out
+
+    def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
+        knots_t, _ = self._knots()
+        if self.period is None:
+            bp = knots_t
+        else:
+            first = math.floor(t_start / self.period)
+            last = math.ceil(t_stop / self.period)
+            cycles = np.arange(first, last + 1, dtype=float)[:, None] * self.period
+            bp = (cycles + self.times[None, :]).ravel()
+        return np.unique(bp[(bp > t_start) & (bp < t_stop)])
+
+    def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
+        i_start = float(self.current(t_start))
+        if self.interpolation == "previous" or t_stop <= t_start:
+            return i_start, 0.0
+        mid = 0.5 * (t_start + t_stop)
+        # slope from the interior of the piece (knots are its ends, so this is exact)
+        slope = (float(self.current(mid)) - i_start) / (mid - t_start)
+        return i_start, slope
+
+    @property
+    def max_current(self) -> float:
+        """Largest current the schedule ever commands [A]."""
+        return float(np.max(self.values))
+
+
+def step(amplitude: float, t_on: float = 0.0) -> PiecewiseSchedule:
+    """A current step of ``amplitude`` [A] at ``t_on`` [s] (Figs. 5–9: 20 A at 0 s)."""
+    amplitude = check_current("amplitude", amplitude)
+    if t_on == 0.0:
+        return PiecewiseSchedule(np.array([0.0]), np.array([amplitude]))
+    t_on = check_positive("t_on", t_on)
+    return PiecewiseSchedule(np.array([0.0, t_on]), np.array([0.0, amplitude]))
+
+
+def square(
+    amplitude: float, t_high: float, t_low: float, ramp_time: float = 0.0
+) -> PiecewiseSchedule:
+    """Periodic on/off current (Fig. 10: 20 A, th = 10000 s, tl = 10 s).
+
+    Parameters
+    ----------
+    amplitude : float
+        Current while on [A], ≥ 0.
+    t_high, t_low : float
+        On and off durations th, tl [s], > 0. The cycle starts on.
+    ramp_time : float
+        Optional soft start/stop: the current ramps linearly over ``ramp_time`` [s] at
+        each switch (0 = hard square wave). Must not exceed ``t_high`` or ``t_low``.
+    """
+    amplitude = check_current("amplitude", amplitude)
+    t_high = check_positive("t_high", t_high)
+    t_low = check_positive("t_low", t_low)
+    if ramp_time == 0.0:
+        return PiecewiseSchedule(
+            np.array([0.0, t_high]), np.array([amplitude, 0.0]), "previous", t_high + t_low
+        )
+    ramp_time = check_positive("ramp_time", ramp_time)
+    if ramp_time > min(t_high, t_low):
+        raise ValueError(
+            f"ramp_time must be in (0, min(t_high, t_low)] = (0, {min(t_high, t_low)}] s, "
+            f"got {ramp_time!r}"
+        )
+    times = [0.0, ramp_time, t_high, t_high + ramp_time]
+    values = [0.0, amplitude, amplitude, 0.0]
+    if t_high + ramp_time == t_high + t_low:  # ramp_time == t_low: the off plateau vanishes
+        times, values = times[:3], values[:3]
+    return PiecewiseSchedule(np.array(times), np.array(values), "linear", t_high + t_low)
+
+
+def ramp(amplitude: float, t_rise: float, t_start: float = 0.0) -> PiecewiseSchedule:
+    """Zero until ``t_start``, then a linear rise to ``amplitude`` over ``t_rise``, then hold."""
+    amplitude = check_current("amplitude", amplitude)
+    t_rise = check_positive("t_rise", t_rise)
+    if t_start == 0.0:
+        return PiecewiseSchedule(np.array([0.0, t_rise]), np.array([0.0, amplitude]), "linear")
+    t_start = check_positive("t_start", t_start)
+    return PiecewiseSchedule(
+        np.array([0.0, t_start, t_start + t_rise]), np.array([0.0, 0.0, amplitude]), "linear"
+    )
+
+
+def from_arrays(
+    times: ArrayLike,
+    values: ArrayLike,
+    interpolation: Literal["previous", "linear"] = "previous",
+    period: float | None = None,
+) -> PiecewiseSchedule:
+    """A schedule from arrays of knot times [s] and currents [A]; see PiecewiseSchedule."""
+    return PiecewiseSchedule(
+        np.asarray(times, dtype=float), np.asarray(values, dtype=float), interpolation, period
+    )

@@ -1,0 +1,289 @@
+"""The roller-on-tire drive: right-hand side, Jacobian and every derived signal of the paper.
+
+State ``x = (omega_motor, omega_wheel, deterioration)`` = (ω1 [rad/s], ω2 [rad/s], D [–]),
+input ``u = I`` [A] (eqs. 31–33). All functions are vectorised: pass floats or arrays
+of equal shape (e.g. the columns of a simulation result).
+
+The deterioration is clipped to ``[0, Dmax]`` before α is evaluated, so ``α ≥ 0`` and
+``Ḋ ≥ 0`` hold by construction.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .params import DriveParams, LinearWear
+
+__all__ = [
+    "STATE_NAMES",
+    "slip_speed",
+    "contact_alpha",
+    "contact_force",
+    "torque_load",
+    "torque_load_wheel",
+    "power_motor",
+    "power_load",
+    "power_load_wheel",
+    "power_damping_motor",
+    "power_damping_wheel",
+    "power_contact",
+    "efficiency",
+    "kinetic_energy",
+    "rhs",
+    "jacobian",
+    "steady_state",
+    "signals",
+    "make_rhs",
+]
+
+STATE_NAMES = ("omega_motor", "omega_wheel", "deterioration")
+
+Array = NDArray[np.float64]
+
+
+def slip_speed(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
+    """Slip speed ``Δv = v1 − v2 = r1·ω1 − r2·ω2`` [m/s] (eq. 1)."""
+    return params.r1 * np.asarray(omega_motor) - params.r2 * np.asarray(omega_wheel)
+
+
+def contact_alpha(deterioration: ArrayLike, params: DriveParams) -> Array:
+    """Contact coefficient ``α(D)`` [N·s/m] (eq. 15), D clipped to ``[0, Dmax]``."""
+    return np.asarray(params.alpha(deterioration), dtype=float)
+
+
+def contact_force(
+    omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
+) -> Array:
+    """Contact force ``Fc = α·Δv`` [N] (eq. 1)."""
+    return contact_alpha(deterioration, params) * slip_speed(omega_motor, omega_wheel, params)
+
+
+def torque_load(
+    omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
+) -> Array:
+    """Load torque seen by the motor ``TL = Fc·r1`` [N·m] (eq. 2)."""
+    return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r1
+
+
+def torque_load_wheel(
+    omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
+) -> Array:
+    """Source torque seen by the wheel ``TL* = Fc·r2`` [N·m] (eq. 3)."""
+    return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r2
+
+
+def power_motor(current: ArrayLike, omega_motor: ArrayLike, params: DriveParams) -> Array:
+    """Electric power converted by the motor ``Pmotor = Km·I·ω1`` [W] (Table 2)."""
+    return params.Km * np.asarray(current) * np.asarray(omega_motor)
+
+
+def power_load(
+    omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
+) -> Array:
+    """Power transferred to the load ``PL = TL·ω1`` [W] (Table 2, eq. 6)."""
+    return torque_load(omega_motor, omega_wheel, deterioration, params) * np.asarray(omega_motor)
+
+
+def power_load_wheel(
+    omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
+) -> Array:
+    """Power received by the wheel through the contact ``PL* = TL*·ω2`` [W] (Table 2, eq. 7)."""
+    return torque_load_wheel(omega_motor, omega_wheel, deterioration, params) * np.asarray(
+        omega_wheel
+    )
+
+
+def power_damping_motor(omega_motor: ArrayLike, params: DriveParams) -> Array:
+    """Motor viscous loss ``PB1 = B1·ω1²`` [W] (Table 2)."""
+    return params.B1 * np.asarray(omega_motor) ** 2
+
+
+def power_damping_wheel(omega_wheel: ArrayLike, params: DriveParams) -> Array:
+    """Wheel viscous loss ``PB2 = B2·ω2²`` [W] (Table 2)."""
+    return params.B2 * np.asarray(omega_wheel) ** 2
+
+
+def power_contact(
+    omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
+) -> Array:
+    """Power dissipated in the contact ``Pc = PL − PL* = α·Δv²`` [W] (eqs. 8–9)."""
+    dv = slip_speed(omega_motor, omega_wheel, params)
+    return contact_alpha(deterioration, params) * dv * dv
+
+
+def efficiency(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
+    """Transmission efficiency ``η = PL*/PL = v2/v1`` [–] (eqs. 10–11); NaN where v1 = 0."""
+    v1 = params.r1 * np.asarray(omega_motor, dtype=float)
+    v2 = params.r2 * np.asarray(omega_wheel, dtype=float)
+    out = np.full(np.broadcast(v1, v2).shape, np.nan)
+    np.divide(v2, v1, out=out, where=v1 != 0.0)
+    return out
+
+
+def kinetic_energy(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
+    """Kinetic energy of roller and wheel ``½J1ω1² + ½J2ω2²`` [J]."""
+    w1 = np.asarray(omega_motor)
+    w2 = np.asarray(omega_wheel)
+    return 0.5 * params.J1 * w1 * w1 + 0.5 * params.J2 * w2 * w2
+
+
+def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
+    """Time derivative of ``(ω1, ω2, D)`` (eqs. 4, 5, 14; the state form 32–33).
+
+    Parameters
+    ----------
+    state : array_like, shape (3,) or (3, n)
+        ω1 [rad/s], ω2 [rad/s], D [–].
+    current : array_like
+        Motor current I [A], scalar or shape (n,).
+    params : DriveParams
+
+    Returns
+    -------
+    ndarray, shape like ``state``
+        ``(ω̇1 [rad/s²], ω̇2 [rad/s²], Ḋ [1/s])``.
+    """
+    w1, w2, d = np.asarray(state, dtype=float)
+    alpha = contact_alpha(d, params)
+    dv = slip_speed(w1, w2, params)
+    dw1 = (params.Km * np.asarray(current) - params.r1 * alpha * dv - params.B1 * w1) / params.J1
+    dw2 = (params.r2 * alpha * dv - params.B2 * w2) / params.J2
+    dd = params.c * alpha * dv * dv
+    return np.array([dw1, dw2, dd])
+
+
+def jacobian(state: ArrayLike, params: DriveParams) -> Array:
+    """Analytic Jacobian ``∂f/∂x`` of :func:`rhs` at one state, shape (3, 3).
+
+    The current enters linearly (``∂f/∂I = (Km/J1, 0, 0)``, the B of eq. 32), so it does
+    not appear. At ``D`` outside ``[0, Dmax]`` α is clipped and ``∂α/∂D`` is taken as 0.
+    """
+    w1, w2, d = (float(v) for v in np.asarray(state, dtype=float))
+    p = params
+    dmax = p.d_max
+    alpha = float(p.alpha(d))
+    dalpha = float(p.wear.dalpha_dD(min(max(d, 0.0), dmax))) if 0.0 <= d <= dmax else 0.0
+    dv = p.r1 * w1 - p.r2 * w2
+    return np.array(
+        [
+            [-(p.B1 + alpha * p.r1**2) / p.J1, alpha * p.r1 * p.r2 / p.J1, -p.r1 * dalpha * dv / p.J1],
+            [alpha * p.r1 * p.r2 / p.J2, -(p.B2 + alpha * p.r2**2) / p.J2, p.r2 * dalpha * dv / p.J2],
+            [2 * p.c * alpha * dv * p.r1, -2 * p.c * alpha * dv * p.r2, p.c * dalpha * dv * dv],
+        ]
+    )
+
+
+def steady_state(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> tuple[Array, Array]:
+    """Quasi-steady speeds ``(ω1*, ω2*)`` [rad/s] at frozen α (ω̇1 = ω̇2 = 0 in eqs. 4–5).
+
+    Closed form of the 2×2 linear system; vectorised over ``current`` and ``alpha``.
+    """
+    p = params
+    i = np.asarray(current, dtype=float)
+    a = np.asarray(alpha, dtype=float)
+    # [[B1 + a r1², -a r1 r2], [-a r1 r2, B2 + a r2²]] @ [w1, w2] = [Km I, 0]
+    det = (p.B1 + a * p.r1**2) * (p.B2 + a * p.r2**2) - (a * p.r1 * p.r2) ** 2
+    w1 = (p.B2 + a * p.r2**2) * p.Km * i / det
+    w2 = a * p.r1 * p.r2 * p.Km * i / det
+    return w1, w2
+
+
+def signals(
+    t: ArrayLike, states: ArrayLike, current: ArrayLike, params: DriveParams
+) -> dict[str, Array]:
+    """Every derived signal of the paper along a trajectory.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Time [s].
+    states : array_like, shape (n, 3)
+        Columns ω1 [rad/s], ω2 [rad/s], D [–].
+    current : array_like, shape (n,)
+        I [A].
+
+    Returns
+    -------
+    dict
+        ``v1, v2, slip_speed`` [m/s]; ``alpha`` [N·s/m]; ``contact_force`` [N];
+        ``torque_load, torque_load_wheel`` [N·m]; ``power_motor, power_load,
+        power_load_wheel, power_damping_motor, power_damping_wheel, power_contact`` [W];
+        ``efficiency`` [–]; ``contact_energy`` [J] (eq. 12, ``(D − D(0))/c``, eq. 13);
+        ``dbar`` [–] (eq. 22); ``kinetic_energy`` [J].
+    """
+    x = np.asarray(states, dtype=float)
+    w1, w2, d = x[:, 0], x[:, 1], x[:, 2]
+    p = params
+    return {
+        "t": np.asarray(t, dtype=float),
+        "current": np.asarray(current, dtype=float),
+        "v1": p.r1 * w1,
+        "v2": p.r2 * w2,
+        "slip_speed": slip_speed(w1, w2, p),
+        "alpha": contact_alpha(d, p),
+        "contact_force": contact_force(w1, w2, d, p),
+        "torque_load": torque_load(w1, w2, d, p),
+        "torque_load_wheel": torque_load_wheel(w1, w2, d, p),
+        "power_motor": power_motor(current, w1, p),
+        "power_load": power_load(w1, w2, d, p),
+        "power_load_wheel": power_load_wheel(w1, w2, d, p),
+        "power_damping_motor": power_damping_motor(w1, p),
+        "power_damping_wheel": power_damping_wheel(w2, p),
+        "power_contact": power_contact(w1, w2, d, p),
+        "efficiency": efficiency(w1, w2, p),
+        "contact_energy": (d - d[0]) / p.c if d.size else d,
+        "dbar": np.asarray(p.dbar(d)),
+        "kinetic_energy": kinetic_energy(w1, w2, p),
+    }
+
+
+def make_rhs(
+    params: DriveParams, i_start: float, slope: float, t_start: float
+) -> tuple[Callable[[float, Array], list[float]], Callable[[float, Array], Array]]:
+    """Fast scalar ``(f(t, x), J(t, x))`` for one affine current piece (used by the simulator).
+
+    The current on the piece is ``I(t) = i_start + slope·(t − t_start)``. Plain float
+    arithmetic: solve_ivp calls these thousands of times per life.
+    """
+    p = params
+    r1, r2, J1, J2, B1, B2, Km, c = p.r1, p.r2, p.J1, p.J2, p.B1, p.B2, p.Km, p.c
+    dmax = p.d_max
+    wear = p.wear
+    linear = isinstance(wear, LinearWear)
+    b, m = (wear.b, wear.m) if isinstance(wear, LinearWear) else (0.0, 0.0)
+
+    def alpha_and_slope(d: float) -> tuple[float, float]:
+        if d <= 0.0:
+            d_c, inside = 0.0, d == 0.0
+        elif d >= dmax:
+            d_c, inside = dmax, False
+        else:
+            d_c, inside = d, True
+        if linear:
+            return b - m * d_c, (-m if inside else 0.0)
+        return float(wear.alpha(d_c)), (float(wear.dalpha_dD(d_c)) if inside else 0.0)
+
+    def f(t: float, x: Array) -> list[float]:
+        w1, w2, d = x
+        alpha = alpha_and_slope(d)[0]
+        dv = r1 * w1 - r2 * w2
+        fc = alpha * dv
+        current = i_start + slope * (t - t_start)
+        return [(Km * current - r1 * fc - B1 * w1) / J1, (r2 * fc - B2 * w2) / J2, c * fc * dv]
+
+    def jac(t: float, x: Array) -> Array:
+        w1, w2, d = x
+        alpha, da = alpha_and_slope(d)
+        dv = r1 * w1 - r2 * w2
+        return np.array(
+            [
+                [-(B1 + alpha * r1 * r1) / J1, alpha * r1 * r2 / J1, -r1 * da * dv / J1],
+                [alpha * r1 * r2 / J2, -(B2 + alpha * r2 * r2) / J2, r2 * da * dv / J2],
+                [2 * c * alpha * dv * r1, -2 * c * alpha * dv * r2, c * da * dv * dv],
+            ]
+        )
+
+    return f, jac

@@ -1,0 +1,42 @@
+"""Figures of the deterministic model (Figs. 5–11 of the paper)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+    from ..simulate import SimulationResult
+
+__all__ = ["new_figure", "life_figure"]
+
+
+def new_figure(nrows: int = 1, ncols: int = 1, **kwargs: Any) -> tuple[Figure, Any]:
+    """A Figure with axes, made without pyplot's global state (works under any backend)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=kwargs.pop("figsize", (7.0, 2.6 * nrows)), layout="constrained")
+    axes = fig.subplots(nrows, ncols, **kwargs)
+    return fig, axes
+
+
+def life_figure(result: SimulationResult, title: str | None = None) -> Figure:
+    """D̄(t), v1(t) and v2(t) over a simulated life (the layout of Figs. 8 and 10)."""
+    fig, (ax_d, ax_v) = new_figure(2, 1, sharex=True)
+    t_h = result.t / 3600.0
+    sig = result.signals()
+    ax_d.plot(t_h, result.dbar, color="C3")
+    ax_d.axhline(result.threshold, color="k", lw=0.8, ls="--", label=f"failure D̄ = {result.threshold}")
+    if result.failure_time_h is not None:
+        ax_d.axvline(result.failure_time_h, color="k", lw=0.8, ls=":")
+    ax_d.set_ylabel("D̄ [–]")
+    ax_d.legend(loc="lower right")
+    ax_v.plot(t_h, sig["v1"], label="v1 (roller)", lw=0.8)
+    ax_v.plot(t_h, sig["v2"], label="v2 (wheel)", lw=0.8)
+    ax_v.set_ylabel("speed [m/s]")
+    ax_v.set_xlabel("time [h]")
+    ax_v.legend(loc="lower left")
+    if title:
+        fig.suptitle(title)
+    return fig

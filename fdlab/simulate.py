@@ -1,0 +1,311 @@
+"""Segment-wise integration of the nonlinear drive, with failure as a terminal event.
+
+Why segments: the mechanics settle in ~1 s while D evolves over hundreds of hours.
+An adaptive implicit solver takes huge steps in the smooth stage and, in one call over a
+square wave, steps straight over the 10-s off phases (returning a wrong 300 h). So the
+simulator starts a fresh ``solve_ivp`` call at every breakpoint of the schedule, with the
+analytic Jacobian, and stops at the first time ``D̄ ≥ threshold``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import solve_ivp
+
+from . import model
+from .inputs import Schedule
+from .params import PAPER, DriveParams
+
+__all__ = [
+    "METHODS",
+    "DEFAULT_RTOL",
+    "DEFAULT_ATOL",
+    "DEFAULT_MAX_TIME",
+    "SolverStats",
+    "SimulationResult",
+    "simulate",
+    "check_threshold",
+    "check_state",
+]
+
+METHODS = ("LSODA", "BDF", "Radau")
+DEFAULT_RTOL = 1e-7
+DEFAULT_ATOL = (1e-6, 1e-7, 1e-6)
+DEFAULT_MAX_TIME = 1e4 * 3600.0
+"""Horizon used when simulating "until failure" without ``t_end``: 10,000 h [s]."""
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SolverStats:
+    """Work done by the integrator over a whole simulation."""
+
+    method: str
+    rtol: float
+    n_segments: int
+    n_steps: int
+    nfev: int
+    njev: int
+    nlu: int
+    wall_s: float
+
+    def as_dict(self) -> dict[str, float | int | str]:
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationResult:
+    """A trajectory of the drive.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Time [s].
+    states : ndarray, shape (n, 3)
+        ω1 [rad/s], ω2 [rad/s], D [–].
+    params : DriveParams
+    schedule : Schedule
+    threshold : float
+        D̄ at which the drive counts as failed.
+    failure_time : float or None
+        First time D̄ ≥ threshold [s]; None if it did not happen before the end.
+    stats : SolverStats
+    """
+
+    t: Array
+    states: Array
+    params: DriveParams
+    schedule: Schedule
+    threshold: float
+    failure_time: float | None
+    stats: SolverStats
+    _cache: dict[str, dict[str, Array]] = field(default_factory=dict, repr=False)
+
+    @property
+    def omega_motor(self) -> Array:
+        return self.states[:, 0]
+
+    @property
+    def omega_wheel(self) -> Array:
+        return self.states[:, 1]
+
+    @property
+    def deterioration(self) -> Array:
+        return self.states[:, 2]
+
+    @property
+    def dbar(self) -> Array:
+        """Normalised deterioration D̄ (eq. 22) [–]."""
+        return self.states[:, 2] / self.params.d_max
+
+    @property
+    def current(self) -> Array:
+        """I(t) [A] at the saved times (right-continuous at switches)."""
+        return np.asarray(self.schedule.current(self.t), dtype=float)
+
+    @property
+    def failure_time_h(self) -> float | None:
+        return None if self.failure_time is None else self.failure_time / 3600.0
+
+    @property
+    def final_dbar(self) -> float:
+        return float(self.dbar[-1])
+
+    def signals(self) -> dict[str, Array]:
+        """All derived signals (see :func:`fdlab.model.signals`), computed once."""
+        if "signals" not in self._cache:
+            self._cache["signals"] = model.signals(
+                self.t, self.states, self.current, self.params
+            )
+        return self._cache["signals"]
+
+
+def check_threshold(threshold: float) -> float:
+    """Validate a failure threshold on D̄: finite and in (0, 1)."""
+    try:
+        x = float(threshold)
+    except (TypeError, ValueError):
+        raise ValueError(f"threshold must be a number in (0, 1), got {threshold!r}") from None
+    if not (math.isfinite(x) and 0.0 < x < 1.0):
+        raise ValueError(f"threshold must be in (0, 1), got {threshold!r}")
+    return x
+
+
+def check_state(state: ArrayLike, params: DriveParams) -> Array:
+    """Validate an initial state ``(ω1, ω2, D)``: finite, speeds ≥ 0, 0 ≤ D ≤ Dmax."""
+    x = np.asarray(state, dtype=float)
+    if x.shape != (3,):
+        raise ValueError(f"initial_state must be (omega_motor, omega_wheel, D), got shape {x.shape}")
+    for name, value in zip(model.STATE_NAMES, x, strict=True):
+        if not math.isfinite(value):
+            raise ValueError(f"initial_state.{name} must be finite, got {value!r}")
+    if x[0] < 0 or x[1] < 0:
+        raise ValueError("initial_state speeds must be in [0, inf) rad/s (no motion reversal)")
+    if not 0.0 <= x[2] <= params.d_max:
+        raise ValueError(
+            f"initial_state.deterioration must be in [0, Dmax] = [0, {params.d_max}], got {x[2]!r}"
+        )
+    return x
+
+
+def _check_method(method: str) -> str:
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    return method
+
+
+def simulate(
+    schedule: Schedule,
+    params: DriveParams = PAPER,
+    *,
+    t_end: float | None = None,
+    initial_state: ArrayLike = (0.0, 0.0, 0.0),
+    t_start: float = 0.0,
+    threshold: float = 0.99,
+    stop_at_failure: bool = True,
+    method: str = "LSODA",
+    rtol: float = DEFAULT_RTOL,
+    atol: float | tuple[float, float, float] = DEFAULT_ATOL,
+    t_eval: ArrayLike | None = None,
+    max_points_per_segment: int | None = None,
+) -> SimulationResult:
+    """Simulate the drive from ``initial_state`` until ``t_end`` or failure.
+
+    Parameters
+    ----------
+    schedule : Schedule
+        Motor current I(t) [A] (see :mod:`fdlab.inputs`).
+    params : DriveParams
+        Table 3 and the wear law; default the paper's.
+    t_end : float, optional
+        End time [s]. ``None``: run until failure, at most 10,000 h.
+    initial_state : (ω1 [rad/s], ω2 [rad/s], D [–])
+        Default: at rest and new.
+    t_start : float
+        Start time [s] on the schedule's clock.
+    threshold : float
+        Failure when D̄ first reaches this value; in (0, 1), default 0.99.
+    stop_at_failure : bool
+        Stop at failure (terminal event) or carry on to ``t_end``.
+    method : {"LSODA", "BDF", "Radau"}
+        Implicit/adaptive scipy method; the analytic Jacobian is supplied.
+    rtol, atol : float
+        Solver tolerances (``atol`` per state or shared).
+    t_eval : array_like, optional
+        Save grid [s]. Default: every accepted solver step (a few thousand per life).
+    max_points_per_segment : int, optional
+        With the default grid, thin each segment to at most this many points.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    threshold = check_threshold(threshold)
+    method = _check_method(method)
+    x0 = check_state(initial_state, params)
+    if t_end is None:
+        if not stop_at_failure:
+            raise ValueError("t_end is required when stop_at_failure is False")
+        t_stop = t_start + DEFAULT_MAX_TIME
+    else:
+        t_stop = float(t_end)
+        if not (math.isfinite(t_stop) and t_stop > t_start):
+            raise ValueError(f"t_end must be finite and > t_start = {t_start} s, got {t_end!r}")
+    grid = None if t_eval is None else np.asarray(t_eval, dtype=float)
+    if grid is not None and (np.any(np.diff(grid) < 0) or not np.all(np.isfinite(grid))):
+        raise ValueError("t_eval must be finite and sorted")
+
+    d_fail = threshold * params.d_max
+    wall0 = time.perf_counter()
+    ts: list[Array] = [np.array([t_start])]
+    xs: list[Array] = [x0[None, :]]
+    failure_time = t_start if x0[2] >= d_fail else None
+    n_steps = nfev = njev = nlu = n_segments = 0
+
+    def event(t: float, x: Array) -> float:
+        return x[2] - d_fail
+
+    event.terminal = True  # type: ignore[attr-defined]
+    event.direction = 1.0  # type: ignore[attr-defined]
+
+    edges = np.concatenate(([t_start], schedule.breakpoints(t_start, t_stop), [t_stop]))
+    x = x0
+    if not (failure_time is not None and stop_at_failure):
+        for ta, tb in zip(edges[:-1], edges[1:], strict=True):
+            i_start, slope = schedule.piece(ta, tb)
+            f, jac = model.make_rhs(params, i_start, slope, ta)
+            seg_eval = None
+            if grid is not None:
+                seg_eval = grid[(grid > ta) & (grid <= tb)]
+                seg_eval = np.append(seg_eval, tb) if seg_eval.size == 0 or seg_eval[-1] < tb else seg_eval
+            def run(with_event: bool):  # noqa: ANN202 - scipy's OdeResult
+                sol = solve_ivp(
+                    f,
+                    (ta, tb),
+                    x,
+                    method=method,
+                    jac=jac,
+                    rtol=rtol,
+                    atol=atol,
+                    t_eval=seg_eval,
+                    events=event if with_event else None,
+                )
+                if sol.status < 0:
+                    raise RuntimeError(
+                        f"solver {method} failed on [{ta:.6g}, {tb:.6g}] s: {sol.message}"
+                    )
+                return sol
+
+            # Event location costs ~30% of a life; D is monotone, so integrate without it
+            # and redo only the one segment whose end crosses the threshold.
+            sol = run(with_event=False)
+            if failure_time is None and sol.y[2, -1] >= d_fail:
+                nfev += sol.nfev
+                sol = run(with_event=True)
+            n_segments += 1
+            n_steps += max(len(sol.t) - 1, 0) if seg_eval is None else 0
+            nfev += sol.nfev
+            njev += sol.njev
+            nlu += sol.nlu
+            seg_t, seg_x = sol.t, sol.y.T
+            if seg_eval is None:
+                seg_t, seg_x = seg_t[1:], seg_x[1:]
+                if max_points_per_segment and seg_t.size > max_points_per_segment:
+                    keep = np.unique(
+                        np.linspace(0, seg_t.size - 1, max_points_per_segment).astype(int)
+                    )
+                    seg_t, seg_x = seg_t[keep], seg_x[keep]
+            hit = failure_time is None and sol.t_events and sol.t_events[0].size > 0
+            if hit:
+                failure_time = float(sol.t_events[0][0])
+                x_fail = sol.y_events[0][0]
+                keep_mask = seg_t < failure_time
+                seg_t = np.append(seg_t[keep_mask], failure_time)
+                seg_x = np.vstack([seg_x[keep_mask], x_fail])
+            ts.append(seg_t)
+            xs.append(seg_x)
+            if hit and stop_at_failure:
+                break
+            x = sol.y[:, -1]
+    t = np.concatenate(ts)
+    states = np.vstack(xs)
+    # invariants by construction: the wear law maps D ∈ [0, Dmax] → α ≥ 0, so Ḋ ≥ 0; clip
+    # the solver's round-off (never more than its tolerance) so D stays in [0, Dmax].
+    states[:, 2] = np.clip(np.maximum.accumulate(states[:, 2]), 0.0, params.d_max)
+    stats = SolverStats(
+        method=method,
+        rtol=float(rtol),
+        n_segments=n_segments,
+        n_steps=n_steps,
+        nfev=nfev,
+        njev=njev,
+        nlu=nlu,
+        wall_s=time.perf_counter() - wall0,
+    )
+    return SimulationResult(t, states, params, schedule, threshold, failure_time, stats)
