@@ -50,6 +50,7 @@ class SolverStats:
     rtol: float
     n_segments: int
     n_steps: int
+    """Accepted solver steps (counted only when no ``t_eval`` grid is given)."""
     nfev: int
     njev: int
     nlu: int
@@ -274,7 +275,12 @@ def simulate(
             njev += sol.njev
             nlu += sol.nlu
             seg_t, seg_x = sol.t, sol.y.T
-            if seg_eval is None:
+            if seg_eval is not None:
+                # tb was added only to carry the state across; save the grid's points (and
+                # the very end of the run)
+                in_grid = np.isin(seg_t, grid) | (seg_t == t_stop)
+                seg_t, seg_x = seg_t[in_grid], seg_x[in_grid]
+            else:
                 seg_t, seg_x = seg_t[1:], seg_x[1:]
                 if max_points_per_segment and seg_t.size > max_points_per_segment:
                     keep = np.unique(

@@ -1,0 +1,61 @@
+import numpy as np
+import pytest
+
+from fdlab import inputs
+
+
+def test_square_values_and_breakpoints():
+    sq = inputs.square(20.0, 100.0, 10.0)
+    np.testing.assert_array_equal(sq.current([0.0, 50.0, 99.999, 100.0, 105.0, 110.0]),
+                                  [20, 20, 20, 0, 0, 20])
+    np.testing.assert_allclose(sq.breakpoints(0.0, 250.0), [100, 110, 210, 220])
+    assert sq.piece(110.0, 210.0) == (20.0, 0.0)
+
+
+def test_breakpoints_strictly_inside_window():
+    sq = inputs.square(5.0, 3.0, 2.0)
+    bp = sq.breakpoints(3.0, 10.0)
+    np.testing.assert_allclose(bp, [5.0, 8.0])
+
+
+def test_ramped_square_is_continuous_with_right_slopes():
+    sq = inputs.square(20.0, 100.0, 10.0, ramp_time=2.0)
+    t = np.linspace(0, 220, 22001)
+    i = sq.current(t)
+    assert np.max(np.abs(np.diff(i))) <= 20.0 / 2.0 * 0.01 + 1e-9  # no jumps
+    assert sq.piece(0.0, 2.0) == pytest.approx((0.0, 10.0))
+    assert sq.piece(100.0, 102.0) == pytest.approx((20.0, -10.0))
+    np.testing.assert_allclose(sq.breakpoints(0.0, 111.0), [2.0, 100.0, 102.0, 110.0])
+
+
+def test_ramp_and_step():
+    r = inputs.ramp(10.0, 4.0, t_start=1.0)
+    assert r.current(0.5) == 0.0 and r.current(3.0) == pytest.approx(5.0) and r.current(99) == 10.0
+    s = inputs.step(20.0, t_on=2.0)
+    assert s.current(1.9) == 0.0 and s.current(2.0) == 20.0
+    np.testing.assert_allclose(s.breakpoints(0, 10), [2.0])
+
+
+def test_from_arrays_linear_periodic_wraps_to_first_value():
+    sch = inputs.from_arrays([0.0, 1.0], [0.0, 10.0], "linear", period=2.0)
+    assert sch.current(1.5) == pytest.approx(5.0)
+    assert sch.current(2.5) == pytest.approx(5.0)
+
+
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda: inputs.step(-1.0), "amplitude"),
+        (lambda: inputs.step(float("nan")), "amplitude"),
+        (lambda: inputs.square(20.0, 0.0, 10.0), "t_high"),
+        (lambda: inputs.square(20.0, 10.0, -1.0), "t_low"),
+        (lambda: inputs.square(20.0, 10.0, 5.0, ramp_time=6.0), "ramp_time"),
+        (lambda: inputs.from_arrays([0, 1], [1, -2]), r"values\[1\]"),
+        (lambda: inputs.from_arrays([0, 0], [1, 2]), "increasing"),
+        (lambda: inputs.from_arrays([1, 2], [1, 2]), "start at 0"),
+        (lambda: inputs.from_arrays([0, 1], [1, 2], "cubic"), "interpolation"),
+    ],
+)
+def test_bad_schedules_are_clear_errors(make, match):
+    with pytest.raises(ValueError, match=match):
+        make()
