@@ -149,7 +149,13 @@ def _substeps(dt: float, substeps: int | None) -> int:
 
 
 def _rk4(
-    x: Array, current: float, h: float, n: int, params: DriveParams, formulation: str, with_jac: bool
+    x: Array,
+    current: float,
+    h: float,
+    n: int,
+    params: DriveParams,
+    formulation: str,
+    with_jac: bool,
 ) -> tuple[Array, Array | None]:
     eye = np.broadcast_to(np.eye(3), x.shape[:-1] + (3, 3))
     phi = eye.copy() if with_jac else None
@@ -201,7 +207,9 @@ def transition(
     """
     dt = _check_dt(dt)
     n = _substeps(dt, substeps)
-    x, _ = _rk4(np.asarray(states, dtype=float), float(current), dt / n, n, params, formulation, False)
+    x, _ = _rk4(
+        np.asarray(states, dtype=float), float(current), dt / n, n, params, formulation, False
+    )
     return x
 
 
@@ -222,7 +230,9 @@ def transition_jacobian(
     """
     dt = _check_dt(dt)
     n = _substeps(dt, substeps)
-    x, phi = _rk4(np.asarray(states, dtype=float), float(current), dt / n, n, params, formulation, True)
+    x, phi = _rk4(
+        np.asarray(states, dtype=float), float(current), dt / n, n, params, formulation, True
+    )
     assert phi is not None
     return x, phi
 

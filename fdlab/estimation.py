@@ -268,7 +268,9 @@ class DriveEstimator:
         self.R = check_covariance(sensors.R if R is None else R, 2, "R")
         self.t = float(t0)
         self.dt = sensors.dt
-        self.gate = None if config.gate_probability is None else float(chi2.ppf(config.gate_probability, 2))
+        self.gate = (
+            None if config.gate_probability is None else float(chi2.ppf(config.gate_probability, 2))
+        )
         self.n_gated = 0
         self.last_nis: float | None = None
         self.last_gated = False
@@ -322,8 +324,17 @@ class DriveEstimator:
         else:
             alpha, alpha_sigma = float(x[2]), s3
             dbar, dbar_sigma = (p.alpha0 - x[2]) / p.alpha0, s3 / p.alpha0
-        return Estimate(self.t, x, P, alpha, alpha_sigma, float(dbar), float(dbar_sigma),
-                        self.last_nis, self.last_gated)
+        return Estimate(
+            self.t,
+            x,
+            P,
+            alpha,
+            alpha_sigma,
+            float(dbar),
+            float(dbar_sigma),
+            self.last_nis,
+            self.last_gated,
+        )
 
     # --- filtering ----------------------------------------------------------------
     def predict(self, current: float, dt: float | None = None) -> None:
@@ -447,4 +458,3 @@ def direct_alpha(
         alpha.append(float(phi @ y) / den if den > 0 else math.nan)
         t_end.append(ts[-1])
     return np.array(t_end), np.array(alpha)
-

@@ -61,7 +61,13 @@ class EncoderSpec:
         if rate == 0.0:
             raise ValueError("rate must be in (0, inf) Hz, got 0")
         object.__setattr__(self, "rate", rate)
-        for name in ("sigma_motor", "sigma_wheel", "quantum_motor", "quantum_wheel", "sigma_current"):
+        for name in (
+            "sigma_motor",
+            "sigma_wheel",
+            "quantum_motor",
+            "quantum_wheel",
+            "sigma_current",
+        ):
             object.__setattr__(self, name, _nonneg(name, getattr(self, name)))
 
     @property
@@ -109,9 +115,7 @@ def sample_times(t_start: float, t_stop: float, spec: EncoderSpec = DEFAULT_SENS
     return t_start + np.arange(1, n + 1) / spec.rate
 
 
-def corrupt(
-    omega: ArrayLike, spec: EncoderSpec, rng: np.random.Generator
-) -> Array:
+def corrupt(omega: ArrayLike, spec: EncoderSpec, rng: np.random.Generator) -> Array:
     """Noisy, optionally quantised readings of true speeds ``omega`` (n, 2) [rad/s]."""
     w = np.asarray(omega, dtype=float)
     if w.ndim != 2 or w.shape[1] != 2:
@@ -148,7 +152,7 @@ def measure(
     cur = np.asarray(current, dtype=float).copy()
     if cur.shape != t.shape or z.shape[0] != t.size:
         raise ValueError(
-            f"t, omega and current must have matching lengths, got {t.shape}, {z.shape}, {cur.shape}"
+            f"t, omega and current lengths disagree: {t.shape}, {z.shape}, {cur.shape}"
         )
     if spec.sigma_current > 0.0:
         cur = np.maximum(cur + spec.sigma_current * rng.standard_normal(cur.shape), 0.0)
