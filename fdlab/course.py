@@ -1,0 +1,306 @@
+"""Computations behind the notebook series (notebooks 01 and 02): no plotting here.
+
+The paper's scenarios themselves live in :mod:`fdlab.paper`; this module adds the small
+studies the notebooks teach around them, so that a notebook cell is one line: the energy
+balance of Table 2, the peak contact loss as a function of α and its matched-load
+estimate (Fig. 6), the quasi-steady (slow-manifold) life as a quadrature (MODEL.md, "Two
+time scales"), the split of the wear between sharp and smooth stages of a duty cycle, the
+two time scales themselves and the one-call integration trap the simulator avoids.
+
+SI inside: time [s], speeds [rad/s] or [m/s], power [W], energy [J]; ``*_h`` is hours.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import quad, solve_ivp, trapezoid
+
+from . import model
+from .inputs import Schedule, check_current
+from .params import PAPER, DriveParams, check_positive
+from .simulate import SimulationResult, check_threshold
+
+__all__ = [
+    "EnergyBalance",
+    "energy_balance",
+    "matched_load_alpha",
+    "peak_loss_curve",
+    "quasi_steady_rate",
+    "quasi_steady_life",
+    "quasi_steady_trajectory",
+    "single_call_failure_time",
+    "WearBudget",
+    "wear_budget",
+    "TimeScales",
+    "time_scales",
+]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class EnergyBalance:
+    """Energy flows of a trajectory (Table 2 integrated over time) [J].
+
+    ``electric_in = kinetic_gain + damping_motor + damping_wheel + contact``, up to
+    ``residual`` (quadrature and solver error); ``relative_residual = residual/electric_in``.
+    """
+
+    electric_in: float
+    kinetic_gain: float
+    damping_motor: float
+    damping_wheel: float
+    contact: float
+    residual: float
+    relative_residual: float
+
+    def as_dict(self) -> dict[str, float]:
+        return dict(self.__dict__)
+
+
+def energy_balance(result: SimulationResult) -> EnergyBalance:
+    """Integrate eqs. 6–9 along ``result``: where does the electric energy go?
+
+    ``∫Pmotor dt = ΔEkin + ∫PB1 dt + ∫PB2 dt + Ec`` (sum of eqs. 6 and 7 with eq. 8). The
+    contact energy Ec is read from the deterioration state (``Ec = ΔD/c``, eq. 13), the
+    others by trapezoidal quadrature on the saved grid, so the residual measures both the
+    solver and the quadrature: use a fine ``t_eval`` (e.g. :func:`fdlab.paper.sharp_stage`).
+    """
+    s = result.signals()
+    t = result.t
+    e_in = float(trapezoid(s["power_motor"], t))
+    kin = float(s["kinetic_energy"][-1] - s["kinetic_energy"][0])
+    b1 = float(trapezoid(s["power_damping_motor"], t))
+    b2 = float(trapezoid(s["power_damping_wheel"], t))
+    ec = float(s["contact_energy"][-1])
+    res = e_in - kin - b1 - b2 - ec
+    rel = res / e_in if e_in != 0.0 else math.nan
+    return EnergyBalance(e_in, kin, b1, b2, ec, res, rel)
+
+
+def peak_loss_curve(alphas: ArrayLike, *, n_points: int = 2001) -> Array:
+    """Peak contact loss ``max Pc(t)`` [W] of a 20 A start-up for each frozen α [N·s/m].
+
+    One :func:`fdlab.paper.peak_contact_loss` per α (Fig. 6 generalised to a curve).
+    """
+    from .paper import peak_contact_loss
+
+    return np.array(
+        [peak_contact_loss(float(a), n_points=n_points)[0] for a in np.atleast_1d(alphas)]
+    )
+
+
+def matched_load_alpha(params: DriveParams = PAPER) -> float:
+    """The "matched load" estimate of Fig. 6's optimum, ``α = B1/r1²`` [N·s/m].
+
+    If the heavy wheel were still at rest, the motor would settle at ``ω1 = Km·I/(B1 + α·r1²)``
+    and the contact would dissipate ``Pc = α·r1²·(Km·I)²/(B1 + α·r1²)²``: largest when the
+    contact's damping ``α·r1²`` equals the motor's own ``B1`` (maximum power transfer, like a
+    matched resistor). The wheel picks up speed during the start-up and lowers the optimum.
+    """
+    return params.B1 / params.r1**2
+
+
+def quasi_steady_rate(
+    deterioration: ArrayLike, current: float, params: DriveParams = PAPER
+) -> Array | float:
+    """Deterioration rate on the slow manifold ``Ḋ = c·α·Δv*(α)²`` [1/s] (eq. 14).
+
+    The mechanics are frozen at their steady state for the current α(D)
+    (:func:`fdlab.model.steady_state`), so the rate depends on D alone.
+    """
+    i = check_current("current", current)
+    a = np.asarray(params.alpha(deterioration), dtype=float)
+    w1, w2 = model.steady_state(i, a, params)
+    dv = params.r1 * w1 - params.r2 * w2
+    out = params.c * a * dv * dv
+    return float(out) if out.ndim == 0 else out
+
+
+def quasi_steady_life(
+    current: float = 20.0,
+    params: DriveParams = PAPER,
+    *,
+    initial_deterioration: float = 0.0,
+    threshold: float = 0.99,
+) -> float:
+    """Time to failure on the slow manifold, as a quadrature [s].
+
+    ``t_f = ∫ dD / Ḋ(D)`` from ``initial_deterioration`` to ``threshold·Dmax``, with Ḋ from
+    :func:`quasi_steady_rate` (``scipy.integrate.quad``). Starting from D = 0 ignores the
+    sharp stage: the start-up deposits several units of D in its first second (Fig. 7), so
+    pass the deposit of a :func:`fdlab.paper.sharp_stage` run as ``initial_deterioration``.
+    """
+    i = check_current("current", current)
+    if i == 0.0:
+        return math.inf
+    threshold = check_threshold(threshold)
+    d_fail = threshold * params.d_max
+    d0 = float(initial_deterioration)
+    if not (math.isfinite(d0) and 0.0 <= d0 <= params.d_max):
+        raise ValueError(
+            f"initial_deterioration must be in [0, Dmax] = [0, {params.d_max}], got {d0!r}"
+        )
+    if d0 >= d_fail:
+        return 0.0
+    val, _ = quad(lambda d: 1.0 / quasi_steady_rate(d, i, params), d0, d_fail, limit=200)
+    return float(val)
+
+
+def quasi_steady_trajectory(
+    current: float = 20.0,
+    params: DriveParams = PAPER,
+    *,
+    initial_deterioration: float = 0.0,
+    threshold: float = 0.99,
+    n_points: int = 200,
+) -> tuple[Array, Array]:
+    """``(t [s], D [–])`` along the slow manifold, from ``initial_deterioration`` to failure.
+
+    The inverse of :func:`quasi_steady_life`: ``t(D)`` by quadrature on ``n_points`` values
+    of D (piecewise ``quad`` between consecutive points, so each is accurate).
+    """
+    t_f = quasi_steady_life(
+        current, params, initial_deterioration=initial_deterioration, threshold=threshold
+    )
+    if not math.isfinite(t_f):
+        raise ValueError("current must be > 0 A for a finite quasi-steady life")
+    d = np.linspace(float(initial_deterioration), threshold * params.d_max, int(n_points))
+    rate = lambda x: 1.0 / quasi_steady_rate(x, current, params)  # noqa: E731
+    pieces = [quad(rate, a, b)[0] for a, b in zip(d[:-1], d[1:], strict=True)]
+    return np.concatenate(([0.0], np.cumsum(pieces))), d
+
+
+def single_call_failure_time(
+    schedule: Schedule,
+    params: DriveParams = PAPER,
+    *,
+    t_end: float = 500 * 3600.0,
+    threshold: float = 0.99,
+    method: str = "LSODA",
+) -> float | None:
+    """The trap the simulator avoids: ONE ``solve_ivp`` call over the whole schedule [s].
+
+    An adaptive implicit method takes steps of hours in the smooth stage and steps straight
+    over short off phases it never samples, so a square duty cycle looks like a single step
+    (≈ 300 h instead of ≈ 96.5 h). Compare with :func:`fdlab.simulate.simulate`, which
+    restarts the solver at every breakpoint. Returns the failure time, or None.
+    """
+    threshold = check_threshold(threshold)
+    d_fail = threshold * params.d_max
+
+    def event(t: float, x: Array) -> float:
+        return x[2] - d_fail
+
+    event.terminal = True  # type: ignore[attr-defined]
+    sol = solve_ivp(
+        lambda t, x: model.rhs(x, schedule.current(t), params),
+        (0.0, check_positive("t_end", t_end)),
+        [0.0, 0.0, 0.0],
+        method=method,
+        jac=lambda t, x: model.jacobian(x, params),
+        rtol=1e-7,
+        atol=(1e-6, 1e-7, 1e-6),
+        events=event,
+    )
+    hits = sol.t_events[0] if sol.t_events else np.array([])
+    return float(hits[0]) if hits.size else None
+
+
+@dataclass(frozen=True)
+class WearBudget:
+    """How a duty cycle's deterioration splits between sharp and smooth stages.
+
+    ``sharp`` is the D gained in the first ``window`` seconds after each switch of the
+    current plus the whole of each off phase; ``smooth`` the rest (units of D).
+    """
+
+    window: float
+    n_switches: int
+    sharp: float
+    smooth: float
+    sharp_time_fraction: float
+
+    @property
+    def sharp_fraction(self) -> float:
+        """Share of the total deterioration deposited in the sharp stages [–]."""
+        total = self.sharp + self.smooth
+        return self.sharp / total if total > 0 else math.nan
+
+    def as_dict(self) -> dict[str, float]:
+        out = dict(self.__dict__)
+        out["sharp_fraction"] = self.sharp_fraction
+        return out
+
+
+def wear_budget(result: SimulationResult, window: float = 5.0) -> WearBudget:
+    """Split ``result``'s deterioration into sharp-stage and smooth-stage shares.
+
+    The sharp stage after a switch of the current lasts about a second (the slowest
+    mechanical mode, ~0.45 s, see :func:`time_scales`); ``window`` [s] is how long after
+    each switch counts as sharp. D is read by interpolation on the saved grid.
+    """
+    window = check_positive("window", window)
+    t = result.t
+    d = result.deterioration
+    t_end = float(t[-1])
+    switches = np.concatenate(([t[0]], result.schedule.breakpoints(float(t[0]), t_end)))
+    starts = switches
+    next_switch = np.append(switches[1:], t_end)
+    # an off phase (zero current) counts as sharp as a whole: the wheel drives the roller
+    off = np.asarray(result.schedule.current(switches), dtype=float) == 0.0
+    stops = np.where(off, next_switch, np.minimum(next_switch, switches + window))
+    gained = np.interp(stops, t, d) - np.interp(starts, t, d)
+    sharp = float(np.sum(gained))
+    total = float(d[-1] - d[0])
+    sharp_time = float(np.sum(stops - starts))
+    return WearBudget(
+        window, int(switches.size), sharp, total - sharp, float(sharp_time / (t_end - t[0]))
+    )
+
+
+@dataclass(frozen=True)
+class TimeScales:
+    """The fast (mechanical) and slow (deterioration) time scales at an operating point [s]."""
+
+    mechanical: tuple[float, float]
+    deterioration: float
+    quasi_steady_slip: float
+
+    @property
+    def ratio(self) -> float:
+        """Slow over fastest time scale [–] (~1e8 for the paper's drive)."""
+        return self.deterioration / min(self.mechanical)
+
+    def as_dict(self) -> dict[str, float]:
+        return {
+            "tau_fast_s": self.mechanical[0],
+            "tau_slow_mech_s": self.mechanical[1],
+            "tau_deterioration_s": self.deterioration,
+            "quasi_steady_slip_m_s": self.quasi_steady_slip,
+            "ratio": self.ratio,
+        }
+
+
+def time_scales(
+    current: float = 20.0, deterioration: float = 0.0, params: DriveParams = PAPER
+) -> TimeScales:
+    """Time constants of the drive at the quasi-steady state for ``current`` [A] and D.
+
+    The mechanical ones are ``−1/λ`` of the eigenvalues of the 2×2 speed block of
+    :func:`fdlab.model.jacobian`; the deterioration time scale is ``Dmax/Ḋ`` on the slow
+    manifold (how long the present rate would take to use up the whole contact).
+    """
+    i = check_current("current", current)
+    a = float(params.alpha(deterioration))
+    w1, w2 = model.steady_state(i, a, params)
+    jac = model.jacobian((float(w1), float(w2), float(deterioration)), params)
+    lam = np.sort(np.linalg.eigvals(jac[:2, :2]).real)
+    taus = tuple(float(-1.0 / x) for x in lam)
+    rate = quasi_steady_rate(deterioration, i, params)
+    slip = float(params.r1 * w1 - params.r2 * w2)
+    return TimeScales((taus[0], taus[1]), float(params.d_max / rate), slip)
