@@ -1,5 +1,6 @@
 """Generate notebooks/01-model-and-sharp-stage.ipynb (run from anywhere; see _common.py)."""
 
+# ruff: noqa: E501  (markdown cells: long lines of LaTeX and links are fine)
 from __future__ import annotations
 
 import sys
@@ -235,8 +236,8 @@ figs.fig07_deterioration(sharp)
 6.34 (α = 10) and 0.92 (α = 100) — the curve with the most slip wears most, though its peak power
 was not the largest, because its burst lasts longest (the paper's axis reaches 15). For
 α ≥ 5.25, 96–99.7 % of the 5-s value is reached within the first second (α = 1, with its slow
-burst, 62 %): the sharp stage is where the contact energy is spent. For a new drive (α = 10) one start-up uses 6.34/1000 = 0.63 % of $D_{max}$ — keep this
-number in mind for the duty cycle of notebook 02, which starts and stops every 10 000 s.
+burst, 62 %): the sharp stage is where the contact energy is spent. For a new drive (α = 10) one
+start-up uses 6.34/1000 = 0.63 % of $D_{max}$ — keep this number in mind for the duty cycle of notebook 02, which starts and stops every 10 000 s.
 
 ## Recap
 
