@@ -1,0 +1,312 @@
+"""``fdlab check``: the student loop (rustlings-style) over the graded exercises.
+
+Exercises live in ``--root DIR``, else ``$FDLAB_EXERCISES``, else ``./exercises``;
+``fdlab check --reset --all`` creates them there. Exit code: 0 when everything checked
+passes, 1 when anything fails, errors or times out, 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+HELP = "check your exercise solutions (next unsolved, one, --all, --list, --hint, --watch)"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("exercise", nargs="?", metavar="EX",
+                   help="exercise name or unique prefix (default: the next unsolved one)")
+    p.add_argument("--all", action="store_true", help="check every exercise")
+    p.add_argument("--file", metavar="PATH", help="check this file instead of the exercise's")
+    p.add_argument("--list", action="store_true", help="list exercises with status and progress")
+    p.add_argument("--hint", action="store_true", help="show a hint for EX")
+    p.add_argument("--level", default="1", metavar="N", help="hint level (1 = gentlest)")
+    p.add_argument("--reset", action="store_true",
+                   help="restore the pristine file of EX (or --all); a changed file is backed up")
+    p.add_argument("--watch", action="store_true", help="re-check on every save")
+    p.add_argument("--self-test", action="store_true",
+                   help="verify every pristine exercise fails and every reference solution passes")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--root", metavar="DIR",
+                   help="exercises folder (default: $FDLAB_EXERCISES or ./exercises)")
+    p.add_argument("--seed", metavar="N", help="seed of the random test inputs (default: fresh)")
+    p.add_argument("--timeout", metavar="S", help="wall-clock limit per exercise [s]")
+    p.add_argument("--memory-mb", metavar="MB", default="1536", help="memory limit [MB]")
+
+
+def _limits(args: argparse.Namespace, ex):  # noqa: ANN001, ANN202
+    from ..checker.runner import Limits
+    from ._common import finite_float
+
+    timeout = ex.timeout_s if args.timeout is None else finite_float(args.timeout, "--timeout")
+    if timeout <= 0:
+        raise ValueError(f"--timeout must be > 0 s, got {args.timeout!r}")
+    try:
+        memory = int(args.memory_mb)
+    except ValueError:
+        raise ValueError(f"--memory-mb must be an integer >= 256, got {args.memory_mb!r}") from None
+    if memory < 256:
+        raise ValueError(f"--memory-mb must be an integer >= 256, got {args.memory_mb!r}")
+    return Limits(timeout_s=timeout, memory_mb=memory)
+
+
+def _seed(args: argparse.Namespace) -> int | None:
+    if args.seed is None:
+        return None
+    try:
+        seed = int(args.seed)
+    except ValueError:
+        raise ValueError(f"--seed must be a non-negative integer, got {args.seed!r}") from None
+    if seed < 0:
+        raise ValueError(f"--seed must be a non-negative integer, got {args.seed!r}")
+    return seed
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..checker import registry, workspace
+
+    modes = [m for m in ("all", "list", "hint", "reset", "watch", "self_test") if getattr(args, m)]
+    if len([m for m in modes if m not in ("all",)]) > 1 or (
+        "all" in modes and modes not in (["all"], ["all", "reset"], ["all", "list"])
+    ):
+        raise ValueError(f"choose one of --all, --list, --hint, --reset, --watch, --self-test; "
+                         f"got {', '.join('--' + m.replace('_', '-') for m in modes)}")
+    if args.file and (args.all or not args.exercise):
+        raise ValueError("--file PATH needs one exercise: fdlab check EX --file PATH")
+    level = args.level
+    try:
+        level = int(level)
+    except ValueError:
+        raise ValueError(f"--level must be an integer >= 1, got {args.level!r}") from None
+    if level < 1:
+        raise ValueError(f"--level must be an integer >= 1, got {args.level!r}")
+    root = workspace.resolve_root(args.root)
+    ex = registry.get(args.exercise) if args.exercise else None
+
+    if args.self_test:
+        return _self_test(args)
+    if args.list:
+        return _list(args, root)
+    if args.hint:
+        return _hint(args, ex, level)
+    if args.reset:
+        return _reset(args, root, ex)
+    if args.watch:
+        return _watch(args, root, ex)
+    return _check(args, root, ex)
+
+
+def _need_root(root) -> None:  # noqa: ANN001
+    if not root.is_dir():
+        raise ValueError(
+            f"no exercises folder at {root}: run `fdlab check --reset --all` to create it there, "
+            "or pass --root DIR / set FDLAB_EXERCISES"
+        )
+
+
+def _list(args: argparse.Namespace, root) -> int:  # noqa: ANN001
+    from ..checker import registry, workspace
+    from ..checker.report import MARKS, progress_bar
+    from ._common import emit_json
+
+    rows = [(ex, workspace.status(root, ex)) for ex in registry.EXERCISES]
+    done = sum(s == "pass" for _e, s in rows)
+    if args.json:
+        emit_json({
+            "root": str(root),
+            "done": done,
+            "total": len(rows),
+            "exercises": [
+                {"name": e.name, "status": s, "notebook": e.notebook, "title": e.title,
+                 "file": str(workspace.student_path(root, e))} for e, s in rows
+            ],
+        })
+        return 0
+    print(f"exercises in {root}")
+    for e, s in rows:
+        print(f"  {MARKS.get(s, ' ')} {s:<8} {e.name:<28} {e.title}")
+    print(progress_bar(done, len(rows)))
+    print("status: pass/fail/error/timeout = last verdict on the current file; "
+          "pending = not checked since it changed")
+    return 0
+
+
+def _hint(args: argparse.Namespace, ex, level: int) -> int:  # noqa: ANN001
+    from ..checker import workspace
+    from ._common import emit_json
+
+    if ex is None:
+        raise ValueError("--hint needs an exercise: fdlab check EX --hint [--level N]")
+    hints = workspace.hints(ex)
+    if level > len(hints):
+        raise ValueError(f"--level must be in 1..{len(hints)} for {ex.name}, got {level}")
+    if args.json:
+        emit_json({"name": ex.name, "level": level, "levels": len(hints), "hint": hints[level - 1]})
+        return 0
+    print(f"{ex.name}: hint {level} of {len(hints)}\n")
+    print(hints[level - 1])
+    if level < len(hints):
+        print(f"\n(more: fdlab check {ex.name} --hint --level {level + 1})")
+    return 0
+
+
+def _reset(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
+    from ..checker import registry, workspace
+    from ._common import emit_json
+
+    if ex is None and not args.all:
+        raise ValueError("--reset needs an exercise (fdlab check EX --reset) or --all")
+    targets = registry.EXERCISES if ex is None else (ex,)
+    done = []
+    for e in targets:
+        path, backup = workspace.reset(root, e)
+        done.append({"name": e.name, "file": str(path), "backup": str(backup) if backup else None})
+        if not args.json:
+            extra = f" (your version is saved as {backup.name})" if backup else ""
+            print(f"reset {path}{extra}")
+    if args.json:
+        emit_json({"root": str(root), "exercises": done})
+    return 0
+
+
+def _print_result(args: argparse.Namespace, r) -> None:  # noqa: ANN001
+    from ..checker.report import format_result
+
+    if not args.json:
+        print(format_result(r), flush=True)
+
+
+def _check_one(args: argparse.Namespace, root, ex, file=None):  # noqa: ANN001, ANN202
+    from pathlib import Path
+
+    from ..checker import workspace
+    from ..checker.checking import check_exercise
+
+    path = Path(file) if file else workspace.student_path(root, ex)
+    r = check_exercise(ex, path, seed=_seed(args), limits=_limits(args, ex))
+    workspace.record(root, ex, path, r.status, r.score, r.max_score)
+    _print_result(args, r)
+    return r
+
+
+def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
+    from ..checker import registry, workspace
+    from ..checker.report import format_summary
+    from ._common import emit_json
+
+    if args.file:
+        targets = [ex]
+    else:
+        _need_root(root)
+        if args.all:
+            targets = list(registry.EXERCISES)
+        elif ex is not None:
+            targets = [ex]
+        else:
+            nxt = workspace.next_unsolved(root)
+            if nxt is None:
+                if args.json:
+                    emit_json({"exercises": [], "summary": "every exercise passes"})
+                else:
+                    print("every exercise passes (fdlab check --list). Well done!")
+                return 0
+            targets = [nxt]
+    results = []
+    interrupted = False
+    try:
+        for e in targets:
+            results.append(_check_one(args, root, e, args.file))
+    except KeyboardInterrupt:
+        interrupted = True
+    summary = format_summary(results, len(targets))
+    if interrupted:
+        summary += " (interrupted)"
+    if args.json:
+        emit_json({
+            "exercises": [r.as_dict() for r in results],
+            "summary": summary,
+            "score": sum(r.score for r in results),
+            "max_score": sum(r.max_score for r in results),
+            "interrupted": interrupted,
+        })
+    else:
+        if len(targets) > 1 or interrupted:
+            print(summary)
+        if len(results) == 1 and not args.all and not args.file:
+            r = results[0]
+            if r.status == "pass":
+                nxt = workspace.next_unsolved(root)
+                print(f"next: fdlab check {nxt.name}" if nxt else "every exercise passes!")
+            else:
+                print(f"edit {workspace.student_path(root, r_ex(r))}; "
+                      f"a hint: fdlab check {r.name} --hint")
+    if interrupted:
+        return 130
+    return 0 if results and all(r.status == "pass" for r in results) else 1
+
+
+def r_ex(r):  # noqa: ANN001, ANN201
+    from ..checker import registry
+
+    return registry.get(r.name)
+
+
+def _watch(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
+    from ..checker import workspace
+    from ..checker.watch import watch_loop
+
+    _need_root(root)
+    if args.json:
+        raise ValueError("--watch prints for a person; it has no --json form")
+    first = [ex]
+
+    def next_exercise():  # noqa: ANN202
+        if first and first[0] is not None:
+            return first.pop()
+        first.clear()
+        return workspace.next_unsolved(root)
+
+    def run_check(e) -> str:  # noqa: ANN001
+        print(f"\n--- checking {e.name} ---", flush=True)
+        return _check_one(args, root, e).status
+
+    return watch_loop(next_exercise, lambda e: workspace.student_path(root, e), run_check,
+                      lambda s: print(s, flush=True))
+
+
+def _self_test(args: argparse.Namespace) -> int:
+    from ..checker import registry
+    from ..checker.checking import self_test
+    from ._common import emit_json
+
+    exercises = registry.EXERCISES if args.exercise is None else (registry.get(args.exercise),)
+    rows = []
+    for ex in exercises:
+        row = self_test((ex,), seed=_seed(args), limits=_limits(args, ex))[0]
+        rows.append(row)
+        if not args.json:
+            mark = "ok  " if row.ok else "FAIL"
+            print(f"{mark} {ex.name:<28} pristine: {row.pristine.status:<7} "
+                  f"(want fail)  solution: {row.solution.status:<7} (want pass)  "
+                  f"[{row.pristine.wall_s:.1f} s + {row.solution.wall_s:.1f} s]", flush=True)
+            for r, want in ((row.pristine, "fail"), (row.solution, "pass")):
+                if r.status != want:
+                    print("     " + "\n     ".join(
+                        f"{c.status}: {c.name}: {c.message}" for c in r.checks) + (
+                        f"\n     reason: {r.message}" if r.message else ""))
+    ok = all(r.ok for r in rows)
+    if args.json:
+        emit_json({
+            "ok": ok,
+            "exercises": [
+                {"name": r.name, "ok": r.ok, "pristine": r.pristine.as_dict(),
+                 "solution": r.solution.as_dict()} for r in rows
+            ],
+        })
+    else:
+        print(f"self-test: {sum(r.ok for r in rows)} of {len(rows)} exercises ok")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(1)
