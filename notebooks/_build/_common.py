@@ -46,7 +46,7 @@ def build(cells: list[nbformat.NotebookNode]) -> nbformat.NotebookNode:
     nb.metadata["kernelspec"] = dict(KERNELSPEC)
     nb.metadata["language_info"] = {"name": "python"}
     for k, cell in enumerate(nb.cells):
-        cell["id"] = f"cell-{k:02d}"
+        cell["id"] = str(k)  # what nbstripout writes, so the filter is a no-op on these
     nbformat.validate(nb)
     return nb
 

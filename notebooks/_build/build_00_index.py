@@ -1,0 +1,272 @@
+"""Generate notebooks/00-index.ipynb: the index of the series and how to use it.
+
+The table lists every notebook of the series; one that does not exist yet when the index
+is built is marked "in preparation" (rebuild the index when it lands). Exercise folders are
+linked by the names found in ``exercises/`` at build time (see ``EXERCISE_TOPICS``).
+"""
+
+# ruff: noqa: E501  (markdown cells: long lines of tables and links are fine)
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _common import INSTALL_CELL, NOTEBOOKS, code, md, write  # noqa: E402
+
+NAME = "00-index"
+EXERCISES = NOTEBOOKS.parent / "exercises"
+
+# (notebook, title, what it teaches, prerequisites)
+SERIES = [
+    (
+        "00-index",
+        "Index and how to use the series",
+        "this page: the map, how to run the notebooks, how to check the exercises",
+        "—",
+    ),
+    (
+        "01-model-and-sharp-stage",
+        "The model and the sharp stage",
+        "eqs. 1–18, Table 2 powers and the energy balance; a 20 A start-up: Figs. 5 (powers), 6 (contact loss, why its peak is largest near α ≈ 5.25), 7 (D over 5 s)",
+        "ODEs, Newton's law for rotation",
+    ),
+    (
+        "02-life-and-duty-cycle",
+        "A whole life and the duty cycle",
+        "Figs. 8–11: failure at ≈ 300 h under a step and ≈ 96.5 h under the square duty cycle; η near failure; why α never goes negative; the slow-manifold quadrature; two time scales and segment-wise implicit integration",
+        "01",
+    ),
+    (
+        "03-monte-carlo",
+        "Monte Carlo",
+        "Figs. 12–13: random m, b (internal) and random on/off times (external); the spread of D̄(t) and of the failure time, reproducible seeds, serial or parallel",
+        "02; basic probability",
+    ),
+    (
+        "04-linear-analysis",
+        "Linear analysis",
+        "operating points and linearisation with python-control along the wear path; poles, stability, observability from speed sensors",
+        "01, 02; state space and transfer functions",
+    ),
+    (
+        "05-estimation",
+        "State estimation",
+        "EKF and UKF (filterpy) for α and D from noisy speeds; the Jacobian; consistency (NEES/NIS) and tuning",
+        "04; Kalman filtering basics",
+    ),
+    (
+        "06-prognosis",
+        "Prognosis",
+        "remaining useful life from the estimates: RUL distributions and prognostic metrics (α-λ, prognostic horizon)",
+        "03, 05",
+    ),
+    (
+        "07-reliability-adaptive-control",
+        "Reliability-adaptive control",
+        "a PI speed loop with anti-windup that derates the current as D̄ rises: margins, step response, life against performance",
+        "04, 06; PI control",
+    ),
+]
+
+# words that tie an exercise folder to a notebook (matched against the folder's name)
+EXERCISE_TOPICS = {
+    "01-model-and-sharp-stage": ("rhs", "model", "power", "energy"),
+    "02-life-and-duty-cycle": ("steady", "life", "quasi", "duty"),
+    "03-monte-carlo": ("monte", "carlo", "mc", "sampl", "random"),
+    "04-linear-analysis": ("linear", "operating", "pole", "observ"),
+    "05-estimation": ("ekf", "ukf", "jacobian", "filter", "estimat"),
+    "06-prognosis": ("rul", "prognos"),
+    "07-reliability-adaptive-control": ("pi", "control", "derat", "margin"),
+}
+
+
+def exercise_folders() -> list[str]:
+    """Names of the exercise folders present now (those with a README.md)."""
+    if not EXERCISES.is_dir():
+        return []
+    return sorted(p.name for p in EXERCISES.iterdir() if (p / "README.md").is_file())
+
+
+def exercises_for(notebook: str, folders: list[str]) -> list[str]:
+    """The exercise folders with a name part that starts with one of the notebook's topic words."""
+    words = EXERCISE_TOPICS.get(notebook, ())
+
+    def parts(name: str) -> list[str]:
+        return name.lower().replace("-", "_").split("_")
+
+    return [f for f in folders if any(part.startswith(w) for part in parts(f) for w in words)]
+
+
+def series_table() -> str:
+    folders = exercise_folders()
+    rows = [
+        "| # | notebook | what it teaches | prerequisites | exercises |",
+        "|---|---|---|---|---|",
+    ]
+    for name, title, teaches, prereq in SERIES:
+        num = name[:2]
+        exists = (NOTEBOOKS / f"{name}.ipynb").is_file()
+        link = f"[{title}]({name}.ipynb)" if exists else f"{title} *(in preparation)*"
+        ex = exercises_for(name, folders)
+        ex_links = ", ".join(f"[`{e}`](../exercises/{e}/)" for e in ex) if ex else "—"
+        rows.append(f"| {num} | {link} | {teaches} | {prereq} | {ex_links} |")
+    return "\n".join(rows)
+
+
+def cells() -> list:
+    return [
+        md(
+            """
+# fdlab — a course on the deterioration of a friction drive
+
+*fdlab notebook series* · 00 index · [01 model and sharp stage →](01-model-and-sharp-stage.ipynb)
+
+One plant carried through every method, in the style of the *Control Tutorials for MATLAB and
+Simulink*: a DC motor's roller drives a bicycle wheel through a friction contact whose slip both
+transmits the force and wears the surfaces (Rodriguez, Martinez & Bérenguer, *Deterioration
+modelling of contact surfaces for a friction drive system*, ESREL 2016). The notebooks rebuild the
+paper's results (Figs. 5–13) with the `fdlab` package, then go beyond it: linear analysis,
+estimation of the hidden wear, prognosis of the remaining life, and a controller that trades
+performance for life.
+"""
+        ),
+        md(
+            """
+## Learning goals
+
+By the end of the series you can
+
+1. model a physical degradation process as a state of a dynamical system (the paper's eqs. 1–33)
+   and check the model with an energy balance;
+2. simulate a stiff two-time-scale system correctly and fast, and recognise the numerical traps;
+3. quantify uncertainty on a failure time by Monte Carlo;
+4. linearise, estimate and predict: python-control, EKF/UKF with filterpy, RUL metrics;
+5. design a reliability-adaptive controller against a specification, not a number.
+
+Prerequisites for the whole series: Python with numpy, a first course in ODEs; control and
+estimation are introduced where they are used.
+"""
+        ),
+        code(INSTALL_CELL),
+        md(
+            """
+## The series
+
+Each notebook builds on the previous ones; the *prerequisites* column says which.
+"""
+            + "\n"
+            + series_table()
+        ),
+        md(
+            """
+## How each notebook is built
+
+Every notebook follows one template, so you always know where to look:
+
+1. **Title** and the place in the series (links to the previous and next notebook);
+2. **Learning goals** — what you can do afterwards;
+3. **The idea** in a few lines, with the paper's equation numbers;
+4. **Short code cells** that call `fdlab` helpers — set-up and plotting live in the package
+   (`fdlab.paper`, `fdlab.course`, `fdlab.plots`, …), so each cell shows only the idea being taught;
+5. an **interpretation** after each plot, stating the numbers it shows;
+6. a **Recap**;
+7. a link to its **Exercises** in `../exercises/`.
+
+The numbers quoted in the interpretations are those the cells print; if you change a parameter,
+read the printed values, not the text.
+
+## How to run the notebooks
+
+**Locally** (a checkout of the repository, Python ≥ 3.11):
+
+```bash
+python -m venv .venv && . .venv/bin/activate
+pip install -e ".[test,notebooks]"
+jupyter lab notebooks/00-index.ipynb
+```
+
+**In CI** every notebook is executed top to bottom by pytest with nbmake (the project's pytest
+configuration collects `notebooks/`), with a non-interactive plotting back-end:
+
+```bash
+MPLBACKEND=Agg python -m pytest --nbmake notebooks/          # all notebooks
+MPLBACKEND=Agg python -m pytest --nbmake notebooks/02-life-and-duty-cycle.ipynb
+```
+
+Each notebook runs in well under 90 s on a 2-core machine.
+
+**On a fresh Colab-like kernel** the first code cell of every notebook installs `fdlab` when
+it is missing (`pip install -e ..`, i.e. the checkout the notebook sits in). So clone the
+repository first and open the notebook from its `notebooks/` folder; restart the kernel once
+if the install cell had to run.
+
+**Outputs are not stored in git.** Notebooks are committed with no outputs and no execution
+counts. Install the git filter once per clone, and git strips outputs as you commit:
+
+```bash
+pip install nbstripout           # part of the `notebooks` extra
+nbstripout --install             # writes the filter into .git/config (.gitattributes names it)
+```
+
+Without the filter installed the attribute in `.gitattributes` is ignored by git (harmless), and
+`tests/test_notebooks_clean.py` fails on any committed notebook that still has outputs — run
+`nbstripout notebooks/*.ipynb` before committing. The notebooks are generated by small scripts,
+`python notebooks/_build/build_<name>.py`; edit the script, not the notebook, and rebuild.
+
+## Exercises and `fdlab check`
+
+The exercises live in [`../exercises/`](../exercises/), one folder per exercise: a `README.md`
+(the goal and what is checked), a student file with `TODO`s that fails as shipped, and levelled
+hints. The checker compares your functions with fdlab's reference implementations on randomised
+inputs, and judges designs by their specification (a PI design by its margins and step response, a
+filter by its consistency), never by exact values. The student loop:
+
+```bash
+fdlab check --list               # every exercise with its status and a progress bar
+fdlab check                      # check the next unsolved exercise
+fdlab check EXERCISE             # check one exercise (EXERCISE = the folder name)
+fdlab check EXERCISE --hint      # a hint; --level N for the next, more explicit one
+fdlab check EXERCISE --reset     # restore the pristine student file
+fdlab check --watch              # re-check on every save
+fdlab check --all --json         # everything, as JSON (name, status, score, max_score, checks)
+```
+
+A check prints pass or fail with the author's feedback and points (never the expected answer);
+the exit code is non-zero while anything fails. Teachers grade a folder of submissions with
+`fdlab grade SUBMISSIONS_DIR --jobs N --out grades.csv`.
+
+The commands available in this installation:
+"""
+        ),
+        code(
+            """
+import subprocess, sys
+
+cli = subprocess.run([sys.executable, "-m", "fdlab", "--help"], capture_output=True, text=True)
+print(cli.stdout or cli.stderr)
+"""
+        ),
+        md(
+            """
+## Recap
+
+- Eight notebooks, one plant: model → life → Monte Carlo → linear analysis → estimation →
+  prognosis → reliability-adaptive control. Start with
+  [01 — the model and the sharp stage](01-model-and-sharp-stage.ipynb).
+- Each notebook: learning goals, the idea with equation numbers, short cells calling `fdlab`,
+  an interpretation after each plot, a recap and its exercises.
+- Run locally with Jupyter, in CI with `pytest --nbmake`, on a fresh kernel via the install cell;
+  commit notebooks without outputs (`nbstripout`).
+
+## Exercises
+
+All exercises: [`../exercises/`](../exercises/); start the loop with `fdlab check --list`.
+"""
+        ),
+    ]
+
+
+if __name__ == "__main__":
+    print(write(cells(), NAME))

@@ -1,0 +1,141 @@
+"""The notebook series is complete, consistently numbered, and every notebook has the template.
+
+The series (docs/HELPERS.md, issue 7): 00-index, 01-model-and-sharp-stage,
+02-life-and-duty-cycle, 03-monte-carlo, 04-linear-analysis, 05-estimation, 06-prognosis,
+07-reliability-adaptive-control. Each notebook follows one template: a title, learning goals,
+a recap and a link to its exercises (``../exercises/``); the index links every notebook.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = ROOT / "notebooks"
+EXERCISES = ROOT / "exercises"
+BUILD = NOTEBOOKS / "_build"
+
+SERIES = (
+    "00-index",
+    "01-model-and-sharp-stage",
+    "02-life-and-duty-cycle",
+    "03-monte-carlo",
+    "04-linear-analysis",
+    "05-estimation",
+    "06-prognosis",
+    "07-reliability-adaptive-control",
+)
+PRESENT = [n for n in SERIES if (NOTEBOOKS / f"{n}.ipynb").is_file()]
+NUMBERED = re.compile(r"^(\d\d)-([a-z0-9]+(?:-[a-z0-9]+)*)\.ipynb$")
+EXERCISE_LINK = re.compile(r"\.\./exercises/([A-Za-z0-9_.\-]*)/?")
+
+
+def _markdown(name: str) -> str:
+    nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+    return "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
+
+
+def _headings(name: str) -> list[str]:
+    return [
+        m.group(2).strip().lower()
+        for m in re.finditer(r"^(#{1,6})\s+(.+)$", _markdown(name), flags=re.M)
+    ]
+
+
+def test_series_is_complete() -> None:
+    missing = [f"notebooks/{n}.ipynb" for n in SERIES if n not in PRESENT]
+    assert not missing, f"the notebook series is incomplete; missing: {', '.join(missing)}"
+
+
+def test_series_is_consistently_numbered() -> None:
+    """Every notebook is NN-name.ipynb, numbers are unique, and each is the series' own name."""
+    problems = []
+    seen: dict[str, str] = {}
+    for path in sorted(NOTEBOOKS.glob("*.ipynb")):
+        m = NUMBERED.match(path.name)
+        if not m:
+            problems.append(f"{path.name} is not named NN-lower-case-words.ipynb")
+            continue
+        num = m.group(1)
+        if num in seen:
+            problems.append(f"{path.name} and {seen[num]} share the number {num}")
+        seen[num] = path.name
+        if path.stem not in SERIES:
+            expected = next((s for s in SERIES if s.startswith(num + "-")), None)
+            problems.append(
+                f"{path.name} is not in the series"
+                + (f" (number {num} is {expected}.ipynb)" if expected else "")
+            )
+    assert not problems, "; ".join(problems)
+
+
+@pytest.mark.parametrize("name", PRESENT)
+def test_notebook_has_the_template_sections(name: str) -> None:
+    nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+    first = nb.cells[0] if nb.cells else None
+    assert first is not None and first.cell_type == "markdown", f"{name}: no title cell first"
+    assert re.match(r"^#\s+\S", first.source.lstrip()), f"{name}: the first cell is not a # title"
+    heads = _headings(name)
+    missing = [
+        section
+        for section, pattern in (
+            ("learning goals", r"learning goals"),
+            ("recap", r"recap|summary"),
+        )
+        if not any(re.search(pattern, h) for h in heads)
+    ]
+    assert not missing, f"{name}: missing template section heading(s): {', '.join(missing)}"
+    assert EXERCISE_LINK.search(_markdown(name)), f"{name}: no link to ../exercises/"
+
+
+@pytest.mark.parametrize("name", PRESENT)
+def test_exercise_links_point_to_existing_folders(name: str) -> None:
+    broken = sorted(
+        {
+            m.group(1)
+            for m in EXERCISE_LINK.finditer(_markdown(name))
+            if m.group(1) and not (EXERCISES / m.group(1)).is_dir()
+        }
+    )
+    assert not broken, f"{name}: links to missing exercise folders: {', '.join(broken)}"
+
+
+def test_index_links_every_notebook_of_the_series() -> None:
+    if "00-index" not in PRESENT:
+        pytest.fail("notebooks/00-index.ipynb is missing")
+    text = _markdown("00-index")
+    unlinked = [n for n in PRESENT if n != "00-index" and f"({n}.ipynb" not in text]
+    assert not unlinked, f"00-index does not link: {', '.join(unlinked)} (rebuild the index)"
+    # and it does not point at a notebook that does not exist
+    dangling = sorted(
+        {t for t in re.findall(r"\]\(([^)#]+\.ipynb)", text) if not (NOTEBOOKS / t).is_file()}
+    )
+    assert not dangling, f"00-index links missing notebooks: {', '.join(dangling)}"
+
+
+GENERATED = sorted(
+    p
+    for p in BUILD.glob("build_*.py")
+    if "from _common import" in p.read_text(encoding="utf-8")
+    and (NOTEBOOKS / f"{p.stem.removeprefix('build_').replace('_', '-')}.ipynb").is_file()
+)
+
+
+@pytest.mark.parametrize("script", GENERATED, ids=[p.stem for p in GENERATED])
+def test_generator_reproduces_the_committed_notebook(script: Path, tmp_path: Path) -> None:
+    """Rebuilding from notebooks/_build gives the committed cells (edit the script, not the .ipynb)."""
+    name = script.stem.removeprefix("build_").replace("_", "-")
+    out = tmp_path / f"{name}.ipynb"
+    subprocess.run([sys.executable, str(script), str(out)], check=True, capture_output=True)
+    built = nbformat.read(out, as_version=4)
+    committed = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+    cells = lambda nb: [(c.cell_type, c.source) for c in nb.cells]  # noqa: E731
+    assert cells(built) == cells(committed), (
+        f"notebooks/{name}.ipynb differs from what {script.name} builds: rerun the script"
+    )
