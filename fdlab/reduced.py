@@ -1,0 +1,318 @@
+"""The two-time-scale (reduced) model: quasi-steady wear plus sharp-stage increments.
+
+Why it works (singular perturbation). The mechanics (ω1, ω2) relax in τ ≈ 0.02–0.5 s at
+α = 10 (the slow mode is ≈ 14 s only near failure, α ≈ 0.1), while α changes on a scale of
+10⁶ s. Away from the switches the speeds sit on the slow manifold ``ω = ω*(α, I)``
+(:func:`fdlab.model.steady_state`), so eq. 14 reduces to the scalar ODE
+
+    dD/dt = c·α·Δv*(α, I)²,  Δv* = r1·Km·I·B2 / (B1·B2 + α·(B1·r2² + B2·r1²)),
+
+and with the linear law α = b − m·D (eq. 15) it integrates in closed form:
+``t(α_a → α_b) = (Φ(α_a) − Φ(α_b)) / (m·c·K²)`` with ``K = r1·Km·I·B2``,
+``Φ(α) = β²·ln α + 2βS·α + S²α²/2``, ``β = B1·B2``, ``S = B1·r2² + B2·r1²``.
+
+Each switch leaves the slow manifold for a short *sharp stage* (boundary layer) that
+deposits an increment of D: ≈ 6.4 at a start of a new drive and ≈ 6.3 at a stop, against
+≈ 4.7 for 9980 s of smooth running. The increments depend on α, the current and the
+rest time (the wheel may not have stopped after a short rest). They are tabulated once
+from the full model (:func:`sharp_stage_table`): each is the *phase shift* of the slow
+flow, i.e. the D a jump at the switch must add so that the slow flow then matches the
+full model once the boundary layer has died out.
+
+A life becomes a loop over cycles with closed-form work per cycle, vectorised over units.
+
+Where it breaks: on pieces shorter than the boundary layer (th of a few seconds: the
+stop then starts from off the slow manifold; tl → 0 is tabulated), ramps or any
+non-square current (no tabulated boundary layer: rejected), and very close to failure
+where α ≈ 0.1 makes the slow mechanical mode (≈ 15 s) comparable with the wear (minutes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import inputs, model
+from .lockstep import cycle_source
+from .params import DRIVE_FIELDS, PAPER, DriveParams, LinearWear
+from .simulate import DEFAULT_MAX_TIME, simulate
+
+__all__ = [
+    "quasi_steady_rate",
+    "phi",
+    "smooth_time",
+    "alpha_after",
+    "SharpStageTable",
+    "sharp_stage_table",
+    "lives",
+]
+
+Array = NDArray[np.float64]
+ALPHA_GRID = np.geomspace(0.05, 20.0, 22)
+"""α at which the sharp stage is tabulated [N·s/m] (clamped outside)."""
+REST_GRID = np.array([1e-3, 0.03, 0.2, 0.5, 1.0, 2.0, 4.0, 7.0, 10.0, 15.0, 25.0, 50.0,
+                      100.0, 1000.0])
+"""Rest times at which the stop + rest + restart increment is tabulated [s]."""
+M_REF = 0.01
+"""Wear slope used to tabulate the sharp stage (the increments depend on m only at
+second order: α changes by m·ΔD ≈ 0.6 % during a start)."""
+
+
+def quasi_steady_rate(alpha: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
+    """Smooth-stage wear rate ``Ḋ = c·α·Δv*²`` [1/s] on the slow manifold (eq. 14)."""
+    a = np.asarray(alpha, dtype=float)
+    w1, w2 = model.steady_state(current, a, params)
+    dv = model.slip_speed(w1, w2, params)
+    return params.c * a * dv * dv
+
+
+def _coeffs(p: dict[str, Array] | DriveParams, current: ArrayLike) -> tuple[Array, Array, Array]:
+    g = (lambda k: p[k]) if isinstance(p, dict) else (lambda k: getattr(p, k))
+    beta = g("B1") * g("B2")
+    s = g("B1") * g("r2") ** 2 + g("B2") * g("r1") ** 2
+    k = g("r1") * g("Km") * np.asarray(current, dtype=float) * g("B2")
+    return beta, s, k
+
+
+def phi(alpha: ArrayLike, beta: ArrayLike, s: ArrayLike) -> Array:
+    """``Φ(α) = β² ln α + 2βSα + S²α²/2`` (antiderivative of (β+Sα)²/α)."""
+    a = np.asarray(alpha, dtype=float)
+    return beta * beta * np.log(a) + 2.0 * beta * s * a + 0.5 * s * s * a * a
+
+
+def smooth_time(alpha_a: ArrayLike, alpha_b: ArrayLike, current: ArrayLike,
+                params: DriveParams) -> Array:
+    """Time [s] the quasi-steady flow takes from α_a down to α_b (linear law, closed form)."""
+    beta, s, k = _coeffs(params, current)
+    m = params.wear.m
+    return (phi(alpha_a, beta, s) - phi(alpha_b, beta, s)) / (m * params.c * k * k)
+
+
+def _alpha_from_phi(target: Array, start: Array, beta: Array, s: Array) -> Array:
+    """Solve Φ(α) = target for α ≤ start (Newton in ln α; Φ is increasing)."""
+    u = np.log(start)
+    for _ in range(60):
+        a = np.exp(u)
+        step = (phi(a, beta, s) - target) / (beta + s * a) ** 2
+        u = np.minimum(u - step, np.log(start))
+        if np.all(np.abs(step) < 1e-13):
+            break
+    return np.exp(u)
+
+
+def alpha_after(alpha: ArrayLike, duration: ArrayLike, current: ArrayLike,
+                params: DriveParams) -> Array:
+    """α after ``duration`` [s] of quasi-steady running at ``current`` from ``alpha``."""
+    beta, s, k = _coeffs(params, current)
+    a0 = np.asarray(alpha, dtype=float)
+    target = phi(a0, beta, s) - params.wear.m * params.c * k * k * np.asarray(duration)
+    return _alpha_from_phi(target, a0, beta, s)
+
+
+@dataclass(frozen=True, eq=False)
+class SharpStageTable:
+    """Sharp-stage increments of D computed from the full model.
+
+    Attributes
+    ----------
+    current : float
+        Current while on [A].
+    alpha : ndarray (na,)
+        α at the switch [N·s/m].
+    rest : ndarray (nr,)
+        Rest (off) time before a restart [s].
+    start : ndarray (na,)
+        Increment of a start from rest (new drive, first start) [–].
+    cycle : ndarray (na, nr)
+        Increment of a stop, a rest of ``rest`` and the restart, together [–].
+    """
+
+    current: float
+    alpha: Array
+    rest: Array
+    start: Array
+    cycle: Array
+
+    def start_increment(self, alpha: ArrayLike) -> Array:
+        return np.interp(np.log(alpha), np.log(self.alpha), self.start)
+
+    def cycle_increment(self, alpha: ArrayLike, rest: ArrayLike) -> Array:
+        """Bilinear in (ln α, ln rest), clamped at the table's edges."""
+        la = np.clip(np.log(np.asarray(alpha, dtype=float)), *np.log(self.alpha[[0, -1]]))
+        lr = np.clip(np.log(np.asarray(rest, dtype=float)), *np.log(self.rest[[0, -1]]))
+        ga, gr = np.log(self.alpha), np.log(self.rest)
+        i = np.clip(np.searchsorted(ga, la) - 1, 0, ga.size - 2)
+        j = np.clip(np.searchsorted(gr, lr) - 1, 0, gr.size - 2)
+        fa = (la - ga[i]) / (ga[i + 1] - ga[i])
+        fr = (lr - gr[j]) / (gr[j + 1] - gr[j])
+        c = self.cycle
+        return ((1 - fa) * (1 - fr) * c[i, j] + fa * (1 - fr) * c[i + 1, j]
+                + (1 - fa) * fr * c[i, j + 1] + fa * fr * c[i + 1, j + 1])
+
+
+def _settle_time(alpha: float, current: float, params: DriveParams) -> float:
+    a = alpha
+    A = np.array([[-(params.B1 + a * params.r1**2) / params.J1, a * params.r1 * params.r2 / params.J1],
+                  [a * params.r1 * params.r2 / params.J2, -(params.B2 + a * params.r2**2) / params.J2]])
+    slow = float(np.max(np.linalg.eigvals(A).real))
+    # long enough for the boundary layer to die out, short enough that α is not worn away
+    halving = float(smooth_time(alpha, 0.5 * alpha, current, params))
+    return float(np.clip(min(12.0 / abs(slow), halving), 6.0, 600.0))
+
+
+def _shift(alpha: float, d_end: float, t_settle: float, current: float, p: DriveParams) -> float:
+    """Jump in D at the switch that makes the slow flow reach the full model's D."""
+    a_end = max(alpha - M_REF * d_end, 1e-12)
+    beta, s, k = _coeffs(p, current)
+    target = phi(a_end, beta, s) + M_REF * p.c * k * k * t_settle
+    # α' ≥ a_end with Φ(α') = target; Newton from above
+    a = np.array(max(alpha, a_end) * 2.0)
+    for _ in range(100):
+        step = (phi(a, beta, s) - target) / ((beta + s * a) ** 2 / a)
+        a = np.maximum(a - step, a_end)
+        if abs(float(step)) < 1e-14:
+            break
+    return (alpha - float(a)) / M_REF
+
+
+def sharp_stage_table(params: DriveParams = PAPER, current: float = 20.0,
+                      alphas: ArrayLike = ALPHA_GRID, rests: ArrayLike = REST_GRID) -> SharpStageTable:
+    """Tabulate the sharp-stage increments with the full model (~2 s; cached per drive)."""
+    key = tuple(getattr(params, k) for k in DRIVE_FIELDS)
+    return _table(key, float(current), tuple(np.asarray(alphas, float)), tuple(np.asarray(rests, float)))
+
+
+@lru_cache(maxsize=16)
+def _table(key: tuple, current: float, alphas: tuple, rests: tuple) -> SharpStageTable:
+    base = DriveParams(**dict(zip(DRIVE_FIELDS, key, strict=True)))
+    start, cycle = [], []
+    kw = {"stop_at_failure": False, "max_points_per_segment": 2}
+    for a in alphas:
+        p = base.with_values(b=a, m=M_REF)
+        ts = _settle_time(a, current, p)
+        r = simulate(inputs.step(current), p, t_end=ts, **kw)
+        start.append(_shift(a, r.deterioration[-1], ts, current, p))
+        w1, w2 = model.steady_state(current, a, p)
+        row = []
+        for tl in rests:
+            sch = inputs.from_arrays([0.0, tl], [0.0, current])
+            r = simulate(sch, p, t_end=tl + ts, initial_state=(float(w1), float(w2), 0.0), **kw)
+            row.append(_shift(a, r.deterioration[-1], ts, current, p))
+        cycle.append(row)
+    return SharpStageTable(current, np.array(alphas), np.array(rests), np.array(start),
+                           np.array(cycle))
+
+
+def lives(
+    params: Sequence[DriveParams],
+    schedules: Sequence[inputs.Schedule],
+    *,
+    threshold: float = 0.99,
+    horizon: float = DEFAULT_MAX_TIME,
+    grid: ArrayLike | None = None,
+) -> tuple[Array, Array]:
+    """Failure times [s] (NaN if censored) and D̄ on ``grid`` for many units, reduced model.
+
+    Units may differ in the wear law's m, b and in their on/off usage; units with other
+    drive parameters or currents are grouped, each group with its own table.
+    """
+    n = len(params)
+    grid = np.zeros(0) if grid is None else np.asarray(grid, dtype=float)
+    ft = np.full(n, np.nan)
+    db = np.full((n, grid.size), np.nan)
+    groups: dict[tuple, list[int]] = {}
+    for i, (p, s) in enumerate(zip(params, schedules, strict=True)):
+        src = cycle_source(s)
+        if src is None or not isinstance(p.wear, LinearWear):
+            raise ValueError(
+                "the reduced model needs the linear wear law and an on/off square current "
+                "(fixed or random); use model='full' for ramps and other schedules"
+            )
+        groups.setdefault((tuple(getattr(p, k) for k in DRIVE_FIELDS), src[0]), []).append(i)
+    for (key, amp), idx in groups.items():
+        table = _table(key, amp, tuple(ALPHA_GRID), tuple(REST_GRID))
+        f, d = _group(table, [params[i] for i in idx], [schedules[i] for i in idx],
+                      threshold, horizon, grid)
+        ft[idx], db[idx] = f, d
+    return ft, db
+
+
+def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001, ANN202
+    n = len(params)
+    p0 = params[0]
+    b = np.array([p.wear.b for p in params])
+    m = np.array([p.wear.m for p in params])
+    beta, s, k = _coeffs(p0, table.current)
+    rate = m * p0.c * k * k  # dΦ/dt
+    a_fail = b * (1.0 - threshold)
+    srcs = [cycle_source(sc)[1] for sc in schedules]
+    t = np.zeros(n)
+    alpha = b.copy()
+    prev_tl = np.full(n, np.inf)
+    ft = np.full(n, np.nan)
+    db = np.full((n, grid.size), np.nan)
+    active = np.arange(n)
+    kc = 0
+    th_all = tl_all = np.zeros((n, 0))
+    while active.size:
+        if kc >= th_all.shape[1]:
+            blocks = [src.cycles(kc, kc + 64) for src in srcs]
+            th_all = np.hstack([th_all, np.array([bl[0] for bl in blocks])])
+            tl_all = np.hstack([tl_all, np.array([bl[1] for bl in blocks])])
+        a = active
+        th, tl = th_all[a, kc], tl_all[a, kc]
+        inc = np.where(np.isinf(prev_tl[a]), table.start_increment(alpha[a]),
+                       table.cycle_increment(alpha[a], np.where(np.isinf(prev_tl[a]), 1.0, prev_tl[a])))
+        # D̄ on the grid during the previous rest: constant (the stop is booked at restart)
+        alpha_on = np.maximum(alpha[a] - m[a] * inc, a_fail[a] * 0.5)
+        failed_now = alpha_on <= a_fail[a]
+        phi_on = phi(alpha_on, beta, s)
+        t_fail = (phi_on - phi(a_fail[a], beta, s)) / rate[a]
+        dur = np.minimum(th, np.maximum(horizon - t[a], 0.0))
+        fails = failed_now | (t_fail <= dur)
+        ft[a[fails]] = t[a][fails] + np.where(failed_now[fails], 0.0, t_fail[fails])
+        # grid points inside this on-phase
+        t_stop = np.where(fails, ft[a], t[a] + dur)
+        _record(db, grid, a, t[a], t_stop, alpha[a], alpha_on, phi_on, rate[a], b[a], m[a], beta, s)
+        alpha_end = _alpha_from_phi(phi_on - rate[a] * np.where(fails, 0.0, dur), alpha_on, beta, s)
+        alpha[a] = np.where(fails, a_fail[a], alpha_end)
+        t_off_end = t[a] + th + tl
+        # D̄ constant during the rest
+        _record_const(db, grid, a[~fails], (t[a] + th)[~fails], t_off_end[~fails],
+                      ((b[a] - alpha[a]) / b[a])[~fails])
+        t[a] = t_off_end
+        prev_tl[a] = tl
+        keep = ~fails & (t[a] < horizon)
+        active = a[keep]
+        kc += 1
+    return ft, db
+
+
+def _record(db, grid, a, t0, t1, alpha_before, alpha_on, phi_on, rate, b, m, beta, s):  # noqa: ANN001, ANN202
+    if grid.size == 0:
+        return
+    lo = np.searchsorted(grid, t0, side="left")
+    hi = np.searchsorted(grid, t1, side="right")
+    cnt = np.maximum(hi - lo, 0)
+    if not cnt.any():
+        return
+    rows = np.repeat(np.arange(a.size), cnt)
+    cols = np.concatenate([np.arange(x, y) for x, y in zip(lo, hi, strict=True) if y > x])
+    tau = grid[cols] - t0[rows]
+    al = _alpha_from_phi(phi_on[rows] - rate[rows] * tau, alpha_on[rows], beta, s)
+    db[a[rows], cols] = (b[rows] - al) / b[rows]
+
+
+def _record_const(db, grid, a, t0, t1, value):  # noqa: ANN001, ANN202
+    if grid.size == 0 or a.size == 0:
+        return
+    lo = np.searchsorted(grid, t0, side="right")
+    hi = np.searchsorted(grid, t1, side="right")
+    for j in np.nonzero(hi > lo)[0]:
+        db[a[j], lo[j]:hi[j]] = value[j]
+
+
