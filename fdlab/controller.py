@@ -1,0 +1,402 @@
+"""A reliability-adaptive PI speed loop for the friction drive: the controller and its design.
+
+The loop controls the wheel (cruise) speed ``v2 = r2·ω2`` [m/s] with the motor current
+``I`` [A] as its output, saturated to ``[0, I_max]`` (no motion reversal, eqs. 4–5).
+
+Parts, each a small frozen dataclass or a pure function:
+
+* :class:`PIController` — discrete PI at ``dt`` (default 100 Hz) with setpoint weighting
+  ``β`` (bumpless reference changes: with ``β = 0`` a reference step never kicks the
+  current), an output slew limit, and anti-windup by **back-calculation** (default;
+  ``"conditional"`` integration and ``"none"`` are there to compare).
+  :meth:`PIController.step` is a pure float-in/float-out map used at every sample.
+* :class:`AdaptivePolicy` — the reliability adaptation: the current-derating law
+  ``I_max(D̄)`` (:meth:`~AdaptivePolicy.i_max`), an optional speed derating
+  ``v_ref(D̄)``, and the reference slew limits at starts (accelerating) and stops
+  (decelerating) that turn the sharp stages into soft ones.
+* Design on the linearized plant of :mod:`fdlab.linear` with python-control
+  (:func:`plant`, :func:`design_pi`, :func:`loop_margins`, :func:`reference_step_info`).
+
+Why soft stages (the physics). The contact force on the wheel is ``F = (J2·ω̇2 +
+B2·ω2)/r2`` (eq. 5) and the wear rate is ``Ḋ = c·F²/α`` (eqs. 1, 14). Changing the wheel
+speed by ``Δω`` in a time ``T`` needs a contact impulse ``≈ J2·Δω/r2``; by Cauchy–Schwarz
+the wear of that manoeuvre is at least ``c·(J2·Δω/r2)²/(α·T)``: it falls like ``1/T``,
+and a constant acceleration attains the bound. A hard start or stop (``T`` ≈ the slow
+mechanical time constant, 0.3–0.5 s) costs ≈ 6.4 in D; a ramp over 60 s about 0.1. The
+wheel's own damping decelerates it at ``B2·v2/J2`` (≈ 0.04 m/s² at 4.7 m/s) with no
+contact force at all: a stop no faster than that "coast-down" rate does not wear the
+contact. In the smooth stage the wear rate at speed v2 is ``c·(B2·v2/r2²)²/α``: it
+grows as α falls, which is what the speed/current derating trades against distance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import control as ct
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import brentq
+
+from . import model
+from .params import PAPER, DriveParams, check_positive
+
+__all__ = [
+    "ANTI_WINDUP",
+    "PIController",
+    "AdaptivePolicy",
+    "slew",
+    "nominal_speed",
+    "coast_deceleration",
+    "steady_current",
+    "plant",
+    "design_pi",
+    "loop_margins",
+    "reference_step_info",
+    "DEFAULT_DT",
+]
+
+ANTI_WINDUP = ("back-calculation", "conditional", "none")
+DEFAULT_DT = 0.01
+"""Default controller sample interval [s] (100 Hz; a realistic e-bike speed loop)."""
+
+Array = NDArray[np.float64]
+
+
+def _check_unit(name: str, value: float) -> float:
+    v = float(value)
+    if not (math.isfinite(v) and 0.0 <= v <= 1.0):
+        raise ValueError(f"{name} must be in [0, 1], got {value!r}")
+    return v
+
+
+def _check_rate(name: str, value: float) -> float:
+    """A slew rate: > 0, ``inf`` allowed (no limit)."""
+    v = float(value)
+    if math.isnan(v) or v <= 0.0:
+        raise ValueError(f"{name} must be in (0, inf], got {value!r}")
+    return v
+
+
+# --- the PI controller ----------------------------------------------------------------
+@dataclass(frozen=True)
+class PIController:
+    """Discrete PI on wheel speed with saturation, anti-windup and setpoint weighting.
+
+    Control law at sample k (error ``e = r − y``, integral state ``x_I`` [A])::
+
+        v   = kp·(β·r − y) + x_I                     unsaturated output [A]
+        u   = clip(v, 0, i_max), then |u − u_prev| ≤ slew_current·dt
+        x_I ← x_I + dt·(kp/ti·e + (u − v)/tt)        back-calculation
+        x_I ← x_I + dt·kp/ti·e   unless saturated and e pushes further   conditional
+
+    Parameters
+    ----------
+    kp : float
+        Proportional gain [A/(m/s)]; > 0.
+    ti : float
+        Integral time [s]; > 0.
+    dt : float
+        Sample interval [s]; > 0 (default 0.01 s = 100 Hz).
+    setpoint_weight : float
+        β in [0, 1]: the fraction of the reference in the proportional term. β = 0 (default)
+        makes reference changes bumpless (the output never jumps when r jumps).
+    anti_windup : {"back-calculation", "conditional", "none"}
+    tt : float or None
+        Back-calculation tracking time [s]; default ``ti/2``; must exceed ``dt``.
+    slew_current : float
+        Output slew limit [A/s]; ``inf`` (default) for none.
+    """
+
+    kp: float
+    ti: float
+    dt: float = DEFAULT_DT
+    setpoint_weight: float = 0.0
+    anti_windup: str = "back-calculation"
+    tt: float | None = None
+    slew_current: float = math.inf
+
+    def __post_init__(self) -> None:
+        for name in ("kp", "ti", "dt"):
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        object.__setattr__(self, "setpoint_weight", _check_unit("setpoint_weight", self.setpoint_weight))
+        if self.anti_windup not in ANTI_WINDUP:
+            raise ValueError(f"anti_windup must be one of {ANTI_WINDUP}, got {self.anti_windup!r}")
+        tt = 0.5 * self.ti if self.tt is None else check_positive("tt", self.tt)
+        if tt <= self.dt:
+            raise ValueError(f"tt must exceed dt = {self.dt} s for a stable tracking loop, got {tt!r}")
+        object.__setattr__(self, "tt", tt)
+        object.__setattr__(self, "slew_current", _check_rate("slew_current", self.slew_current))
+
+    @property
+    def ki(self) -> float:
+        """Integral gain ``kp/ti`` [A/(m/s)/s]."""
+        return self.kp / self.ti
+
+    def with_values(self, **values: object) -> PIController:
+        """A copy with some fields changed (validated)."""
+        return replace(self, **values)  # type: ignore[arg-type]
+
+    def step(
+        self, integral: float, ref: float, meas: float, i_max: float, u_prev: float = 0.0
+    ) -> tuple[float, float]:
+        """One sample: ``(u [A], next integral [A])`` from the reference and measured v2 [m/s].
+
+        Pure: the same inputs give the same outputs; nothing is stored.
+        """
+        e = ref - meas
+        v = self.kp * (self.setpoint_weight * ref - meas) + integral
+        u = min(max(v, 0.0), i_max)
+        if self.slew_current != math.inf:
+            du = self.slew_current * self.dt
+            u = min(max(u, u_prev - du), u_prev + du)
+        aw = self.anti_windup
+        if aw == "back-calculation":
+            integral = integral + self.dt * (self.ki * e + (u - v) / self.tt)
+        elif aw == "conditional":
+            if not ((v >= i_max and e > 0.0) or (v <= 0.0 and e < 0.0)):
+                integral = integral + self.dt * self.ki * e
+        else:
+            integral = integral + self.dt * self.ki * e
+        return u, integral
+
+    def bumpless_integral(self, current: float, ref: float, meas: float) -> float:
+        """The integral state that makes the output equal ``current`` now (bumpless start).
+
+        Use it to hand over from open-loop operation, or from the quasi-steady smooth stage
+        back to the sampled loop, without a jump in the current.
+        """
+        return current - self.kp * (self.setpoint_weight * ref - meas)
+
+    def transfer_function(self) -> ct.TransferFunction:
+        """Continuous feedback part ``C(s) = kp·(1 + 1/(ti·s))`` (error → current)."""
+        return ct.tf([self.kp * self.ti, self.kp], [self.ti, 0.0], inputs="e", outputs="current")
+
+    def discrete_transfer_function(self) -> ct.TransferFunction:
+        """The sampled law's error → current map (forward-Euler integrator), at ``dt``."""
+        # u_k = kp e_k + x_k, x_{k+1} = x_k + dt ki e_k → C(z) = kp + dt·ki/(z − 1)
+        return ct.tf(
+            [self.kp, self.dt * self.ki - self.kp], [1.0, -1.0], self.dt, inputs="e", outputs="current"
+        )
+
+
+def slew(previous: float, target: float, rate_up: float, rate_down: float, dt: float) -> float:
+    """Move ``previous`` toward ``target`` by at most ``rate_up·dt`` up / ``rate_down·dt`` down."""
+    if target > previous:
+        return min(target, previous + rate_up * dt)
+    return max(target, previous - rate_down * dt)
+
+
+# --- physics helpers for the policy ---------------------------------------------------
+def nominal_speed(current: float = 20.0, params: DriveParams = PAPER) -> float:
+    """Steady wheel speed v2 [m/s] of a *new* drive at a constant current (eqs. 4–5).
+
+    The fair reference for the comparison with the open loop: the closed loop asks for
+    exactly the cruise speed that the open loop's 20 A gives when the drive is new.
+    """
+    _, w2 = model.steady_state(current, params.alpha0, params)
+    return float(params.r2 * w2)
+
+
+def coast_deceleration(speed: float, params: DriveParams = PAPER) -> float:
+    """Deceleration of the wheel with zero contact force, ``B2·v2/J2`` [m/s²] (eq. 5, Fc = 0)."""
+    return float(params.B2 * speed / params.J2)
+
+
+def steady_current(speed: ArrayLike, alpha: ArrayLike, params: DriveParams = PAPER) -> Array:
+    """Current that holds the wheel at ``speed`` [m/s] at contact coefficient α [A].
+
+    :func:`fdlab.model.steady_state` is linear in I, so it is inverted by one evaluation at
+    1 A: ``I = ω2_target / ω2*(1 A, α)``.
+    """
+    _, w2_per_amp = model.steady_state(1.0, alpha, params)
+    return np.asarray(speed, dtype=float) / (params.r2 * np.asarray(w2_per_amp))
+
+
+# --- the reliability adaptation -------------------------------------------------------
+@dataclass(frozen=True)
+class AdaptivePolicy:
+    """How the loop adapts to the (true or estimated) deterioration D̄.
+
+    Current derating law (``I_max`` never exceeds the undegraded limit ``i_max0``)::
+
+        I_max(D̄) = clip(i_max0 · (1 − k_current · max(D̄ − knee, 0)/(1 − knee)), i_floor, i_max0)
+
+    Speed derating: ``v_ref(D̄) = v_nominal · (1 − k_speed · D̄)``.
+
+    Soft stages: the reference moves at most ``accel`` [m/s²] up and ``decel`` [m/s²] down.
+    ``decel=None`` uses the coast-down rate of the nominal speed (:func:`coast_deceleration`),
+    so a stop never brakes the wheel through the contact. With ``accel_scales_with_alpha``
+    the start ramp slows in proportion to ``α/α(0) = 1 − D̄`` (floor 0.2), which keeps the
+    start-up wear per cycle constant as the contact wears (the ramp wear ∝ 1/(α·T)).
+
+    Parameters
+    ----------
+    i_max0 : float
+        Undegraded current limit [A]; > 0 (default 25 A, 25 % headroom over 20 A).
+    k_current : float
+        Current-derating aggressiveness in [0, 1) (0: no derating).
+    knee : float
+        D̄ below which the current is not derated, in [0, 1).
+    i_floor : float
+        Lowest current limit [A]; in (0, i_max0].
+    k_speed : float
+        Speed-derating aggressiveness in [0, 1).
+    accel, decel : float
+        Reference slew limits [m/s²]; ``inf`` = hard (the open loop's step).
+    accel_scales_with_alpha : bool
+    """
+
+    i_max0: float = 25.0
+    k_current: float = 0.0
+    knee: float = 0.0
+    i_floor: float = 5.0
+    k_speed: float = 0.0
+    accel: float = 0.1
+    decel: float | None = None
+    accel_scales_with_alpha: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "i_max0", check_positive("i_max0", self.i_max0))
+        for name in ("k_current", "knee", "k_speed"):
+            v = float(getattr(self, name))
+            if not (math.isfinite(v) and 0.0 <= v < 1.0):
+                raise ValueError(f"{name} must be in [0, 1), got {v!r}")
+            object.__setattr__(self, name, v)
+        f = check_positive("i_floor", self.i_floor)
+        if f > self.i_max0:
+            raise ValueError(f"i_floor must be in (0, i_max0 = {self.i_max0}] A, got {f!r}")
+        object.__setattr__(self, "i_floor", f)
+        object.__setattr__(self, "accel", _check_rate("accel", self.accel))
+        if self.decel is not None:
+            object.__setattr__(self, "decel", _check_rate("decel", self.decel))
+
+    def with_values(self, **values: object) -> AdaptivePolicy:
+        """A copy with some fields changed (validated)."""
+        return replace(self, **values)  # type: ignore[arg-type]
+
+    def i_max(self, dbar: float) -> float:
+        """Current limit ``I_max(D̄)`` [A]; non-increasing in D̄ and ≤ ``i_max0``."""
+        x = min(max(float(dbar), 0.0), 1.0)
+        frac = max(x - self.knee, 0.0) / (1.0 - self.knee)
+        return min(max(self.i_max0 * (1.0 - self.k_current * frac), self.i_floor), self.i_max0)
+
+    def speed_reference(self, v_nominal: float, dbar: float) -> float:
+        """Derated speed reference ``v_ref(D̄)`` [m/s]."""
+        x = min(max(float(dbar), 0.0), 1.0)
+        return v_nominal * (1.0 - self.k_speed * x)
+
+    def accel_limit(self, dbar: float) -> float:
+        """Start-up slew limit [m/s²] at D̄."""
+        if not self.accel_scales_with_alpha:
+            return self.accel
+        return self.accel * max(1.0 - min(max(float(dbar), 0.0), 1.0), 0.2)
+
+    def decel_limit(self, v_nominal: float, params: DriveParams = PAPER) -> float:
+        """Stop slew limit [m/s²]: ``decel`` or the coast-down rate at ``v_nominal``."""
+        return coast_deceleration(v_nominal, params) if self.decel is None else float(self.decel)
+
+
+OPEN_LOOP_LIKE = AdaptivePolicy(accel=math.inf, decel=math.inf)
+"""No adaptation and hard steps (what a plain speed loop does to the contact)."""
+
+
+# --- design on the linear model -------------------------------------------------------
+def plant(dbar: float = 0.0, params: DriveParams = PAPER, current: float = 20.0) -> ct.StateSpace:
+    """The linearized speed plant ``I → v2`` at D̄ (D frozen), from :func:`fdlab.linear.linearize_at`.
+
+    The 2-state mechanical linearization (eqs. 4–5): on the controller's time scale
+    (seconds) D is constant; the slow wear pole lives on a 10⁷ times longer scale.
+    """
+    from .linear import linearize_at
+
+    return linearize_at(current, dbar, params, mechanical_only=True)["v2", "current"]
+
+
+def _loop(ctrl: PIController, dbar: float, params: DriveParams, discrete: bool) -> ct.LTI:
+    g = plant(dbar, params)
+    if discrete:
+        return ct.series(ct.sample_system(g, ctrl.dt, method="zoh"), ctrl.discrete_transfer_function())
+    return ct.series(g, ctrl.transfer_function())
+
+
+def loop_margins(
+    ctrl: PIController,
+    dbars: ArrayLike = (0.0, 0.3, 0.6, 0.9),
+    params: DriveParams = PAPER,
+    discrete: bool = True,
+) -> list[dict[str, float]]:
+    """Gain/phase margins and crossover of the loop ``C·P`` along the wear path.
+
+    Returns one dict per D̄: ``dbar, gain_margin, phase_margin_deg, crossover_rad_s`` (a gain
+    margin of ``inf`` means the phase never reaches −180°). ``discrete=True`` uses the
+    sampled controller and the zero-order-hold plant, i.e. what runs.
+    """
+    out = []
+    # python-control's default ("best") method warns on the sampled loop and falls back
+    # to "frd"; ask for the frequency-response method on a dense grid directly.
+    w_top = math.pi / ctrl.dt if discrete else 1e4
+    w = np.logspace(-3.0, math.log10(w_top) - 1e-6, 6000)
+    for x in np.atleast_1d(np.asarray(dbars, dtype=float)):
+        loop = ct.frd(_loop(ctrl, float(x), params, discrete), w)
+        gm, pm, _, _, wc, _ = ct.stability_margins(loop, method="frd")
+        out.append(
+            {
+                "dbar": float(x),
+                "gain_margin": float(gm),
+                "phase_margin_deg": float(pm),
+                "crossover_rad_s": float(wc),
+            }
+        )
+    return out
+
+
+def design_pi(
+    params: DriveParams = PAPER,
+    *,
+    crossover: float = 4.0,
+    dt: float = DEFAULT_DT,
+    ti: float | None = None,
+    **controller_options: object,
+) -> PIController:
+    """PI for the new drive: zero on the slow wheel pole, gain for a given crossover.
+
+    The slow mechanical pole of the new drive (≈ 2.2 rad/s) is cancelled by the PI zero
+    (``ti = 1/|p_slow|``), leaving an integrator and the fast roller pole (≈ 51 rad/s); the
+    gain is chosen so that ``|C·P(jω)| = 1`` at ``crossover`` [rad/s], solved with brentq
+    on python-control's frequency response. Check the result with :func:`loop_margins`
+    (≥ 60° new, ≥ 45° over D̄ ∈ [0, 0.9] at the default 4 rad/s).
+    """
+    crossover = check_positive("crossover", crossover)
+    g = plant(0.0, params)
+    if ti is None:
+        poles = np.sort(np.abs(np.real(g.poles())))
+        ti = 1.0 / float(poles[0])
+
+    def mag_minus_one(kp: float) -> float:
+        c = PIController(kp=kp, ti=ti, dt=dt)
+        resp = ct.frequency_response(ct.series(g, c.transfer_function()), [crossover])
+        return float(np.abs(np.asarray(resp.magnitude).ravel()[0])) - 1.0
+
+    kp = brentq(mag_minus_one, 1e-3, 1e4, xtol=1e-10)
+    return PIController(kp=kp, ti=ti, dt=dt, **controller_options)  # type: ignore[arg-type]
+
+
+def reference_step_info(
+    ctrl: PIController, dbar: float = 0.0, params: DriveParams = PAPER, t_end: float = 10.0
+) -> dict[str, float]:
+    """:func:`control.step_info` of the linear closed loop reference → v2 at D̄ (2-DOF PI).
+
+    With setpoint weight β the reference enters as ``(β·kp + kp/(ti·s))``, the measurement
+    as ``C(s)``: ``T_r = (β·kp + ki/s)·P/(1 + C·P)`` (built with :func:`control.feedback`).
+    """
+    g = plant(dbar, params)
+    closed = ct.feedback(ct.series(g, ctrl.transfer_function()), 1)
+    # pre-filter (β·kp·s + ki)/(kp·s + ki) turns the 1-DOF loop into the 2-DOF one
+    pre = ct.tf(
+        [ctrl.setpoint_weight * ctrl.kp, ctrl.ki], [ctrl.kp, ctrl.ki], inputs="r", outputs="e"
+    )
+    t = np.linspace(0.0, t_end, 4001)
+    info = ct.step_info(ct.series(pre, closed), T=t)
+    return {k: float(v) for k, v in info.items()}
