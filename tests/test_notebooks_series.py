@@ -129,7 +129,7 @@ GENERATED = sorted(
 
 @pytest.mark.parametrize("script", GENERATED, ids=[p.stem for p in GENERATED])
 def test_generator_reproduces_the_committed_notebook(script: Path, tmp_path: Path) -> None:
-    """Rebuilding from notebooks/_build gives the committed cells (edit the script, not the .ipynb)."""
+    """Rebuilding from notebooks/_build gives the committed cells (edit the script, not JSON)."""
     name = script.stem.removeprefix("build_").replace("_", "-")
     out = tmp_path / f"{name}.ipynb"
     subprocess.run([sys.executable, str(script), str(out)], check=True, capture_output=True)
