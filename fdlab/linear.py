@@ -341,8 +341,14 @@ def linearize_at(
     if not richardson:
         return lin
     half = ct.linearize(sys, x0, [op.current], eps=eps / 2, copy_names=True)
+    # B, C, D: the model is affine in I and the outputs are linear, so any step is exact;
+    # a unit step keeps the rounding noise of the difference quotient at ~1e-16.
+    unit = ct.linearize(sys, x0, [op.current], eps=1.0)
     return ct.ss(
-        *(2 * getattr(half, m) - getattr(lin, m) for m in "ABCD"),
+        2 * half.A - lin.A,
+        unit.B,
+        unit.C,
+        unit.D,
         states=lin.state_labels,
         inputs=lin.input_labels,
         outputs=lin.output_labels,

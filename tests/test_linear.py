@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 import warnings
 
 import control as ct
@@ -159,3 +162,110 @@ def test_dc_gain_is_slope_of_nonlinear_steady_state(dbar):
     for name in linear.MECH_OUTPUT_NAMES:
         slope = (getattr(hi, name) - getattr(lo, name)) / (2 * h)
         assert gains[name] == pytest.approx(slope, rel=1e-6), name
+
+
+def test_three_state_dc_gain_is_not_the_steady_state_slope():
+    """With the wear pole in the RHP the 3-state 'DC gain' is no physical steady state."""
+    g3 = np.asarray(linear.linearize_at(20.0, 0.5).dcgain()).reshape(-1)
+    slip = linear.OUTPUT_NAMES.index("slip_speed")
+    assert g3[slip] < 0 < linear.dc_gains(20.0, 0.5)["slip_speed"]
+
+
+# --- frequency response and step figures ----------------------------------------------------
+def test_slip_channel_is_band_pass_and_bandwidth_is_inf():
+    s = linear.channel_summary(20.0, 0.5, "slip_speed")
+    assert s.band_pass
+    assert s.bandwidth == np.inf  # control.bandwidth: never 3 dB below the tiny DC gain
+    lo, hi = s.half_power_band
+    assert 0 < lo < s.peak_frequency < hi < np.inf
+    assert s.peak_gain > 100 * s.dc_gain
+    # with an explicit time grid the slip step response settles (auto grid: NaN)
+    assert np.isfinite(s.step["SettlingTime"])
+    assert s.step["SteadyStateValue"] == pytest.approx(s.dc_gain, rel=1e-9)
+
+
+def test_speed_channel_is_low_pass_and_slows_with_wear():
+    new, worn = (linear.channel_summary(20.0, x, "v2") for x in (0.0, 0.9))
+    assert not new.band_pass and np.isnan(new.half_power_band[0])
+    assert worn.bandwidth < new.bandwidth / 3  # the wheel decouples as α falls
+    # bandwidth ≈ the wheel pole for a first-order-like channel
+    wheel = -linear.pole_migration(20.0, [0.0]).mechanical[0, 1]
+    assert new.bandwidth == pytest.approx(wheel, rel=0.05)
+    assert new.step["Overshoot"] == 0.0
+
+
+def test_frequency_responses_are_python_control_objects():
+    frs = linear.frequency_responses(20.0, [0.0, 0.9], "omega_wheel", omega=[1e-3, 1.0])
+    assert [f.sysname for f in frs] == ["dbar_0_00", "dbar_0_90"]
+    assert frs[0].magnitude[0] == pytest.approx(linear.dc_gains(20.0, 0.0)["omega_wheel"], 1e-4)
+    with pytest.raises(ValueError, match="output"):
+        linear.frequency_responses(20.0, [0.5], "dbar")
+
+
+# --- linear versus nonlinear ----------------------------------------------------------------
+def test_linear_vs_nonlinear_error_grows_with_the_square_of_the_step():
+    c = linear.compare_small_steps(20.0, 0.5, steps=(0.02, 0.2), t_end=2.0, n_points=401)
+    assert c.error_exponent("dbar") == pytest.approx(2.0, abs=0.02)
+    assert c.error_exponent("slip_speed") > 1.3
+    # the speeds themselves are linear to better than 1e-5 relative for δI ≤ 0.2 A
+    v2 = c.outputs.index("v2")
+    assert np.all(c.relative_error[:, v2] < 1e-5)
+    with pytest.raises(ValueError, match="steps"):
+        linear.compare_small_steps(20.0, 0.5, steps=(0.1,))
+
+
+# --- CLI ------------------------------------------------------------------------------------
+def test_cli_json_contract(capsys):
+    from fdlab.cli import main
+
+    assert main(["linearize", "--current", "20", "--dbar", "0.5", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["states"] == list(model.STATE_NAMES)
+    a = np.array(data["A"])
+    assert a.shape == (3, 3) and np.array(data["B"]).shape == (3, 1)
+    assert np.array(data["C"]).shape == (5, 3) and np.array(data["D"]).shape == (5, 1)
+    ev = np.linalg.eigvals(linear.jacobian_at(20.0, 0.5))
+    np.testing.assert_allclose(sorted(p[0] for p in data["poles"]), np.sort(ev.real), rtol=1e-5)
+    assert all(p[1] == 0.0 for p in data["poles"])
+    assert data["operating_point"]["omega_wheel"] == pytest.approx(13.4444, rel=1e-5)
+    assert data["wear_pole"] > 0
+    assert data["channels"]["slip_speed"]["bandwidth_rad_s"] is None  # inf → null
+    assert data["channels"]["v2"]["bandwidth_rad_s"] == pytest.approx(1.65, rel=0.01)
+
+
+def test_cli_mechanical_and_bode(tmp_path, capsys):
+    from fdlab.cli import main
+
+    png = tmp_path / "bode.png"
+    assert main(["linearize", "--dbar", "0.9", "--mechanical", "--json", "--bode", str(png)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["states"] == ["omega_motor", "omega_wheel"] and "wear_pole" not in data
+    assert png.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "args, word",
+    [
+        (["--dbar", "1.0"], "--dbar"),
+        (["--dbar", "-0.1"], "--dbar"),
+        (["--dbar", "x"], "--dbar"),
+        (["--current", "-2"], "--current"),
+        (["--set", "m=0"], "m"),
+    ],
+)
+def test_cli_bad_input_exits_2(args, word, capsys):
+    from fdlab.cli import main
+
+    assert main(["linearize", *args]) == 2
+    err = capsys.readouterr().err
+    assert word in err and err.count("\n") == 1
+
+
+def test_cli_module_does_not_import_control_or_matplotlib():
+    code = (
+        "import sys, fdlab.commands.linearize as m; "
+        "bad = [k for k in ('control', 'matplotlib') if k in sys.modules]; "
+        "print(bad)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.stdout.strip() == "[]", out.stderr
