@@ -94,16 +94,29 @@ def test_notebook_has_the_template_sections(name: str) -> None:
     assert EXERCISE_LINK.search(_markdown(name)), f"{name}: no link to ../exercises/"
 
 
+def _known_exercises() -> set[str]:
+    """Registered exercise names (``fdlab check --reset`` creates their folders) and folders."""
+    try:
+        from fdlab.checker.registry import names
+    except ImportError:  # the checker is optional here
+        registered: set[str] = set()
+    else:
+        registered = set(names())
+    present = {p.name for p in EXERCISES.iterdir() if p.is_dir()} if EXERCISES.is_dir() else set()
+    return registered | present
+
+
 @pytest.mark.parametrize("name", PRESENT)
-def test_exercise_links_point_to_existing_folders(name: str) -> None:
+def test_exercise_links_name_real_exercises(name: str) -> None:
+    known = _known_exercises()
     broken = sorted(
         {
             m.group(1)
             for m in EXERCISE_LINK.finditer(_markdown(name))
-            if m.group(1) and not (EXERCISES / m.group(1)).is_dir()
+            if m.group(1) and m.group(1) not in known
         }
     )
-    assert not broken, f"{name}: links to missing exercise folders: {', '.join(broken)}"
+    assert not broken, f"{name}: links to unknown exercises: {', '.join(broken)}"
 
 
 def test_index_links_every_notebook_of_the_series() -> None:

@@ -1,8 +1,8 @@
 """Generate notebooks/00-index.ipynb: the index of the series and how to use it.
 
 The table lists every notebook of the series; one that does not exist yet when the index
-is built is marked "in preparation" (rebuild the index when it lands). Exercise folders are
-linked by the names found in ``exercises/`` at build time (see ``EXERCISE_TOPICS``).
+is built is marked "in preparation" (rebuild the index when it lands). Exercises are
+linked by the names in the checker's registry (``fdlab.checker.registry``).
 """
 
 # ruff: noqa: E501  (markdown cells: long lines of tables and links are fine)
@@ -70,37 +70,29 @@ SERIES = [
     ),
 ]
 
-# words that tie an exercise folder to a notebook (matched against the folder's name)
-EXERCISE_TOPICS = {
-    "01-model-and-sharp-stage": ("rhs", "model", "power", "energy"),
-    "02-life-and-duty-cycle": ("steady", "life", "quasi", "duty"),
-    "03-monte-carlo": ("monte", "carlo", "mc", "sampl", "random"),
-    "04-linear-analysis": ("linear", "operating", "pole", "observ"),
-    "05-estimation": ("ekf", "ukf", "jacobian", "filter", "estimat"),
-    "06-prognosis": ("rul", "prognos"),
-    "07-reliability-adaptive-control": ("pi", "control", "derat", "margin"),
-}
+def exercises_by_notebook() -> dict[str, list[str]]:
+    """Exercise names per notebook, from the checker's registry (the source of truth).
 
-
-def exercise_folders() -> list[str]:
-    """Names of the exercise folders present now (those with a README.md)."""
-    if not EXERCISES.is_dir():
-        return []
-    return sorted(p.name for p in EXERCISES.iterdir() if (p / "README.md").is_file())
-
-
-def exercises_for(notebook: str, folders: list[str]) -> list[str]:
-    """The exercise folders with a name part that starts with one of the notebook's topic words."""
-    words = EXERCISE_TOPICS.get(notebook, ())
-
-    def parts(name: str) -> list[str]:
-        return name.lower().replace("-", "_").split("_")
-
-    return [f for f in folders if any(part.startswith(w) for part in parts(f) for w in words)]
+    Falls back to the folders present in ``exercises/`` whose name starts with the
+    notebook's number when the checker is not installed.
+    """
+    try:
+        from fdlab.checker.registry import EXERCISES as REGISTRY
+    except ImportError:  # pragma: no cover - the checker is optional for the index
+        REGISTRY = ()
+    out: dict[str, list[str]] = {name: [] for name, *_ in SERIES}
+    if REGISTRY:
+        for ex in REGISTRY:
+            out.setdefault(ex.notebook, []).append(ex.name)
+        return out
+    folders = sorted(p.name for p in EXERCISES.iterdir()) if EXERCISES.is_dir() else []
+    for name in out:
+        out[name] = [f for f in folders if f.startswith(name[:3])]
+    return out
 
 
 def series_table() -> str:
-    folders = exercise_folders()
+    by_notebook = exercises_by_notebook()
     rows = [
         "| # | notebook | what it teaches | prerequisites | exercises |",
         "|---|---|---|---|---|",
@@ -109,7 +101,7 @@ def series_table() -> str:
         num = name[:2]
         exists = (NOTEBOOKS / f"{name}.ipynb").is_file()
         link = f"[{title}]({name}.ipynb)" if exists else f"{title} *(in preparation)*"
-        ex = exercises_for(name, folders)
+        ex = by_notebook.get(name, [])
         ex_links = ", ".join(f"[`{e}`](../exercises/{e}/)" for e in ex) if ex else "—"
         rows.append(f"| {num} | {link} | {teaches} | {prereq} | {ex_links} |")
     return "\n".join(rows)
@@ -219,17 +211,20 @@ Without the filter installed the attribute in `.gitattributes` is ignored by git
 
 The exercises live in [`../exercises/`](../exercises/), one folder per exercise: a `README.md`
 (the goal and what is checked), a student file with `TODO`s that fails as shipped, and levelled
-hints. The checker compares your functions with fdlab's reference implementations on randomised
+hints. Work from the repository's root folder (the checker looks for `./exercises`, or the
+folder named by `--root` or `$FDLAB_EXERCISES`); if the folders are not there yet,
+`fdlab check --reset --all` creates them from the copies shipped inside fdlab. The checker compares your functions with fdlab's reference implementations on randomised
 inputs, and judges designs by their specification (a PI design by its margins and step response, a
 filter by its consistency), never by exact values. The student loop:
 
 ```bash
 fdlab check --list               # every exercise with its status and a progress bar
 fdlab check                      # check the next unsolved exercise
-fdlab check EXERCISE             # check one exercise (EXERCISE = the folder name)
+fdlab check EXERCISE             # check one exercise (the folder name, or a prefix: 01)
 fdlab check EXERCISE --hint      # a hint; --level N for the next, more explicit one
 fdlab check EXERCISE --reset     # restore the pristine student file
 fdlab check --watch              # re-check on every save
+fdlab check EXERCISE --file my.py  # check another file against EXERCISE
 fdlab check --all --json         # everything, as JSON (name, status, score, max_score, checks)
 ```
 

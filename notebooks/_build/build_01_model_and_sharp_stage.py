@@ -253,9 +253,11 @@ Next: [02 — a whole life under a step and under a duty cycle](02-life-and-duty
 
 ## Exercises
 
-Practise with [`../exercises/`](../exercises/) (the model exercises: the right-hand side and
-the Table 2 powers, checked through the energy balance). Check your work with
-`fdlab check` — the [index](00-index.ipynb) explains the student loop.
+[`../exercises/01-rhs-and-powers/`](../exercises/01-rhs-and-powers/): write the right-hand
+side (eqs. 4, 5, 14) and the Table 2 powers yourself; they are checked against fdlab's model
+on random states, currents and parameter sets. Check your solution with
+`fdlab check 01-rhs-and-powers` from the repository's root (add `--hint` for a hint); the
+[index](00-index.ipynb) explains the whole student loop.
 """
     ),
 ]

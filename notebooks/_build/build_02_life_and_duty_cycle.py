@@ -260,9 +260,11 @@ Next: [03 — Monte Carlo over random parameters and random usage](03-monte-carl
 
 ## Exercises
 
-Practise with [`../exercises/`](../exercises/) (the life exercises: the steady state and the
-quasi-steady life). Check your work with `fdlab check` — the [index](00-index.ipynb) explains
-the student loop.
+[`../exercises/02-steady-state-and-life/`](../exercises/02-steady-state-and-life/): compute
+the quasi-steady speeds and the quasi-steady life of this notebook's cross-check yourself
+(without `fdlab.course`); they are checked against a closed form and the full simulation. Check
+your solution with `fdlab check 02-steady-state-and-life` from the repository's root (add
+`--hint` for a hint); the [index](00-index.ipynb) explains the whole student loop.
 """
     ),
 ]
