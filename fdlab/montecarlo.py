@@ -50,7 +50,7 @@ DEFAULT_GRID = np.linspace(0.0, 200.0 * 3600.0, 401)
 """Common time grid for D̄(t) [s]: 0–200 h every 0.5 h."""
 
 Array = NDArray[np.float64]
-_DEFAULT_CHUNK = {"full": 20, "ivp": 4, "reduced": 2500}
+_DEFAULT_CHUNK = {"full": 100, "ivp": 4, "reduced": 2500}
 
 
 def run_seed(seed: int, run: int) -> np.random.SeedSequence:
@@ -278,7 +278,7 @@ def run_study(
         Where to run the chunks (left open). Default: a local process pool with ``jobs``
         workers (``os.cpu_count()`` unless given); ``jobs=1`` runs in this process.
     chunk_size : int, optional
-        Runs per task (default 20 full, 4 ivp, 2500 reduced). Results do not depend on it
+        Runs per task (default 100 full, 4 ivp, 2500 reduced). Results do not depend on it
         beyond floating-point round-off of the vectorised arithmetic.
     progress : bool
         Show a tqdm progress bar (per completed chunk).

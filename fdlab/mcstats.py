@@ -1,0 +1,139 @@
+"""Statistics of Monte Carlo failure times: moments, percentiles, R(t), normality.
+
+Times are in hours here (this module feeds reports, plots and JSON; names end in ``_h``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "failure_times_h",
+    "summary",
+    "Reliability",
+    "reliability",
+    "NormalityReport",
+    "normality",
+]
+
+Array = NDArray[np.float64]
+
+
+def failure_times_h(result_or_times: object) -> Array:
+    """Failure times [h] of a :class:`~fdlab.montecarlo.MonteCarloResult` or an array [h]."""
+    if hasattr(result_or_times, "failure_time_h"):
+        x = np.asarray(result_or_times.failure_time_h, dtype=float)
+    else:
+        x = np.asarray(result_or_times, dtype=float).ravel()
+    x = x[np.isfinite(x)]
+    if x.size == 0:
+        raise ValueError("no finite failure time to summarise")
+    return x
+
+
+def summary(result_or_times: object) -> dict[str, float | int]:
+    """``{mean, std, p5, p50, p95, runs}`` of the failure times [h].
+
+    ``std`` is the sample standard deviation (ddof = 1); ``runs`` counts the lives that
+    reached failure (runs in error or censored at the horizon are not in the statistics;
+    see ``MonteCarloResult.status``).
+    """
+    x = failure_times_h(result_or_times)
+    p5, p50, p95 = np.percentile(x, [5, 50, 95])
+    return {
+        "mean": float(np.mean(x)),
+        "std": float(np.std(x, ddof=1)) if x.size > 1 else 0.0,
+        "p5": float(p5),
+        "p50": float(p50),
+        "p95": float(p95),
+        "runs": int(x.size),
+    }
+
+
+@dataclass(frozen=True)
+class Reliability:
+    """Empirical reliability ``R(t) = P(T > t)`` with a simultaneous confidence band.
+
+    Attributes
+    ----------
+    t_h : ndarray
+        Evaluation times [h].
+    r, low, high : ndarray
+        R(t) and its band (Dvoretzky–Kiefer–Wolfowitz, level ``confidence``).
+    """
+
+    t_h: Array
+    r: Array
+    low: Array
+    high: Array
+    confidence: float
+    n: int
+
+
+def reliability(
+    result_or_times: object, t_h: ArrayLike | None = None, confidence: float = 0.95
+) -> Reliability:
+    """Empirical R(t) from ``scipy.stats.ecdf`` with a DKW band ``±sqrt(ln(2/(1−γ))/(2n))``."""
+    from scipy import stats
+
+    if not (0.0 < confidence < 1.0):
+        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+    x = failure_times_h(result_or_times)
+    if t_h is None:
+        t_h = np.linspace(0.0, 1.1 * float(np.max(x)), 400)
+    t = np.asarray(t_h, dtype=float)
+    r = stats.ecdf(x).sf.evaluate(t)
+    eps = math.sqrt(math.log(2.0 / (1.0 - confidence)) / (2.0 * x.size))
+    return Reliability(t, r, np.clip(r - eps, 0, 1), np.clip(r + eps, 0, 1), confidence, x.size)
+
+
+@dataclass(frozen=True)
+class NormalityReport:
+    """A normal fit of the failure times and two goodness-of-fit tests.
+
+    Shapiro–Wilk and Anderson–Darling (parameters estimated from the data, p-value
+    interpolated from scipy's tables). ``normal_at_5pct`` is True when neither test
+    rejects normality at the 5 % level.
+    """
+
+    mean_h: float
+    std_h: float
+    n: int
+    skewness: float
+    excess_kurtosis: float
+    shapiro_w: float
+    shapiro_p: float
+    anderson_stat: float
+    anderson_p: float
+    normal_at_5pct: bool
+
+    def as_dict(self) -> dict[str, float | int | bool]:
+        return dict(self.__dict__)
+
+
+def normality(result_or_times: object) -> NormalityReport:
+    """Fit N(μ, σ²) (``scipy.stats.norm.fit``) and test it."""
+    from scipy import stats
+
+    x = failure_times_h(result_or_times)
+    if x.size < 8:
+        raise ValueError(f"normality tests need at least 8 failure times, got {x.size}")
+    mu, sigma = stats.norm.fit(x)
+    sw = stats.shapiro(x)
+    ad = stats.anderson(x, dist="norm", method="interpolate")
+    return NormalityReport(
+        mean_h=float(mu),
+        std_h=float(sigma),
+        n=int(x.size),
+        skewness=float(stats.skew(x)),
+        excess_kurtosis=float(stats.kurtosis(x)),
+        shapiro_w=float(sw.statistic),
+        shapiro_p=float(sw.pvalue),
+        anderson_stat=float(ad.statistic),
+        anderson_p=float(ad.pvalue),
+        normal_at_5pct=bool(sw.pvalue > 0.05 and ad.pvalue > 0.05),
+    )

@@ -1,0 +1,102 @@
+"""Tests of the Monte Carlo runner and of the lockstep full-model integrator."""
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from fdlab import inputs, lockstep
+from fdlab.montecarlo import load, run_seed, run_study
+from fdlab.params import PAPER
+from fdlab.sampling import Study, paper_study
+from fdlab.simulate import simulate
+
+
+@pytest.mark.parametrize(
+    ("schedule", "expected_h"), [(inputs.step(20.0), 300.0), (inputs.square(20.0, 1e4, 10.0), 96.5)]
+)
+def test_lockstep_matches_the_segmentwise_solver(schedule, expected_h):
+    ref = simulate(schedule, PAPER, rtol=1e-10, atol=1e-10).failure_time
+    ft, _ = lockstep.lives([PAPER], [schedule])
+    assert ft[0] == pytest.approx(ref, rel=5e-5)
+    assert ft[0] / 3600 == pytest.approx(expected_h, rel=3e-3)
+
+
+def test_lockstep_random_units_match_simulate():
+    st = paper_study("both")
+    units = [st.draw(run_seed(3, i)) for i in range(6)]
+    ft, _ = lockstep.lives([u[0] for u in units], [u[1] for u in units])
+    ref = [simulate(u[1], u[0]).failure_time for u in units]
+    np.testing.assert_allclose(ft, ref, rtol=5e-5)
+
+
+def test_serial_and_parallel_give_identical_failure_times():
+    st = paper_study("both")
+    serial = run_study(st, 12, 5, jobs=1, chunk_size=3)
+    parallel = run_study(st, 12, 5, jobs=2, chunk_size=3)
+    threads = run_study(st, 12, 5, executor=ThreadPoolExecutor(3), chunk_size=3)
+    np.testing.assert_array_equal(serial.failure_time, parallel.failure_time)
+    np.testing.assert_array_equal(serial.failure_time, threads.failure_time)
+    for k in serial.params:
+        np.testing.assert_array_equal(serial.params[k], parallel.params[k])
+    # chunking only regroups elementwise arithmetic
+    np.testing.assert_allclose(run_study(st, 12, 5, jobs=1, chunk_size=12).failure_time,
+                               serial.failure_time, rtol=1e-12)
+
+
+def test_a_run_that_raises_in_a_worker_is_reported_and_others_finish():
+    st = Study("fixed", distributions={"J2": stats.norm(0.2, 0.15)}, nonpositive="fail")
+    res = run_study(st, 16, 2, jobs=2, chunk_size=4)
+    bad = res.status == "error"
+    assert 0 < bad.sum() < 16
+    assert np.all(np.isfinite(res.failure_time[~bad]))
+    reasons = {e["run"]: e for e in res.errors}
+    assert set(reasons) == set(np.nonzero(bad)[0])
+    e = next(iter(reasons.values()))
+    assert e["seed"] == 2 and e["spawn_key"] == [e["run"]] and "J2" in e["reason"]
+    # the recorded seed reproduces the failure
+    with pytest.raises(ValueError, match="J2"):
+        st.draw(run_seed(e["seed"], e["run"]))
+
+
+def test_physics_of_a_small_study_and_save_load(tmp_path):
+    res = run_study(paper_study("internal"), 8, 1, jobs=1)
+    assert np.all(res.status == "failed")
+    # D̄ on the grid is monotone and reaches the threshold region before failure
+    for row, ft in zip(res.dbar, res.failure_time, strict=True):
+        seen = row[~np.isnan(row)]
+        assert np.all(np.diff(seen) >= -1e-12) and 0.9 < seen[-1] <= 0.99
+        assert res.grid[~np.isnan(row)][-1] <= ft
+    # larger b (Dmax = b/m) with fixed m: longer life
+    assert stats.spearmanr(res.params["b"] / res.params["m"], res.failure_time).statistic > 0.5
+    back = load(res.save(tmp_path / "study"))
+    np.testing.assert_array_equal(back.failure_time, res.failure_time)
+    np.testing.assert_array_equal(back.dbar, res.dbar)
+    np.testing.assert_array_equal(back.params["m"], res.params["m"])
+    assert back.meta == res.meta and list(back.status) == list(res.status)
+
+
+def test_horizon_censors():
+    res = run_study(paper_study("external"), 3, 0, jobs=1, horizon=10 * 3600.0)
+    assert list(res.status) == ["censored"] * 3 and np.all(np.isnan(res.failure_time))
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="runs"):
+        run_study(paper_study("internal"), 0, 1)
+    with pytest.raises(ValueError, match="model"):
+        run_study(paper_study("internal"), 2, 1, model="magic")
+    with pytest.raises(ValueError, match="seed"):
+        run_study(paper_study("internal"), 2, -1)
+
+
+def test_dask_local_cluster():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        res = run_study(paper_study("external"), 4, 9, executor=client.get_executor(),
+                        chunk_size=2)
+    ref = run_study(paper_study("external"), 4, 9, jobs=1, chunk_size=2)
+    np.testing.assert_array_equal(res.failure_time, ref.failure_time)

@@ -1,0 +1,56 @@
+"""Validation of the two-time-scale model against the full model."""
+
+import numpy as np
+import pytest
+
+from fdlab import inputs, reduced
+from fdlab.montecarlo import run_study
+from fdlab.params import PAPER
+from fdlab.sampling import paper_study
+from fdlab.simulate import simulate
+
+
+def test_quasi_steady_slip_is_the_paper_value_and_solves_the_mechanics():
+    rate = reduced.quasi_steady_rate(10.0, 20.0, PAPER)
+    assert np.sqrt(rate / 10.0) == pytest.approx(7e-3, rel=0.05)  # "slip ≈ 7 mm/s"
+    # over 9980 s of smooth running: ≈ 4.7 of D (MODEL.md / brief)
+    assert rate * 9980 == pytest.approx(4.7, rel=0.05)
+
+
+def test_closed_form_time_matches_quadrature_of_the_rate():
+    from scipy.integrate import quad
+
+    a_hi, a_lo = 9.0, 2.0
+    t_quad = quad(lambda a: 1.0 / (PAPER.wear.m * reduced.quasi_steady_rate(a, 20.0, PAPER)),
+                  a_lo, a_hi)[0]
+    assert reduced.smooth_time(a_hi, a_lo, 20.0, PAPER) == pytest.approx(t_quad, rel=1e-9)
+    assert reduced.alpha_after(a_hi, t_quad, 20.0, PAPER) == pytest.approx(a_lo, rel=1e-9)
+
+
+def test_sharp_stage_increments_are_the_papers():
+    tab = reduced.sharp_stage_table(PAPER, 20.0)
+    # start of a new drive ≈ 6.4; stop + 10 s rest + restart ≈ 6.3 + 6.4 at α = 10
+    assert tab.start_increment(10.0) == pytest.approx(6.4, rel=0.05)
+    assert tab.cycle_increment(10.0, 10.0) == pytest.approx(12.7, rel=0.05)
+    # a rest too short for the wheel to stop deposits less
+    assert tab.cycle_increment(10.0, 0.2) < 0.5 * tab.cycle_increment(10.0, 10.0)
+
+
+@pytest.mark.parametrize("schedule", [inputs.step(20.0), inputs.square(20.0, 1e4, 10.0)])
+def test_deterministic_failure_times_within_1pct(schedule):
+    full = simulate(schedule, PAPER).failure_time
+    red, _ = reduced.lives([PAPER], [schedule])
+    assert red[0] == pytest.approx(full, rel=0.01)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode", ["internal", "external", "both"])
+def test_200_random_units_within_1pct(mode):
+    full = run_study(paper_study(mode), 200, 21, jobs=2)
+    red = run_study(paper_study(mode), 200, 21, model="reduced", jobs=1)
+    np.testing.assert_allclose(red.failure_time, full.failure_time, rtol=0.01)
+
+
+def test_rejects_ramps():
+    with pytest.raises(ValueError, match="square"):
+        reduced.lives([PAPER], [inputs.square(20.0, 1e4, 10.0, ramp_time=5.0)])
