@@ -32,8 +32,9 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
+from scipy.linalg import block_diag
 
-from .params import DriveParams
+from .params import DriveParams, LinearWear
 
 __all__ = [
     "FORMULATIONS",
@@ -68,8 +69,10 @@ def check_formulation(formulation: str) -> str:
 def _alpha_and_slope(third: Array, params: DriveParams, formulation: str) -> tuple[Array, Array]:
     """α and ∂α/∂(third state) for either formulation (wear law unclipped)."""
     if formulation == "unknown":
-        return third, np.ones_like(third)
+        return third, np.ones(np.shape(third))
     wear = params.wear
+    if isinstance(wear, LinearWear):  # fast path (eq. 15)
+        return wear.b - wear.m * third, np.full(np.shape(third), -wear.m)
     return (
         np.asarray(wear.alpha(third), dtype=float),
         np.asarray(wear.dalpha_dD(third), dtype=float) * np.ones_like(third),
@@ -244,7 +247,7 @@ def propagate(
     params: DriveParams,
     formulation: str = "known",
     with_jacobian: bool = False,
-    rtol: float = 1e-8,
+    rtol: float = 1e-6,
 ) -> tuple[Array, Array | None]:
     """Long prediction (smooth stage): integrate the stiff ODE over ``dt`` with LSODA.
 
@@ -281,25 +284,20 @@ def propagate(
         return out.ravel()
 
     def jac(t: float, y: Array) -> Array:
-        # block-diagonal Newton matrix; the Hessian coupling of Φ is left out (it only
-        # affects the Newton convergence rate, not the accuracy of the solution)
+        # block-diagonal Newton matrix: J for x and kron(J, I3) for the row-major Φ; the
+        # Hessian coupling ∂(JΦ)/∂x is left out (it only slows Newton, not the accuracy)
         y = y.reshape(n, m)
         j = jacobian(y[:, :3], p, formulation)
-        big = np.zeros((n * m, n * m))
-        for i in range(n):
-            o = i * m
-            big[o : o + 3, o : o + 3] = j[i]
-            if with_jacobian:
-                for col in range(3):
-                    idx = o + 3 + np.arange(3) * 3 + col
-                    big[np.ix_(idx, idx)] = j[i]
-        return big
+        blocks = list(j)
+        if with_jacobian:
+            blocks = [block_diag(ji, np.kron(ji, np.eye(3))) for ji in j]
+        return block_diag(*blocks)
 
     y0 = np.zeros((n, m))
     y0[:, :3] = rows
     if with_jacobian:
         y0[:, 3:] = np.eye(3).ravel()
-    atol = np.tile(np.r_[1e-6, 1e-7, 1e-7, np.full(m - 3, 1e-9)], n)
+    atol = np.tile(np.r_[1e-6, 1e-7, 1e-7, np.full(m - 3, 1e-6)], n)
     sol = solve_ivp(f, (0.0, dt), y0.ravel(), method="LSODA", jac=jac, rtol=rtol, atol=atol)
     if sol.status < 0:
         raise RuntimeError(f"propagate: LSODA failed over dt = {dt} s: {sol.message}")

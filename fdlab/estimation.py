@@ -74,10 +74,13 @@ class FilterConfig:
         Known wear law (state D) or unknown (state α, random walk).
     q_motor, q_wheel : float
         Process-noise spectral densities on ω1, ω2 [(rad/s)²/s]; the per-step variance is
-        ``q·dt``. They absorb the RK4 and zero-order-hold modelling error.
+        ``q·dt``. Defaults match the torque disturbances of the start-up scenario's truth
+        (:class:`fdlab.tracking.StartupScenario`) and absorb the RK4 modelling error.
     q_third : float or None
         Spectral density of the third state's random walk: D [1/s] (known law) or α
-        [(N·s/m)²/s] (unknown law). ``None``: 1e-3 for D, 1e-2 for α.
+        [(N·s/m)²/s] (unknown law). ``None``: 1e-6 for D (the law is exact, a little noise
+        keeps P regular), 2e-3 for α (covers the ≈ 2 % drop of α during a start-up of a
+        half-worn drive, which a random walk must absorb).
     gate_probability : float or None
         NIS gate: reject a measurement whose NIS exceeds ``chi2.ppf(gate_probability, 2)``;
         ``None`` disables gating. Default 0.9999 (threshold 18.4).
@@ -110,7 +113,7 @@ class FilterConfig:
     def q_third_value(self) -> float:
         if self.q_third is not None:
             return float(self.q_third)
-        return 1e-3 if self.formulation == "known" else 1e-2
+        return 1e-6 if self.formulation == "known" else 2e-3
 
     def Q(self, dt: float) -> Array:
         """Process-noise covariance over ``dt`` [s]: ``diag(q)·dt`` (std ∝ √dt)."""
@@ -337,14 +340,19 @@ class DriveEstimator:
         )
 
     # --- filtering ----------------------------------------------------------------
-    def predict(self, current: float, dt: float | None = None) -> None:
+    def predict(
+        self, current: float, dt: float | None = None, q_third: float | None = None
+    ) -> None:
         """Propagate over ``dt`` [s] (default one sample) with the current held [A].
 
         Long intervals (> 20 ms) use the implicit integrator of
         :func:`fdlab.discrete.propagate`, so coasting through a smooth stage is cheap.
+        ``q_third`` overrides the third state's random-walk density for this prediction.
         """
         dt = self.dt if dt is None else float(dt)
         Q = self.config.Q(dt)
+        if q_third is not None:
+            Q[2, 2] = float(q_third) * dt
         f = self.filter
         f.Q = Q
         if self.config.kind == "ekf":
