@@ -37,7 +37,8 @@ After this notebook you can
 3. explain why stopping for only 0.1 % of the time shortens the life threefold;
 4. argue why $\alpha$ can never become negative, and why Fig. 11's negative $\alpha$ is an
    artifact of the paper's solver;
-5. compute the life as a **quadrature** on the slow manifold and say when it is accurate;
+5. compute the life as a **quadrature** on the slow manifold, say when it is accurate, and
+   extend it to the duty cycle with sharp-stage increments;
 6. name the two time scales of the drive and explain why the simulator integrates
    **segment by segment** with an implicit method.
 
@@ -208,7 +209,26 @@ too long: it ignores the start-up, which deposits $D_0 = 6.34$ units in a second
 smooth-stage wear at the initial rate. Started from $D_0 = 6.34$ it gives 300.002 h, within
 $10^{-5}$ of the full simulation: for a step, the slow manifold *is* the life. For the duty cycle
 the same quadrature would miss the 61 % of the wear deposited at the 34 stops and 35 starts, so
-there a reduced model must add a sharp-stage increment per cycle.
+a reduced model must add a **sharp-stage increment per cycle**: at the present $\alpha$, a short
+simulation of the restart (5 s) and of the stop (10 s, the wheel coasting down through the
+contact), and the slow manifold in between.
+"""
+    ),
+    code(
+        """
+reduced = course.reduced_duty_cycle_life(20.0, t_high=10_000.0, t_low=10.0)
+print(f"reduced model: failure at {reduced.failure_time_h:.3f} h after {reduced.n_cycles} cycles "
+      f"({100 * (reduced.failure_time / duty.failure_time - 1):+.2f} % vs the full model); "
+      f"sharp stages deposit {reduced.sharp:.0f} of {reduced.sharp + reduced.smooth:.0f} units")
+"""
+    ),
+    md(
+        r"""
+**Reading it.** The reduced model fails at 96.83 h in its 35th cycle, 0.34 % after the full
+simulation's 96.505 h, and attributes 602 of the 990 units to the sharp stages (the full model's
+budget above: 605). The two-time-scale picture is quantitatively right: **a duty-cycle life is
+a sum of sharp-stage increments that grow as α falls, plus the slow manifold.** The residual
+0.3 % comes from freezing α during each 5-s restart and 10-s stop.
 
 ## Two time scales, and why the simulator integrates segment by segment
 """
@@ -252,7 +272,8 @@ crossed with large ones: 69 segments and ≈ 0.15 s for the whole 96.5-h life.
   61 % of the duty cycle's wear happens in 0.15 % of its time.
 - $\alpha(t) = \alpha(0)\exp(-mc\int\Delta v^2) > 0$: Fig. 11's negative α is a solver artifact.
 - The slow-manifold quadrature reproduces the step life to $10^{-5}$ once the start-up's deposit is
-  included (1.3 % off without it).
+  included (1.3 % off without it); adding a sharp-stage increment per cycle reproduces the duty
+  cycle's life to 0.34 %.
 - Time scales 0.02 s / 0.45 s against ~$10^6$ s: integrate implicitly, and segment by segment
   across the schedule's breakpoints, or the solver steps over the off phases (300 h instead of 96.5 h).
 
