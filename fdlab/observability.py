@@ -21,7 +21,10 @@ Two measures, from coarse to quantitative:
    estimator of D̄ from that window can have a smaller variance than ``[W⁻¹]_D̄D̄``.
 
 Measured (20 A, paper parameters; see the tests and notebook 04): 2 s at steady state at
-D̄ = 0 gives σ(D̄) ≥ ≈ 0.06–0.07, a 2-s start-up from rest σ(D̄) ≥ ≈ 1e-4.
+D̄ = 0 give σ(D̄) ≥ 0.070 (10 s: 0.027, 100 s: 0.0082; better as the contact wears, 8.3e-4 at
+D̄ = 0.95), a 2-s start-up from rest σ(D̄) ≥ 8.8e-4 (its first 0.1 s: 2.8e-3). The scaled
+condition number of O is ≈ 1000 at steady state for a new contact and 3–5 at 50 ms into a
+start-up at every D̄.
 """
 
 from __future__ import annotations
