@@ -1,0 +1,179 @@
+"""``fdlab estimate``: EKF/UKF estimation of α and D̄ from noisy encoder speeds."""
+
+from __future__ import annotations
+
+import argparse
+
+from ._common import emit_json
+
+HELP = "estimate α and D̄ with a filterpy EKF or UKF (start-up or whole-life scenario)"
+
+SCENARIOS = ("startup", "life")
+FILTER_CHOICES = ("ekf", "ukf")
+FORMULATIONS = ("known", "unknown")
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--filter", default="ukf", help="ekf or ukf (default ukf)")
+    p.add_argument("--scenario", default="startup", help="startup (default) or life")
+    p.add_argument(
+        "--formulation",
+        default=None,
+        help="known (state D) or unknown (state α, random walk) wear law; "
+        "default: unknown for startup, known for life",
+    )
+    p.add_argument(
+        "--runs", default=None, metavar="N", help="Monte Carlo runs (startup 50, life 1)"
+    )
+    p.add_argument("--seed", default="0", metavar="S", help="root seed (int >= 0, default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="save a figure (PNG)")
+
+
+def _int(text: str, name: str, lo: int, hi: int) -> int:
+    try:
+        v = int(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {text!r}") from None
+    if not lo <= v <= hi:
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {v}")
+    return v
+
+
+def _choice(value: str, name: str, allowed: tuple[str, ...]) -> str:
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    kind = _choice(args.filter, "--filter", FILTER_CHOICES)
+    scenario = _choice(args.scenario, "--scenario", SCENARIOS)
+    form = args.formulation or ("unknown" if scenario == "startup" else "known")
+    form = _choice(form, "--formulation", FORMULATIONS)
+    seed = _int(args.seed, "--seed", 0, 2**63 - 1)
+    if scenario == "startup":
+        runs = _int(args.runs or "50", "--runs", 1, 10000)
+        out = _startup(kind, form, runs, seed, args.plot)
+    else:
+        runs = _int(args.runs or "1", "--runs", 1, 100)
+        out = _life(kind, form, runs, seed, args.plot)
+    if args.plot:
+        out["plot"] = args.plot
+    if args.json:
+        emit_json(out)
+    else:
+        for key in (
+            "scenario",
+            "filter",
+            "formulation",
+            "runs",
+            "alpha_true",
+            "alpha_hat",
+            "alpha_rel_error",
+            "dbar_rmse",
+            "nees_mean",
+            "us_per_step",
+        ):
+            if key in out:
+                print(f"{key}: {out[key]}")
+    return 0
+
+
+def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
+    from ..consistency import BURN_IN, baseline_study, startup_study
+    from ..tracking import STARTUP
+
+    study = startup_study(kind, form, runs, seed, STARTUP)
+    s = study.summary(at_time=STARTUP.duration)
+    base = baseline_study(runs, seed, STARTUP)
+    if plot:
+        from ..plots.estimation import startup_figure
+
+        startup_figure(study, t_max=0.3).savefig(plot, dpi=120)
+    return {
+        "scenario": "startup",
+        "state_dim": 3,
+        "state_names": _names(form),
+        "dbar_true_initial": STARTUP.dbar_true,
+        "prior_alpha": 10.0 * (1 - STARTUP.prior_dbar),
+        "prior_sigma_alpha": 10.0 * STARTUP.prior_sigma_dbar,
+        "nees_burn_in_s": BURN_IN,
+        **s,
+        "baseline_eq24": {
+            k: base[k] for k in ("alpha_hat", "alpha_rel_error", "alpha_rmse", "dbar_rmse")
+        },
+    }
+
+
+def _names(form: str) -> list[str]:
+    from ..discrete import STATE_NAMES
+
+    return list(STATE_NAMES[form])
+
+
+def _life(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
+    import time
+
+    import numpy as np
+
+    from ..estimation import FilterConfig
+    from ..tracking import LIFE, run_life
+
+    sc = LIFE
+    if form == "unknown":
+        from dataclasses import replace
+
+        sc = replace(LIFE, q_third_coast=1e-6)
+    cfg = FilterConfig(kind, form)
+    tracks = []
+    wall0 = time.perf_counter()
+    for child in np.random.SeedSequence(seed).spawn(runs):
+        tracks.append(run_life(cfg, sc, np.random.default_rng(child)))
+    wall = time.perf_counter() - wall0
+    if plot:
+        from ..plots.estimation import life_tracking_figure
+
+        life_tracking_figure(tracks[0]).savefig(plot, dpi=120)
+    rmse = [t.dbar_rmse() for t in tracks]
+    nees = []
+    for t in tracks:
+        first = int(t.startup_ends[0]) if t.startup_ends.size else 0
+        mask = (t.kind == 1) & (np.arange(t.t.size) > first)
+        nees.append(t.nees()[mask])
+    last = tracks[0].startup_ends[-1]
+    tr0 = tracks[0]
+    return {
+        "scenario": "life",
+        "filter": kind,
+        "formulation": form,
+        "state_dim": 3,
+        "state_names": _names(form),
+        "runs": runs,
+        "life_h": tr0.failure_time / 3600.0 if tr0.failure_time else None,
+        "dbar_rmse": float(np.mean(rmse)),
+        "dbar_rmse_max": float(np.max(rmse)),
+        "dbar_abs_error_max_after_first_start": float(
+            max(np.abs(t.dbar_hat - t.dbar_true)[t.startup_ends[0] :].max() for t in tracks)
+        ),
+        "alpha_true": float(tr0.alpha_true[last]),
+        "alpha_hat": float(tr0.alpha_hat[last]),
+        "alpha_rel_error": float(
+            (tr0.alpha_hat[last] - tr0.alpha_true[last]) / tr0.alpha_true[last]
+        ),
+        "alpha_at_h": float(tr0.t[last] / 3600.0),
+        "nees_mean": float(np.mean(np.concatenate(nees))),
+        "nees_burn_in": "first start-up window",
+        "us_per_step": float(np.mean([t.us_per_step for t in tracks])),
+        "filter_compute_s": float(np.mean([t.wall_s for t in tracks])),
+        "wall_s": wall / runs,
+        "updates": int(tr0.n_updates),
+        "gated": int(tr0.n_gated),
+        "design": {
+            "window_on_s": [sc.window_on_min, sc.window_on_max],
+            "window_on_rule": "3 tau2(alpha_hat), clipped",
+            "window_off_s": sc.window_off,
+            "coarse_interval_s": sc.coarse_interval,
+            "block_samples": sc.block_samples,
+        },
+    }
