@@ -216,10 +216,11 @@ contact), and the slow manifold in between.
     ),
     code(
         """
-reduced = course.reduced_duty_cycle_life(20.0, t_high=10_000.0, t_low=10.0)
-print(f"reduced model: failure at {reduced.failure_time_h:.3f} h after {reduced.n_cycles} cycles "
-      f"({100 * (reduced.failure_time / duty.failure_time - 1):+.2f} % vs the full model); "
-      f"sharp stages deposit {reduced.sharp:.0f} of {reduced.sharp + reduced.smooth:.0f} units")
+two_scale = course.reduced_duty_cycle_life(20.0, t_high=10_000.0, t_low=10.0)
+print(f"reduced model: failure at {two_scale.failure_time_h:.3f} h after {two_scale.n_cycles} "
+      f"cycles ({100 * (two_scale.failure_time / duty.failure_time - 1):+.2f} % vs the full "
+      f"model); sharp stages deposit {two_scale.sharp:.0f} of "
+      f"{two_scale.sharp + two_scale.smooth:.0f} units")
 """
     ),
     md(
@@ -229,6 +230,26 @@ simulation's 96.505 h, and attributes 602 of the 990 units to the sharp stages (
 budget above: 605). The two-time-scale picture is quantitatively right: **a duty-cycle life is
 a sum of sharp-stage increments that grow as α falls, plus the slow manifold.** The residual
 0.3 % comes from freezing α during each 5-s restart and 10-s stop.
+
+`fdlab.reduced`, the reduced model behind the Monte Carlo of notebook 03, refines the same idea:
+it tabulates the sharp-stage increments once over α (a few seconds) and integrates the slow
+manifold in closed form, so that each further life costs milliseconds:
+"""
+    ),
+    code(
+        """
+from fdlab import reduced
+
+t_fast, _ = reduced.lives([duty.params], [duty.schedule])
+print(f"fdlab.reduced: failure at {t_fast[0] / HOUR:.3f} h "
+      f"({100 * (t_fast[0] / duty.failure_time - 1):+.2f} % vs the full model)")
+"""
+    ),
+    md(
+        r"""
+**Reading it.** 96.457 h, 0.05 % before the full model: with tabulated increments the
+two-time-scale model is as accurate as the paper's figure can be read, which is what makes
+thousands of Monte Carlo lives affordable.
 
 ## Two time scales, and why the simulator integrates segment by segment
 """
