@@ -191,8 +191,10 @@ Each notebook runs in well under 90 s on a 2-core machine.
 
 **On a fresh Colab-like kernel** the first code cell of every notebook installs `fdlab` when
 it is missing (`pip install -e ..`, i.e. the checkout the notebook sits in). So clone the
-repository first and open the notebook from its `notebooks/` folder; restart the kernel once
-if the install cell had to run.
+repository first and open the notebook from its `notebooks/` folder. A running Python does not
+see a package installed in editable mode during its own run, so the first time the cell installs
+fdlab it ends with `ModuleNotFoundError`: restart the kernel and run the notebook again (from
+then on `import fdlab` simply succeeds).
 
 **Outputs are not stored in git.** Notebooks are committed with no outputs and no execution
 counts. Install the git filter once per clone, and git strips outputs as you commit:
