@@ -3,7 +3,7 @@
 Each figure is a small computation returning numbers; :func:`reproduce` runs them all,
 writes the PNGs (``fig05.png`` … ``fig13.png``), ``numbers.json`` and ``report.md`` that
 puts every published claim beside fdlab's number. The Monte Carlo figures (12, 13) come
-from :mod:`fdlab.montecarlo` when that module is installed.
+from :mod:`fdlab.mcpaper` (100 runs each, as in the paper).
 """
 
 from __future__ import annotations
@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import math
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,6 +33,7 @@ __all__ = [
     "step_life",
     "square_life",
     "figure_numbers",
+    "monte_carlo_figure",
     "reproduce",
 ]
 
@@ -300,25 +300,48 @@ def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
     for fig in ("fig12", "fig13"):
         stats = numbers.get(fig, {}).get("failure_time_h")
         if stats:
+            ref = numbers[fig]["reference_failure_time_h"]
+            inside = "inside" if numbers[fig]["reference_inside_5_95"] else "OUTSIDE"
             lines.append(
                 f"- {fig.capitalize()}: {stats['runs']} runs, failure time mean {stats['mean']:.2f} h, "
-                f"std {stats['std']:.2f} h, 5–95% [{stats['p5']:.2f}, {stats['p95']:.2f}] h."
+                f"std {stats['std']:.2f} h, 5–95% [{stats['p5']:.2f}, {stats['p95']:.2f}] h; the "
+                f"fixed-parameter run ({ref:.2f} h) is {inside} the 5–95% band."
             )
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def _monte_carlo_figures(
-    quick: bool, seed: int, progress: bool
-) -> list[tuple[str, Callable[[], tuple[dict[str, Any], Any]]]]:
-    """Fig. 12/13 studies from :mod:`fdlab.montecarlo`, if available (see that module)."""
-    try:
-        from . import montecarlo
-    except ImportError:  # pragma: no cover - the Monte Carlo layer is optional
-        return []
-    hook = getattr(montecarlo, "paper_figures", None)
-    if hook is None:
-        return []
-    return hook(quick=quick, seed=seed, progress=progress)
+MC_RUNS = 100
+"""Runs per Monte Carlo figure, as in the paper (Figs. 12–13); ``quick`` uses 20."""
+
+
+def monte_carlo_figure(
+    mode: str, *, quick: bool = False, seed: int = 2016, progress: bool = False
+) -> tuple[dict[str, Any], Any]:
+    """Fig. 12 (``mode="internal"``) or Fig. 13 (``"external"``): numbers and fan Figure.
+
+    The numbers are ``{"failure_time_h": {mean, std, p5, p50, p95, runs}, "failed_runs",
+    "reference_failure_time_h", "reference_inside_5_95"}``; the full model is used (the
+    reduced model is validated against it in :mod:`fdlab.reduced`).
+    """
+    from . import mcpaper
+    from .plots.montecarlo import fan_figure
+
+    runs = 20 if quick else MC_RUNS
+    # distinct, reproducible streams for the two figures from one user seed
+    fig_seed = seed * 2 + (0 if mode == "internal" else 1)
+    result = mcpaper.paper_fan_study(mode, runs, fig_seed, progress=progress)
+    stats = mcpaper.summary(result)
+    ref_h = result.reference["failure_time"] / HOUR
+    numbers = {
+        "failure_time_h": stats,
+        "failed_runs": int(runs - stats["runs"]),
+        "reference_failure_time_h": ref_h,
+        "reference_inside_5_95": bool(stats["p5"] <= ref_h <= stats["p95"]),
+        "seed": fig_seed,
+    }
+    label = "Fig. 12 — internal randomness (m, b)" if mode == "internal" else (
+        "Fig. 13 — external randomness (th, tl)")
+    return numbers, fan_figure(result, title=f"{label}, {runs} runs")
 
 
 def reproduce(
@@ -346,8 +369,8 @@ def reproduce(
         fig.savefig(path, dpi=110)
         files.append(path.name)
     if monte_carlo:
-        for name, study in _monte_carlo_figures(quick, seed, progress):
-            nums, fig = study()
+        for name, mode in (("fig12", "internal"), ("fig13", "external")):
+            nums, fig = monte_carlo_figure(mode, quick=quick, seed=seed, progress=progress)
             numbers[name] = nums
             path = out / f"{name}.png"
             fig.savefig(path, dpi=110)

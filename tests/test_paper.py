@@ -48,3 +48,14 @@ def test_reproduce_quick_writes_the_files(tmp_path):
     assert on_disk["fig11"]["alpha_never_negative"] is True
     report = (tmp_path / "report.md").read_text()
     assert "96.7" in report and "artifact" in report and "DIFFERS" not in report
+
+
+def test_monte_carlo_figure_numbers_contract():
+    nums, fig = paper.monte_carlo_figure("internal", quick=True, seed=3)
+    stats = nums["failure_time_h"]
+    assert set(stats) == {"mean", "std", "p5", "p50", "p95", "runs"}
+    assert stats["runs"] == 20 and nums["failed_runs"] == 0
+    assert stats["p5"] < stats["p50"] < stats["p95"]
+    # the fixed-parameter life (≈ 96.5 h) is a typical unit of the internal population
+    assert 70.0 < stats["mean"] < 130.0 and nums["reference_inside_5_95"]
+    assert fig.axes
