@@ -1,0 +1,187 @@
+"""The closed loop against the nonlinear drive: sampled stages, the quasi-steady shortcut,
+whole lives and the floors of issue 6."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from fdlab import closedloop as L
+from fdlab import controller as C
+from fdlab import inputs, model
+from fdlab.cli import main
+from fdlab.params import PAPER
+from fdlab.simulate import simulate
+
+PAPER_SQUARE = inputs.square(20.0, 10000.0, 10.0)
+
+
+@pytest.fixture(scope="module")
+def ctrl():
+    return C.design_pi()
+
+
+@pytest.fixture(scope="module")
+def open_loop():
+    return L.open_loop_life(PAPER_SQUARE)
+
+
+@pytest.fixture(scope="module")
+def adaptive(ctrl):
+    return L.closed_loop_life(PAPER_SQUARE, ctrl, L.DEFAULT_POLICY)
+
+
+def test_discretisation_equals_van_loan_expm():
+    """The closed-form ZOH coefficients against scipy's expm of Van Loan's block matrix."""
+    d = L._Discretiser(PAPER, 0.01)
+    for alpha in (10.0, 1.0, 0.1):
+        phi0, phi1, W, s0, s1 = d.get(alpha)
+        F, h = d.matrix(alpha), 0.01
+        q = np.array([PAPER.r1, -PAPER.r2, 0.0])
+        M = np.zeros((6, 6))
+        M[:3, :3], M[:3, 3:], M[3:, 3:] = -F.T, np.outer(q, q), F
+        E = expm(M * h)
+        N = np.zeros((6, 6))
+        N[:3, :3], N[:3, 3:] = F, np.eye(3)
+        S = expm(N * h)[:3, 3:]
+        assert np.array([phi0, phi1]) == pytest.approx(E[3:5, 3:], rel=1e-12, abs=1e-14)
+        assert np.reshape(W, (3, 3)) == pytest.approx(E[3:, 3:].T @ E[:3, 3:], rel=1e-10, abs=1e-16)
+        assert np.array([s0, s1]) == pytest.approx(S[:2], rel=1e-12, abs=1e-16)
+
+
+@pytest.mark.parametrize("accel", [0.1, math.inf])
+def test_sampled_stage_matches_solve_ivp_replay(ctrl, accel):
+    """Replay the controller's held current through the core simulator (solve_ivp on the
+    nonlinear model): same speeds and the same wear, soft and hard starts."""
+    v0 = C.nominal_speed()
+    d0 = 300.0
+    st, rec, _ = L.sharp_stage(
+        L.LoopState(deterioration=d0), ctrl, PAPER, target=v0, duration=60.0, i_max=25.0,
+        rate_up=accel, rate_down=1.0, record=True,
+    )
+    sched = inputs.from_arrays(rec.t, rec.current, "previous")
+    res = simulate(sched, PAPER, t_end=st.t, initial_state=(0, 0, d0), t_eval=np.append(rec.t[1:], st.t),
+                   rtol=1e-10, atol=(1e-9, 1e-10, 1e-9))
+    assert st.deterioration - d0 == pytest.approx(res.deterioration[-1] - d0, rel=2e-4)
+    assert np.max(np.abs(res.omega_wheel[1:-1] - rec.omega_wheel[1:])) < 1e-3
+    assert st.omega_wheel == pytest.approx(res.omega_wheel[-1], rel=1e-6)
+
+
+def test_soft_start_and_coast_stop_cut_the_sharp_wear(ctrl):
+    """Hard start and stop cost several units of D; the soft start and coast-rate stop ≪ 1."""
+    v0 = C.nominal_speed()
+    wear = {}
+    for name, pol in (("hard", C.OPEN_LOOP_LIKE), ("soft", L.SOFT_ONLY)):
+        st, _, _ = L.sharp_stage(L.LoopState(), ctrl, PAPER, target=v0, duration=90.0, i_max=25.0,
+                                 rate_up=pol.accel, rate_down=pol.decel_limit(v0), settle=(2e-3, 1.0))
+        d1 = st.deterioration
+        st2, _, _ = L.sharp_stage(st, ctrl, PAPER, target=0.0, duration=10.0, i_max=25.0,
+                                  rate_up=pol.accel, rate_down=pol.decel_limit(v0))
+        wear[name] = (d1, st2.deterioration - d1)
+    # the PI with a reference step and a 25 A limit starts almost as hard as the open
+    # loop's 20 A step (≈ 6.4) and its stop (current to 0) is the open loop's (≈ 6.3)
+    assert wear["hard"][0] > 4.0 and wear["hard"][1] == pytest.approx(6.3, abs=0.3)
+    assert wear["soft"][0] < 0.25 and wear["soft"][1] < 0.01
+
+
+def test_quasi_steady_shortcut_matches_full_sampling(ctrl):
+    """Three whole cycles (on 600 s, off 10 s) from D̄ = 0.5: fully sampled at 100 Hz
+    against sampled starts/stops + quasi-steady smooth stages. Wear, distance, energy
+    agree to 0.5 %."""
+    pol = L.DEFAULT_POLICY
+    v0 = C.nominal_speed()
+    d0 = PAPER.deterioration_at(0.5)
+    alpha = float(PAPER.alpha(d0))
+    i0 = float(C.steady_current(v0 * 0.97, alpha, PAPER))
+    w1, w2 = model.steady_state(i0, alpha, PAPER)
+    start = L.LoopState(float(w1), float(w2), d0, ctrl.bumpless_integral(i0, v0 * 0.97, v0 * 0.97), v0 * 0.97, i0)
+    totals = {}
+    for mode in ("full", "shortcut"):
+        tot = L._Totals()
+        st = start
+        for _ in range(3):
+            x = st.deterioration / PAPER.d_max
+            kw = dict(target=pol.speed_reference(v0, x), i_max=pol.i_max(x), rate_up=pol.accel,
+                      rate_down=pol.decel_limit(v0), _totals=tot)
+            t_on_end = st.t + 600.0
+            if mode == "full":
+                st, _, _ = L.sharp_stage(st, ctrl, PAPER, duration=600.0, **kw)
+            else:
+                st, _, _ = L.sharp_stage(st, ctrl, PAPER, duration=600.0, settle=(2e-3, 1.0), **kw)
+                st, _, _ = L.smooth_stage(st, ctrl, pol, PAPER, duration=t_on_end - st.t, v_nominal=v0,
+                                          dbar_feedback=None, _totals=tot)
+            st, _, _ = L.sharp_stage(st, ctrl, PAPER, target=0.0, duration=10.0, i_max=pol.i_max(x),
+                                     rate_up=pol.accel, rate_down=pol.decel_limit(v0), _totals=tot)
+        totals[mode] = (tot.wear, tot.distance, tot.energy, st.deterioration)
+    full, short = totals["full"], totals["shortcut"]
+    assert short[0] == pytest.approx(full[0], rel=5e-3)
+    assert short[1] == pytest.approx(full[1], rel=1e-4)
+    assert short[2] == pytest.approx(full[2], rel=1e-3)
+
+
+def test_controller_rate_does_not_change_the_soft_start_wear(ctrl):
+    v0 = C.nominal_speed()
+    wear = []
+    for dt in (0.01, 0.001):
+        c = C.design_pi(dt=dt)
+        st, _, _ = L.sharp_stage(L.LoopState(), c, PAPER, target=v0, duration=60.0, i_max=25.0,
+                                 rate_up=0.1, rate_down=1.0)
+        wear.append(st.deterioration)
+    assert wear[0] == pytest.approx(wear[1], rel=0.02)
+
+
+def test_open_loop_baseline(open_loop):
+    assert open_loop.life_h == pytest.approx(96.5, abs=0.2)
+    # distance: 35 cycles at ≈ 4.7 m/s
+    assert open_loop.distance_per_cycle_km == pytest.approx(4.71 * 10000 / 1e3, rel=0.01)
+
+
+def test_floor_true_feedback(open_loop, adaptive):
+    """Issue 6: life ≥ 3× the open loop at ≥ 97 % of its distance per cycle."""
+    assert adaptive.life_h / open_loop.life_h >= 3.0
+    assert adaptive.distance_per_cycle_km / open_loop.distance_per_cycle_km >= 0.97
+    assert adaptive.sharp_wear_fraction < 0.05  # the soft stages removed the sharp wear
+    assert np.all(adaptive.history["i_max"] <= L.DEFAULT_POLICY.i_max0)
+    assert np.all(np.diff(adaptive.history["dbar"]) > 0)
+
+
+@pytest.mark.slow
+def test_stop_within_the_off_phase_cannot_reach_3x(ctrl, open_loop):
+    """Physics check: a full stop in ≈ 8 s costs ≥ (J2·ω0/r2)²/(α·T) per cycle, which caps
+    the life near 2.7× — why the adaptive stop decelerates at the coast-down rate."""
+    r = L.closed_loop_life(PAPER_SQUARE, ctrl, L.SOFT_ONLY.with_values(decel=0.6))
+    assert 2.3 < r.life_h / open_loop.life_h < 3.0
+
+
+@pytest.mark.slow
+def test_floor_estimated_feedback(ctrl, open_loop, adaptive):
+    """With the UKF's D̄̂ in the loop the life gain is ≥ 90 % of the true-feedback gain."""
+    est = L.closed_loop_life(PAPER_SQUARE, ctrl, L.DEFAULT_POLICY, feedback="estimated", seed=1)
+    gain_true = adaptive.life_h / open_loop.life_h - 1.0
+    gain_est = est.life_h / open_loop.life_h - 1.0
+    assert gain_est >= 0.9 * gain_true
+    assert est.distance_per_cycle_km / open_loop.distance_per_cycle_km >= 0.97
+    err = est.history["dbar_feedback"][5:] - est.history["dbar"][5:]
+    assert np.max(np.abs(err)) < 0.15
+
+
+def test_cli_json_contract(capsys):
+    assert main(["control", "--scenario", "paper-square", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("open_loop", "adaptive"):
+        assert {"life_h", "distance_km", "energy_kJ"} <= set(data[key])
+    assert data["life_ratio"] >= 3.0 and data["distance_ratio"] >= 0.97
+    assert data["controller"]["margins"][0]["phase_margin_deg"] >= 60.0
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["--feedback", "psychic"], ["--scenario", "moon"], ["--derate", "k_speed=2"],
+     ["--derate", "banana=1"], ["--rate", "1"]],
+)
+def test_cli_bad_input_exits_2(args, capsys):
+    assert main(["control", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "Traceback" not in err
