@@ -241,10 +241,19 @@ The commands available in this installation:
             """
 import subprocess, sys
 
-cli = subprocess.run([sys.executable, "-m", "fdlab", "--help"], capture_output=True, text=True)
-print(cli.stdout or cli.stderr)
+def fdlab_cli(*args):  # run the `fdlab` command and show what it prints
+    out = subprocess.run([sys.executable, "-m", "fdlab", *args], capture_output=True, text=True)
+    print(out.stdout or out.stderr)
+
+fdlab_cli("--help")
 """
         ),
+        md(
+            """
+And the exercises with their status (this notebook runs in `notebooks/`, hence `--root`):
+"""
+        ),
+        code('fdlab_cli("check", "--list", "--root", "../exercises")'),
         md(
             """
 ## Recap
