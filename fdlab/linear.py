@@ -72,6 +72,13 @@ __all__ = [
     "pole_migration",
     "dc_gains",
     "steady_state_slopes",
+    "BODE_OUTPUTS",
+    "default_frequencies",
+    "frequency_responses",
+    "ChannelSummary",
+    "channel_summary",
+    "StepComparison",
+    "compare_small_steps",
 ]
 
 Array = NDArray[np.float64]

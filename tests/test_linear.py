@@ -269,3 +269,18 @@ def test_cli_module_does_not_import_control_or_matplotlib():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "[]", out.stderr
+
+
+# --- figures --------------------------------------------------------------------------------
+def test_figures_build_with_the_expected_content():
+    from fdlab.plots import linear as figs
+
+    pm = linear.pole_migration(20.0, [0.0, 0.5, 0.9])
+    fig = figs.pole_migration_figure(pm)
+    ax_m = fig.axes[0]
+    np.testing.assert_allclose(ax_m.lines[1].get_ydata(), -pm.mechanical[:, 1])
+    frs = {o: linear.frequency_responses(20.0, [0.0, 0.9], o) for o in linear.BODE_OUTPUTS}
+    bode = figs.bode_figure(frs, ["new", "worn"])
+    assert len(bode.axes) == 6 and len(bode.axes[0].lines) >= 2
+    c = linear.compare_small_steps(20.0, 0.5, steps=(0.05, 0.1), t_end=1.0, n_points=101)
+    assert len(figs.step_comparison_figure(c).axes) == 3

@@ -99,3 +99,18 @@ def test_gramian_bad_input(bad):
 def test_mode_is_validated():
     with pytest.raises(ValueError, match="mode"):
         ob.observability_vs_dbar(20.0, [0.1], mode="transient")
+
+
+def test_observability_figure_plots_the_bounds():
+    from fdlab.plots.linear import observability_figure
+
+    grid = [0.0, 0.5]
+    fig = observability_figure(
+        grid,
+        ob.observability_vs_dbar(20.0, grid),
+        ob.observability_vs_dbar(20.0, grid, mode="startup"),
+        ob.crb_vs_dbar(20.0, grid),
+        ob.crb_vs_dbar(20.0, grid, mode="startup"),
+    )
+    steady_line, start_line = fig.axes[1].lines[:2]
+    assert np.all(steady_line.get_ydata() > 10 * start_line.get_ydata())
