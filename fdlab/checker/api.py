@@ -128,7 +128,10 @@ def close(got: Any, want: Any, *, rtol: float, atol: float = 0.0, what: str = "t
 
 
 def check(
-    name: str, points: float, results: Results, test: Callable[[], bool | str | None],
+    name: str,
+    points: float,
+    results: Results,
+    test: Callable[[], bool | str | None],
     message: str,
 ) -> CheckResult:
     """Run one check and turn the outcome into a :class:`CheckResult`.

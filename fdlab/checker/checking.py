@@ -17,6 +17,7 @@ import tempfile
 import threading
 import time
 import types
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -101,13 +102,16 @@ def check_exercise(
             result.message = f"no file at {student_path}"
             result.checks = mod.evaluate(calls, api.Results(None, result.message))
             return result
-        outcome = run_student(
-            student_path,
-            [c.wire() for c in calls],
-            forbidden=tuple(getattr(mod, "FORBIDDEN", ())),
-            limits=limits,
-        )
-        tampered = guard.restore()
+        token = guard.begin()
+        try:
+            outcome = run_student(
+                student_path,
+                [c.wire() for c in calls],
+                forbidden=tuple(getattr(mod, "FORBIDDEN", ())),
+                limits=limits,
+            )
+        finally:
+            tampered = guard.end(token)
         result.output = outcome.output
         if tampered:
             result.message = (
@@ -145,22 +149,33 @@ class SelfTestRow:
 
 
 def self_test(
-    exercises: tuple[Exercise, ...] = EXERCISES, *, seed: int | None = None,
+    exercises: tuple[Exercise, ...] = EXERCISES,
+    *,
+    seed: int | None = None,
     limits: Limits | None = None,
+    jobs: int | None = None,
 ) -> list[SelfTestRow]:
     """Check every pristine student file (must ``fail``) and reference solution (``pass``).
 
     Both are copied under the student file's name into a temporary folder first, so
-    the check sees exactly what a student would hand in.
+    the check sees exactly what a student would hand in. ``jobs`` checks run at once
+    (default: the number of CPUs); rows come back in registry order.
     """
-    rows = []
+    for ex in exercises:  # load every check before running any student code
+        load_check(ex)
     with tempfile.TemporaryDirectory(prefix="fdlab-selftest-") as tmp:
+        tasks = []
         for ex in exercises:
-            verdicts = []
             for kind, src in (("pristine", ex.pristine), ("solution", ex.solution)):
                 d = Path(tmp, kind, ex.name)
                 d.mkdir(parents=True)
                 shutil.copyfile(src, d / ex.student_file)
-                verdicts.append(check_exercise(ex, d / ex.student_file, seed=seed, limits=limits))
-            rows.append(SelfTestRow(ex.name, *verdicts))
-    return rows
+                tasks.append((ex, d / ex.student_file))
+        workers = max(1, jobs or os.cpu_count() or 1)
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            verdicts = list(
+                pool.map(lambda t: check_exercise(t[0], t[1], seed=seed, limits=limits), tasks)
+            )
+    return [
+        SelfTestRow(ex.name, verdicts[2 * k], verdicts[2 * k + 1]) for k, ex in enumerate(exercises)
+    ]

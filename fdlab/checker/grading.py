@@ -30,8 +30,17 @@ from .verdict import ExerciseResult
 
 __all__ = ["GradeReport", "grade", "CSV_FIELDS", "find_submissions"]
 
-CSV_FIELDS = ("student", "exercise", "status", "score", "max_score", "checks_passed",
-              "checks_total", "message", "wall_s")
+CSV_FIELDS = (
+    "student",
+    "exercise",
+    "status",
+    "score",
+    "max_score",
+    "checks_passed",
+    "checks_total",
+    "message",
+    "wall_s",
+)
 
 
 @dataclass
@@ -55,20 +64,32 @@ class GradeReport:
 
 def csv_row(student: str, r: ExerciseResult) -> dict[str, Any]:
     return {
-        "student": student, "exercise": r.name, "status": r.status, "score": r.score,
-        "max_score": r.max_score, "checks_passed": sum(c.status == "pass" for c in r.checks),
-        "checks_total": len(r.checks), "message": r.message, "wall_s": round(r.wall_s, 3),
+        "student": student,
+        "exercise": r.name,
+        "status": r.status,
+        "score": r.score,
+        "max_score": r.max_score,
+        "checks_passed": sum(c.status == "pass" for c in r.checks),
+        "checks_total": len(r.checks),
+        "message": r.message,
+        "wall_s": round(r.wall_s, 3),
     }
 
 
-def find_submissions(root: Path) -> tuple[list[tuple[str, Exercise, Path]], list[str]]:
-    """Every (student, exercise, file) of the layout, and the folders that were skipped."""
+def find_submissions(
+    root: Path, exclude: tuple[Path, ...] = ()
+) -> tuple[list[tuple[str, Exercise, Path]], list[str]]:
+    """Every (student, exercise, file) of the layout, and the folders that were skipped.
+
+    ``exclude``: folders that are not students (e.g. the JSON report folder).
+    """
+    excluded = {p.resolve() for p in exclude}
     if not root.is_dir():
         raise ValueError(f"SUBMISSIONS_DIR must be an existing folder, got {str(root)!r}")
     known = {ex.name for ex in EXERCISES}
     tasks, skipped = [], []
     for student_dir in sorted(p for p in root.iterdir() if p.is_dir()):
-        if student_dir.name.startswith((".", "_")):
+        if student_dir.name.startswith((".", "_")) or student_dir.resolve() in excluded:
             continue
         for sub in sorted(p for p in student_dir.iterdir() if p.is_dir()):
             if sub.name not in known and not sub.name.startswith((".", "_")):
@@ -79,9 +100,14 @@ def find_submissions(root: Path) -> tuple[list[tuple[str, Exercise, Path]], list
 
 
 def grade(
-    submissions: str | os.PathLike[str], *, jobs: int = 1, seed: int = 0,
-    limits: dict[str, Limits] | None = None, out_csv: Path | None = None,
-    json_dir: Path | None = None, progress=None,
+    submissions: str | os.PathLike[str],
+    *,
+    jobs: int = 1,
+    seed: int = 0,
+    limits: dict[str, Limits] | None = None,
+    out_csv: Path | None = None,
+    json_dir: Path | None = None,
+    progress=None,
 ) -> GradeReport:
     """Check every submission with the same ``seed``.
 
@@ -100,7 +126,9 @@ def grade(
     progress : callable, optional
         ``progress(student, result)`` after each check.
     """
-    tasks, skipped = find_submissions(Path(submissions))
+    tasks, skipped = find_submissions(
+        Path(submissions), tuple(p for p in (json_dir,) if p is not None)
+    )
     report = GradeReport(skipped=skipped, seed=seed)
     remaining: dict[str, int] = {}
     for student, _ex, _p in tasks:
@@ -144,4 +172,14 @@ def grade(
     finally:
         if fh is not None:
             fh.close()
+    if out_csv is not None:  # complete: rewrite in a stable order (student, course order)
+        order = {ex.name: k for k, ex in enumerate(EXERCISES)}
+        tmp = out_csv.with_suffix(".csv.tmp")
+        with open(tmp, "w", newline="", encoding="utf-8") as fh2:
+            w = csv.DictWriter(fh2, fieldnames=CSV_FIELDS)
+            w.writeheader()
+            for student in sorted(report.rows):
+                for r in sorted(report.rows[student].values(), key=lambda r: order[r.name]):
+                    w.writerow(csv_row(student, r))
+        os.replace(tmp, out_csv)
     return report

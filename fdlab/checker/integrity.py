@@ -1,28 +1,35 @@
 """Protect the checker's own files from the code it runs.
 
 Student code runs as the same user, so it could edit an exercise's ``check.py``, its
-reference solution or pristine file, or the checker itself. :class:`Guard` keeps the
-bytes of every file under ``fdlab/checker`` and ``fdlab/exercises_data`` from when the
-checker started; after each student run, :meth:`Guard.restore` puts back every changed or
-deleted file, removes new ones, and says which it touched. Other fdlab modules (the
-reference implementations) are only watched: a change is reported, not undone (the
-checker imported them before running any student code, so its references are safe).
+reference solution or pristine file, or the checker itself. :class:`Guard` brackets every
+student run: :meth:`Guard.begin` records the bytes of every file under ``fdlab/checker``
+and ``fdlab/exercises_data`` (re-reading only what changed since the last run, so a
+course author's edits between runs are kept); :meth:`Guard.end` puts back every file
+changed or deleted during the run, removes new ones, and says which it touched. With
+runs in parallel (``fdlab grade --jobs``), the baseline is refreshed only when no run is
+active, and a change is reported to every run that overlapped it.
+
+The other fdlab modules the checker has imported (the reference implementations) are
+only watched: a change made during a run is reported, not undone (the checker imported
+them before running any student code, so the references it uses are safe).
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
+import sys
 import threading
 from pathlib import Path
 
 __all__ = ["Guard"]
 
 _PACKAGE = Path(__file__).resolve().parent.parent
+Stat = tuple[int, int]
 
 
-def _walk(root: Path) -> dict[str, tuple[int, int]]:
-    out: dict[str, tuple[int, int]] = {}
+def _walk(root: Path) -> dict[str, Stat]:
+    out: dict[str, Stat] = {}
     for dirpath, _dirs, files in os.walk(root):
         for f in files:
             p = os.path.join(dirpath, f)
@@ -34,32 +41,75 @@ def _walk(root: Path) -> dict[str, tuple[int, int]]:
     return out
 
 
+def _stat(p: str) -> Stat | None:
+    try:
+        st = os.stat(p)
+    except OSError:
+        return None
+    return (st.st_size, st.st_mtime_ns)
+
+
 class Guard:
-    """Snapshot of the checker's files; ``restore()`` after every student run."""
+    """Bracket student runs: ``token = begin()``, run, ``changed = end(token)``."""
 
     def __init__(self, package: Path = _PACKAGE) -> None:
+        self.package = package
         self.protected = [package / "checker", package / "exercises_data"]
         self._lock = threading.Lock()
+        self._active = 0
+        self._stats: dict[str, Stat] = {}
         self._bytes: dict[str, bytes] = {}
-        self._stats: dict[str, tuple[int, int]] = {}
-        for root in self.protected:
-            for p, st in _walk(root).items():
-                self._stats[p] = st
-                if "__pycache__" not in p:
-                    self._bytes[p] = Path(p).read_bytes()
-        self._watched = {
-            str(p): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in package.rglob("*.py")
-            if not any(str(p).startswith(str(r)) for r in self.protected)
-        }
+        self._refresh()
 
-    def restore(self) -> list[str]:
-        """Undo changes to protected files; return the paths that had been changed."""
+    def _now(self) -> dict[str, Stat]:
+        now: dict[str, Stat] = {}
+        for root in self.protected:
+            now.update(_walk(root))
+        return now
+
+    def _refresh(self) -> None:
+        now = self._now()
+        for p, st in now.items():
+            if self._stats.get(p) != st and "__pycache__" not in p:
+                try:
+                    self._bytes[p] = Path(p).read_bytes()
+                except OSError:
+                    continue
+        for p in set(self._stats) - set(now):
+            self._bytes.pop(p, None)
+        self._stats = now
+
+    def watched(self) -> dict[str, str]:
+        """Digests of the fdlab modules the checker has imported (its references), now."""
+        out = {}
+        for mod in list(sys.modules.values()):
+            f = getattr(mod, "__file__", None)
+            if (
+                not f
+                or not f.startswith(str(self.package))
+                or any(f.startswith(str(r)) for r in self.protected)
+            ):
+                continue
+            try:
+                out[f] = hashlib.sha256(Path(f).read_bytes()).hexdigest()
+            except OSError:
+                out[f] = ""
+        return out
+
+    def begin(self) -> dict[str, str]:
+        """Call right before a student run; returns the token for :meth:`end`."""
+        with self._lock:
+            if self._active == 0:
+                self._refresh()
+            self._active += 1
+        return self.watched()
+
+    def end(self, token: dict[str, str]) -> list[str]:
+        """Undo what changed in the protected folders; return every changed path."""
         changed: list[str] = []
         with self._lock:
-            now: dict[str, tuple[int, int]] = {}
-            for root in self.protected:
-                now.update(_walk(root))
+            self._active -= 1
+            now = self._now()
             for p, st in now.items():
                 if self._stats.get(p) == st:
                     continue
@@ -68,7 +118,7 @@ class Guard:
                     continue
                 if p in self._bytes:
                     Path(p).write_bytes(self._bytes[p])
-                    self._stats[p] = _walk_one(p)
+                    self._stats[p] = _stat(p) or st
                 else:
                     _remove(p)
                 if "__pycache__" not in p:
@@ -77,27 +127,16 @@ class Guard:
                 if p not in now:
                     os.makedirs(os.path.dirname(p), exist_ok=True)
                     Path(p).write_bytes(data)
-                    self._stats[p] = _walk_one(p)
+                    self._stats[p] = _stat(p) or (0, 0)
                     changed.append(p)
-            for p, digest in list(self._watched.items()):
-                try:
-                    now_digest = hashlib.sha256(Path(p).read_bytes()).hexdigest()
-                except OSError:
-                    now_digest = ""
-                if now_digest != digest:
-                    self._watched[p] = now_digest  # report a change once
-                    changed.append(p)
+            after = self.watched()
+            changed.extend(p for p in token if token[p] != after.get(p, token[p]))
         return sorted(set(changed))
 
     def short(self, paths: list[str]) -> str:
         return ", ".join(os.path.relpath(p, _PACKAGE.parent) for p in paths[:3]) + (
             f" and {len(paths) - 3} more" if len(paths) > 3 else ""
         )
-
-
-def _walk_one(p: str) -> tuple[int, int]:
-    st = os.stat(p)
-    return (st.st_size, st.st_mtime_ns)
 
 
 def _remove(p: str) -> None:

@@ -65,22 +65,51 @@ class Exercise:
 
 
 EXERCISES: tuple[Exercise, ...] = (
-    Exercise("01-rhs-and-powers", "drive.py", "01-model-and-sharp-stage",
-             "right-hand side (eqs. 4, 5, 14) and the Table 2 powers"),
-    Exercise("02-steady-state-and-life", "life.py", "02-life-and-duty-cycle",
-             "quasi-steady speeds and the quasi-steady life"),
-    Exercise("03-monte-carlo-reliability", "reliability.py", "03-monte-carlo",
-             "sample (m, b), failure times, empirical reliability"),
-    Exercise("04-poles-along-wear", "poles.py", "04-linear-analysis",
-             "operating point, Jacobian and poles along the wear path"),
-    Exercise("05-ekf-jacobian", "ekf.py", "05-estimation",
-             "Euler transition, its Jacobian and one EKF predict/update"),
-    Exercise("06-rul-alpha-lambda", "rul.py", "06-prognosis",
-             "RUL point estimate and the α-λ metric"),
-    Exercise("07-pi-design", "pi_design.py", "07-reliability-adaptive-control",
-             "a PI speed controller meeting margin, overshoot and settling specs"),
-    Exercise("07-derating-for-life", "derating.py", "07-reliability-adaptive-control",
-             "a derated current meeting a life target"),
+    Exercise(
+        "01-rhs-and-powers",
+        "drive.py",
+        "01-model-and-sharp-stage",
+        "right-hand side (eqs. 4, 5, 14) and the Table 2 powers",
+    ),
+    Exercise(
+        "02-steady-state-and-life",
+        "life.py",
+        "02-life-and-duty-cycle",
+        "quasi-steady speeds and the quasi-steady life",
+    ),
+    Exercise(
+        "03-monte-carlo-reliability",
+        "reliability.py",
+        "03-monte-carlo",
+        "sample (m, b), failure times, empirical reliability",
+    ),
+    Exercise(
+        "04-poles-along-wear",
+        "poles.py",
+        "04-linear-analysis",
+        "operating point, Jacobian and poles along the wear path",
+    ),
+    Exercise(
+        "05-ekf-jacobian",
+        "ekf.py",
+        "05-estimation",
+        "Euler transition, its Jacobian and one EKF predict/update",
+    ),
+    Exercise(
+        "06-rul-alpha-lambda", "rul.py", "06-prognosis", "RUL point estimate and the α-λ metric"
+    ),
+    Exercise(
+        "07-pi-design",
+        "pi_design.py",
+        "07-reliability-adaptive-control",
+        "a PI speed controller meeting margin, overshoot and settling specs",
+    ),
+    Exercise(
+        "07-derating-for-life",
+        "derating.py",
+        "07-reliability-adaptive-control",
+        "a derated current meeting a life target",
+    ),
 )
 
 

@@ -6,8 +6,7 @@ from .verdict import ExerciseResult
 
 __all__ = ["format_result", "format_summary", "progress_bar", "MARKS"]
 
-MARKS = {"pass": "✓", "fail": "✗", "error": "!", "timeout": "⏱", "pending": "·",
-         "missing": "?"}
+MARKS = {"pass": "✓", "fail": "✗", "error": "!", "timeout": "⏱", "pending": "·", "missing": "?"}
 
 
 def format_result(r: ExerciseResult, *, show_output: bool = True) -> str:

@@ -148,9 +148,7 @@ def _kill_group(proc: subprocess.Popen[bytes]) -> None:
 
 def _child_env() -> dict[str, str]:
     env = {k: os.environ[k] for k in _KEEP_ENV if k in os.environ}
-    env.update(
-        OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", MPLBACKEND="Agg"
-    )
+    env.update(OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", MPLBACKEND="Agg")
     return env
 
 
@@ -221,9 +219,16 @@ def run_student(
             _kill_group(proc)  # also ends any process the student's code started
             proc.wait()
         drain.join(timeout=2.0)
+        try:
+            proc.stdout.close()
+        except OSError:
+            pass
         wall = time.perf_counter() - start
         out = RunOutcome(
-            "error", output=drain.text(), output_bytes=drain.total, wall_s=wall,
+            "error",
+            output=drain.text(),
+            output_bytes=drain.total,
+            wall_s=wall,
             returncode=proc.returncode,
         )
         if timed_out:

@@ -78,14 +78,23 @@ def status(root: Path, ex: Exercise) -> str:
     return "pending"
 
 
-def record(root: Path, ex: Exercise, file: Path, verdict: str, score: float, max_score: float,
-           ) -> None:
+def record(
+    root: Path,
+    ex: Exercise,
+    file: Path,
+    verdict: str,
+    score: float,
+    max_score: float,
+) -> None:
     """Store a verdict for ``file`` (only for the exercise's own student file)."""
     if not root.is_dir() or file.resolve() != student_path(root, ex).resolve():
         return
     state = _load_state(root)
     state[ex.name] = {
-        "status": verdict, "sha256": _sha(file), "score": score, "max_score": max_score,
+        "status": verdict,
+        "sha256": _sha(file),
+        "score": score,
+        "max_score": max_score,
         "checked_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     }
     tmp = root / (STATE_FILE + ".tmp")

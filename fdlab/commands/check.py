@@ -8,27 +8,37 @@ passes, 1 when anything fails, errors or times out, 2 for bad input.
 from __future__ import annotations
 
 import argparse
-import sys
 
 HELP = "check your exercise solutions (next unsolved, one, --all, --list, --hint, --watch)"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("exercise", nargs="?", metavar="EX",
-                   help="exercise name or unique prefix (default: the next unsolved one)")
+    p.add_argument(
+        "exercise",
+        nargs="?",
+        metavar="EX",
+        help="exercise name or unique prefix (default: the next unsolved one)",
+    )
     p.add_argument("--all", action="store_true", help="check every exercise")
     p.add_argument("--file", metavar="PATH", help="check this file instead of the exercise's")
     p.add_argument("--list", action="store_true", help="list exercises with status and progress")
     p.add_argument("--hint", action="store_true", help="show a hint for EX")
     p.add_argument("--level", default="1", metavar="N", help="hint level (1 = gentlest)")
-    p.add_argument("--reset", action="store_true",
-                   help="restore the pristine file of EX (or --all); a changed file is backed up")
+    p.add_argument(
+        "--reset",
+        action="store_true",
+        help="restore the pristine file of EX (or --all); a changed file is backed up",
+    )
     p.add_argument("--watch", action="store_true", help="re-check on every save")
-    p.add_argument("--self-test", action="store_true",
-                   help="verify every pristine exercise fails and every reference solution passes")
+    p.add_argument(
+        "--self-test",
+        action="store_true",
+        help="verify every pristine exercise fails and every reference solution passes",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--root", metavar="DIR",
-                   help="exercises folder (default: $FDLAB_EXERCISES or ./exercises)")
+    p.add_argument(
+        "--root", metavar="DIR", help="exercises folder (default: $FDLAB_EXERCISES or ./exercises)"
+    )
     p.add_argument("--seed", metavar="N", help="seed of the random test inputs (default: fresh)")
     p.add_argument("--timeout", metavar="S", help="wall-clock limit per exercise [s]")
     p.add_argument("--memory-mb", metavar="MB", default="1536", help="memory limit [MB]")
@@ -69,8 +79,10 @@ def run(args: argparse.Namespace) -> int:
     if len([m for m in modes if m not in ("all",)]) > 1 or (
         "all" in modes and modes not in (["all"], ["all", "reset"], ["all", "list"])
     ):
-        raise ValueError(f"choose one of --all, --list, --hint, --reset, --watch, --self-test; "
-                         f"got {', '.join('--' + m.replace('_', '-') for m in modes)}")
+        raise ValueError(
+            f"choose one of --all, --list, --hint, --reset, --watch, --self-test; "
+            f"got {', '.join('--' + m.replace('_', '-') for m in modes)}"
+        )
     if args.file and (args.all or not args.exercise):
         raise ValueError("--file PATH needs one exercise: fdlab check EX --file PATH")
     level = args.level
@@ -112,22 +124,32 @@ def _list(args: argparse.Namespace, root) -> int:  # noqa: ANN001
     rows = [(ex, workspace.status(root, ex)) for ex in registry.EXERCISES]
     done = sum(s == "pass" for _e, s in rows)
     if args.json:
-        emit_json({
-            "root": str(root),
-            "done": done,
-            "total": len(rows),
-            "exercises": [
-                {"name": e.name, "status": s, "notebook": e.notebook, "title": e.title,
-                 "file": str(workspace.student_path(root, e))} for e, s in rows
-            ],
-        })
+        emit_json(
+            {
+                "root": str(root),
+                "done": done,
+                "total": len(rows),
+                "exercises": [
+                    {
+                        "name": e.name,
+                        "status": s,
+                        "notebook": e.notebook,
+                        "title": e.title,
+                        "file": str(workspace.student_path(root, e)),
+                    }
+                    for e, s in rows
+                ],
+            }
+        )
         return 0
     print(f"exercises in {root}")
     for e, s in rows:
         print(f"  {MARKS.get(s, ' ')} {s:<8} {e.name:<28} {e.title}")
     print(progress_bar(done, len(rows)))
-    print("status: pass/fail/error/timeout = last verdict on the current file; "
-          "pending = not checked since it changed")
+    print(
+        "status: pass/fail/error/timeout = last verdict on the current file; "
+        "pending = not checked since it changed"
+    )
     return 0
 
 
@@ -222,13 +244,15 @@ def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
     if interrupted:
         summary += " (interrupted)"
     if args.json:
-        emit_json({
-            "exercises": [r.as_dict() for r in results],
-            "summary": summary,
-            "score": sum(r.score for r in results),
-            "max_score": sum(r.max_score for r in results),
-            "interrupted": interrupted,
-        })
+        emit_json(
+            {
+                "exercises": [r.as_dict() for r in results],
+                "summary": summary,
+                "score": sum(r.score for r in results),
+                "max_score": sum(r.max_score for r in results),
+                "interrupted": interrupted,
+            }
+        )
     else:
         if len(targets) > 1 or interrupted:
             print(summary)
@@ -238,8 +262,10 @@ def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
                 nxt = workspace.next_unsolved(root)
                 print(f"next: fdlab check {nxt.name}" if nxt else "every exercise passes!")
             else:
-                print(f"edit {workspace.student_path(root, r_ex(r))}; "
-                      f"a hint: fdlab check {r.name} --hint")
+                print(
+                    f"edit {workspace.student_path(root, r_ex(r))}; "
+                    f"a hint: fdlab check {r.name} --hint"
+                )
     if interrupted:
         return 130
     return 0 if results and all(r.status == "pass" for r in results) else 1
@@ -270,8 +296,12 @@ def _watch(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
         print(f"\n--- checking {e.name} ---", flush=True)
         return _check_one(args, root, e).status
 
-    return watch_loop(next_exercise, lambda e: workspace.student_path(root, e), run_check,
-                      lambda s: print(s, flush=True))
+    return watch_loop(
+        next_exercise,
+        lambda e: workspace.student_path(root, e),
+        run_check,
+        lambda s: print(s, flush=True),
+    )
 
 
 def _self_test(args: argparse.Namespace) -> int:
@@ -280,33 +310,40 @@ def _self_test(args: argparse.Namespace) -> int:
     from ._common import emit_json
 
     exercises = registry.EXERCISES if args.exercise is None else (registry.get(args.exercise),)
-    rows = []
-    for ex in exercises:
-        row = self_test((ex,), seed=_seed(args), limits=_limits(args, ex))[0]
-        rows.append(row)
+    limits = None if args.timeout is None else _limits(args, exercises[0])
+    rows = self_test(exercises, seed=_seed(args), limits=limits)
+    for row in rows:
         if not args.json:
             mark = "ok  " if row.ok else "FAIL"
-            print(f"{mark} {ex.name:<28} pristine: {row.pristine.status:<7} "
-                  f"(want fail)  solution: {row.solution.status:<7} (want pass)  "
-                  f"[{row.pristine.wall_s:.1f} s + {row.solution.wall_s:.1f} s]", flush=True)
+            print(
+                f"{mark} {row.name:<28} pristine: {row.pristine.status:<7} "
+                f"(want fail)  solution: {row.solution.status:<7} (want pass)  "
+                f"[{row.pristine.wall_s:.1f} s + {row.solution.wall_s:.1f} s]",
+                flush=True,
+            )
             for r, want in ((row.pristine, "fail"), (row.solution, "pass")):
                 if r.status != want:
-                    print("     " + "\n     ".join(
-                        f"{c.status}: {c.name}: {c.message}" for c in r.checks) + (
-                        f"\n     reason: {r.message}" if r.message else ""))
+                    print(
+                        "     "
+                        + "\n     ".join(f"{c.status}: {c.name}: {c.message}" for c in r.checks)
+                        + (f"\n     reason: {r.message}" if r.message else "")
+                    )
     ok = all(r.ok for r in rows)
     if args.json:
-        emit_json({
-            "ok": ok,
-            "exercises": [
-                {"name": r.name, "ok": r.ok, "pristine": r.pristine.as_dict(),
-                 "solution": r.solution.as_dict()} for r in rows
-            ],
-        })
+        emit_json(
+            {
+                "ok": ok,
+                "exercises": [
+                    {
+                        "name": r.name,
+                        "ok": r.ok,
+                        "pristine": r.pristine.as_dict(),
+                        "solution": r.solution.as_dict(),
+                    }
+                    for r in rows
+                ],
+            }
+        )
     else:
         print(f"self-test: {sum(r.ok for r in rows)} of {len(rows)} exercises ok")
     return 0 if ok else 1
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(1)

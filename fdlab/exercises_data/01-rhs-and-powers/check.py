@@ -7,9 +7,14 @@ from fdlab.checker import api
 from fdlab.checker.cases import random_current, random_params, random_state
 
 FORBIDDEN = (
-    "fdlab.model.rhs", "fdlab.model.make_rhs", "fdlab.model.signals",
-    "fdlab.model.power_motor", "fdlab.model.power_load", "fdlab.model.power_load_wheel",
-    "fdlab.model.power_damping_motor", "fdlab.model.power_damping_wheel",
+    "fdlab.model.rhs",
+    "fdlab.model.make_rhs",
+    "fdlab.model.signals",
+    "fdlab.model.power_motor",
+    "fdlab.model.power_load",
+    "fdlab.model.power_load_wheel",
+    "fdlab.model.power_damping_motor",
+    "fdlab.model.power_damping_wheel",
     "fdlab.model.power_contact",
 )
 N = 12
@@ -33,7 +38,8 @@ def probe(rng):
 def _ref_powers(x, i, p):
     w1, w2, d = x
     return {
-        "motor": model.power_motor(i, w1, p), "load": model.power_load(w1, w2, d, p),
+        "motor": model.power_motor(i, w1, p),
+        "load": model.power_load(w1, w2, d, p),
         "load_wheel": model.power_load_wheel(w1, w2, d, p),
         "damping_motor": model.power_damping_motor(w1, p),
         "damping_wheel": model.power_damping_wheel(w2, p),
@@ -73,6 +79,7 @@ def evaluate(calls, results):
                 got = [_powers(results, k)[key] for k in range(N)]
                 want = [float(_ref_powers(*metas[f"pow{k}"])[key]) for k in range(N)]
                 api.close(got, want, rtol=RTOL, atol=1e-12, what=f"P[{key!r}]")
+
         return test
 
     def nontrivial():
@@ -83,8 +90,13 @@ def evaluate(calls, results):
         nontrivial()
         for k in range(N):
             got = _powers(results, k)
-            api.close(got["load"] - got["load_wheel"], got["contact"], rtol=1e-8, atol=1e-9,
-                      what="PL − PL* − Pc")
+            api.close(
+                got["load"] - got["load_wheel"],
+                got["contact"],
+                rtol=1e-8,
+                atol=1e-9,
+                what="PL − PL* − Pc",
+            )
 
     def energy_balance():
         nontrivial()
@@ -100,21 +112,48 @@ def evaluate(calls, results):
         return True
 
     return [
-        api.check("rhs: dω1/dt and dω2/dt (eqs. 4, 5), rtol 1e-9", 3, results, rhs_speeds,
-                  "the speed derivatives are off: check the sign of the contact force α·Δv "
-                  "and which radius multiplies it in each equation"),
-        api.check("rhs: dD/dt (eq. 14), rtol 1e-9", 2, results, rhs_wear,
-                  "the wear rate is off: it is c·α·Δv², with Δv = r1·ω1 − r2·ω2"),
-        api.check("powers: Pmotor, PB1, PB2 (Table 2)", 2, results,
-                  powers_match(("motor", "damping_motor", "damping_wheel")),
-                  "an electric or damping power is off: Pmotor = Km·I·ω1, PB = B·ω²"),
-        api.check("powers: PL, PL*, Pc (Table 2, eqs. 6-9)", 2, results,
-                  powers_match(("load", "load_wheel", "contact")),
-                  "a contact power is off: PL = TL·ω1 with TL = Fc·r1, PL* = TL*·ω2"),
-        api.check("consistency: Pc = PL − PL* (eq. 8)", 1, results, contact_is_difference,
-                  "your contact loss is not the difference of the two load powers"),
-        api.check("energy balance: d/dt kinetic energy = Pmotor − PB1 − PB2 − Pc", 2, results,
-                  energy_balance,
-                  "your rhs and your powers do not conserve energy: the power the motor "
-                  "converts must go into kinetic energy, damping and the contact"),
+        api.check(
+            "rhs: dω1/dt and dω2/dt (eqs. 4, 5), rtol 1e-9",
+            3,
+            results,
+            rhs_speeds,
+            "the speed derivatives are off: check the sign of the contact force α·Δv "
+            "and which radius multiplies it in each equation",
+        ),
+        api.check(
+            "rhs: dD/dt (eq. 14), rtol 1e-9",
+            2,
+            results,
+            rhs_wear,
+            "the wear rate is off: it is c·α·Δv², with Δv = r1·ω1 − r2·ω2",
+        ),
+        api.check(
+            "powers: Pmotor, PB1, PB2 (Table 2)",
+            2,
+            results,
+            powers_match(("motor", "damping_motor", "damping_wheel")),
+            "an electric or damping power is off: Pmotor = Km·I·ω1, PB = B·ω²",
+        ),
+        api.check(
+            "powers: PL, PL*, Pc (Table 2, eqs. 6-9)",
+            2,
+            results,
+            powers_match(("load", "load_wheel", "contact")),
+            "a contact power is off: PL = TL·ω1 with TL = Fc·r1, PL* = TL*·ω2",
+        ),
+        api.check(
+            "consistency: Pc = PL − PL* (eq. 8)",
+            1,
+            results,
+            contact_is_difference,
+            "your contact loss is not the difference of the two load powers",
+        ),
+        api.check(
+            "energy balance: d/dt kinetic energy = Pmotor − PB1 − PB2 − Pc",
+            2,
+            results,
+            energy_balance,
+            "your rhs and your powers do not conserve energy: the power the motor "
+            "converts must go into kinetic energy, damping and the contact",
+        ),
     ]

@@ -5,6 +5,9 @@ Fill in every TODO, then run ``fdlab check 01-rhs-and-powers``.
 and ``params.alpha(D)`` for the contact coefficient α(D) (eq. 15).
 """
 
+# Scaffolding: some names below are for you to use.
+# ruff: noqa: F401, F841
+
 import numpy as np
 
 

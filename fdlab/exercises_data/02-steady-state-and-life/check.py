@@ -11,8 +11,11 @@ from fdlab.checker.cases import random_current, random_params
 from fdlab.params import PAPER
 from fdlab.simulate import simulate
 
-FORBIDDEN = ("fdlab.model.steady_state", "fdlab.course.quasi_steady_life",
-             "fdlab.course.quasi_steady_rate")
+FORBIDDEN = (
+    "fdlab.model.steady_state",
+    "fdlab.course.quasi_steady_life",
+    "fdlab.course.quasi_steady_rate",
+)
 N = 10
 
 
@@ -34,16 +37,31 @@ def probe(rng):
         i = random_current(rng) + 1.0
         alpha = float(rng.uniform(0.02, 1.0) * p.alpha0)
         th = float(rng.uniform(0.5, 0.99))
-        calls.append(api.Call(f"ss{k}", "steady_speeds", (i, alpha, api.params_token(p)),
-                              meta=(i, alpha, p)))
-        calls.append(api.Call(f"slip{k}", "steady_slip", (i, alpha, api.params_token(p)),
-                              meta=(i, alpha, p)))
+        calls.append(
+            api.Call(f"ss{k}", "steady_speeds", (i, alpha, api.params_token(p)), meta=(i, alpha, p))
+        )
+        calls.append(
+            api.Call(f"slip{k}", "steady_slip", (i, alpha, api.params_token(p)), meta=(i, alpha, p))
+        )
         if k < 4:
-            calls.append(api.Call(f"life{k}", "quasi_steady_life_h",
-                                  (i, api.params_token(p)), {"threshold": th}, meta=(i, p, th)))
+            calls.append(
+                api.Call(
+                    f"life{k}",
+                    "quasi_steady_life_h",
+                    (i, api.params_token(p)),
+                    {"threshold": th},
+                    meta=(i, p, th),
+                )
+            )
     for i in (10.0, 20.0):
-        calls.append(api.Call(f"paper{i:g}", "quasi_steady_life_h", (i, api.params_token(PAPER)),
-                              meta=(i, PAPER, 0.99)))
+        calls.append(
+            api.Call(
+                f"paper{i:g}",
+                "quasi_steady_life_h",
+                (i, api.params_token(PAPER)),
+                meta=(i, PAPER, 0.99),
+            )
+        )
     return calls
 
 
@@ -56,8 +74,9 @@ def evaluate(calls, results):
         api.close(got, want, rtol=1e-9, what="(ω1*, ω2*)")
 
     def slip():
-        got = [float(api.as_array(results.value(f"slip{k}"), (), "steady_slip()"))
-               for k in range(N)]
+        got = [
+            float(api.as_array(results.value(f"slip{k}"), (), "steady_slip()")) for k in range(N)
+        ]
         want = []
         for k in range(N):
             i, a, p = meta[f"slip{k}"]
@@ -84,17 +103,41 @@ def evaluate(calls, results):
         return bool(t20 > 0 and abs(t10 / t20 - 4.0) <= 4e-3)
 
     return [
-        api.check("steady_speeds matches eqs. 4-5 at rest (rtol 1e-9)", 3, results, speeds,
-                  "(ω1*, ω2*) is off: with dω/dt = 0, eq. 4 reads Km·I = r1·α·Δv + B1·ω1 "
-                  "and eq. 5 reads r2·α·Δv = B2·ω2; expand Δv = r1·ω1 − r2·ω2"),
-        api.check("steady_slip (rtol 1e-8)", 1, results, slip,
-                  "Δv* is off: it is r1·ω1* − r2·ω2* of your steady speeds"),
-        api.check("quasi_steady_life_h matches the reduced model (rtol 1e-3)", 3, results, life,
-                  "the life is off: integrate dD / (c·α(D)·Δv*(α(D))²) from 0 to "
-                  "threshold·Dmax, and convert seconds to hours"),
-        api.check("agrees with the full simulation (20 A step, paper drive) within 2 %", 1,
-                  results, against_simulation,
-                  "far from the full nonlinear life: is dD/dt the quasi-steady rate?"),
-        api.check("life scales as 1/I² (10 A lives 4x as long as 20 A, rtol 1e-3)", 1, results,
-                  scaling, "the steady slip is proportional to I, so dD/dt ∝ I²"),
+        api.check(
+            "steady_speeds matches eqs. 4-5 at rest (rtol 1e-9)",
+            3,
+            results,
+            speeds,
+            "(ω1*, ω2*) is off: with dω/dt = 0, eq. 4 reads Km·I = r1·α·Δv + B1·ω1 "
+            "and eq. 5 reads r2·α·Δv = B2·ω2; expand Δv = r1·ω1 − r2·ω2",
+        ),
+        api.check(
+            "steady_slip (rtol 1e-8)",
+            1,
+            results,
+            slip,
+            "Δv* is off: it is r1·ω1* − r2·ω2* of your steady speeds",
+        ),
+        api.check(
+            "quasi_steady_life_h matches the reduced model (rtol 1e-3)",
+            3,
+            results,
+            life,
+            "the life is off: integrate dD / (c·α(D)·Δv*(α(D))²) from 0 to "
+            "threshold·Dmax, and convert seconds to hours",
+        ),
+        api.check(
+            "agrees with the full simulation (20 A step, paper drive) within 2 %",
+            1,
+            results,
+            against_simulation,
+            "far from the full nonlinear life: is dD/dt the quasi-steady rate?",
+        ),
+        api.check(
+            "life scales as 1/I² (10 A lives 4x as long as 20 A, rtol 1e-3)",
+            1,
+            results,
+            scaling,
+            "the steady slip is proportional to I, so dD/dt ∝ I²",
+        ),
     ]

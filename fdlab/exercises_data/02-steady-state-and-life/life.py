@@ -5,6 +5,9 @@ Fill in every TODO, then run ``fdlab check 02-steady-state-and-life``.
 ``params.wear.m``, ``params.alpha(D)``, ``params.d_max``, ...).
 """
 
+# Scaffolding: some names below are for you to use.
+# ruff: noqa: F401, F841
+
 import numpy as np
 
 

@@ -6,8 +6,12 @@ from scipy.integrate import quad
 
 def steady_speeds(current, alpha, params):
     p = params
-    a = np.array([[p.B1 + alpha * p.r1**2, -alpha * p.r1 * p.r2],
-                  [-alpha * p.r1 * p.r2, p.B2 + alpha * p.r2**2]])
+    a = np.array(
+        [
+            [p.B1 + alpha * p.r1**2, -alpha * p.r1 * p.r2],
+            [-alpha * p.r1 * p.r2, p.B2 + alpha * p.r2**2],
+        ]
+    )
     w1, w2 = np.linalg.solve(a, [p.Km * current, 0.0])
     return w1, w2
 

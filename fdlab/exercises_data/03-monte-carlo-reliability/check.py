@@ -39,8 +39,13 @@ def probe(rng):
         api.Call("again", "sample_parameters", (50, api.rng_token(seed))),
         api.Call("same", "sample_parameters", (50, api.rng_token(seed))),
         api.Call("other", "sample_parameters", (50, api.rng_token(other))),
-        api.Call("ft", "failure_times_h", (m, b, current, api.params_token(p)),
-                 {"threshold": th}, meta=(m, b, current, p, th)),
+        api.Call(
+            "ft",
+            "failure_times_h",
+            (m, b, current, api.params_token(p)),
+            {"threshold": th},
+            meta=(m, b, current, p, th),
+        ),
         api.Call("rel", "empirical_reliability", (times, t_query), meta=(times, t_query)),
     ]
 
@@ -77,7 +82,7 @@ def evaluate(calls, results):
 
     def failure_times():
         m, b, current, p, th = meta["ft"]
-        want = [life_by_quadrature_h(mk, bk, current, p, th) for mk, bk in zip(m, b)]
+        want = [life_by_quadrature_h(mk, bk, current, p, th) for mk, bk in zip(m, b, strict=True)]
         api.close(results.value("ft"), want, rtol=1e-3, what="failure times")
 
     def reliability():
@@ -86,17 +91,34 @@ def evaluate(calls, results):
         api.close(results.value("rel"), want, rtol=0, atol=1e-12, what="R(t)")
 
     return [
-        api.check("sample_parameters: m ~ N(0.01, 0.001²), b ~ N(10, 1²), independent", 2,
-                  results, distribution,
-                  "the sample has the wrong distribution: numpy's normal takes the standard "
-                  "deviation, not the variance"),
-        api.check("sample_parameters: the rng argument makes it reproducible", 1, results,
-                  reproducible, "draw every number from the rng you are given"),
-        api.check("failure_times_h matches the quasi-steady life (rtol 1e-3)", 3, results,
-                  failure_times,
-                  "the failure times are off: each drive has its own b = α(0) and Dmax = b/m"),
-        api.check("empirical_reliability: fraction of failure times > t (exact)", 2, results,
-                  reliability,
-                  "R(t) is off: count the failure times strictly greater than t "
-                  "(a drive that fails at exactly t has failed by t)"),
+        api.check(
+            "sample_parameters: m ~ N(0.01, 0.001²), b ~ N(10, 1²), independent",
+            2,
+            results,
+            distribution,
+            "the sample has the wrong distribution: numpy's normal takes the standard "
+            "deviation, not the variance",
+        ),
+        api.check(
+            "sample_parameters: the rng argument makes it reproducible",
+            1,
+            results,
+            reproducible,
+            "draw every number from the rng you are given",
+        ),
+        api.check(
+            "failure_times_h matches the quasi-steady life (rtol 1e-3)",
+            3,
+            results,
+            failure_times,
+            "the failure times are off: each drive has its own b = α(0) and Dmax = b/m",
+        ),
+        api.check(
+            "empirical_reliability: fraction of failure times > t (exact)",
+            2,
+            results,
+            reliability,
+            "R(t) is off: count the failure times strictly greater than t "
+            "(a drive that fails at exactly t has failed by t)",
+        ),
     ]
