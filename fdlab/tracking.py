@@ -162,6 +162,10 @@ class TrackResult:
         True failure time [s] (life scenario).
     startup_ends : (k,) int
         Indices of the last full-rate sample of each switch-on window (life scenario).
+    switch_on_times : (k,)
+        Instants of the switch-ons [s] (life scenario).
+    current : (n,)
+        Current on the interval ending at ``t[k]`` [A] (life scenario).
     """
 
     t: Array
@@ -184,6 +188,7 @@ class TrackResult:
     failure_time: float | None = None
     startup_ends: Array = field(default_factory=lambda: np.zeros(0, dtype=int))
     switch_on_times: Array = field(default_factory=lambda: np.zeros(0))
+    current: Array = field(default_factory=lambda: np.zeros(0))
 
     @property
     def us_per_step(self) -> float:
@@ -366,6 +371,7 @@ def run_life(
     x_true = np.zeros(3)
     t = 0.0
     ts, xs, Ps, kinds, nis, truth = [0.0], [est.x], [est.P], [NONE], [math.nan], [x_true.copy()]
+    currents = [0.0]
     startup_ends: list[int] = []
     switch_on: list[float] = []
     wall = 0.0
@@ -440,6 +446,7 @@ def run_life(
             xs.append(est.x)
             Ps.append(est.P)
             kinds.append(int(kind[k]))
+            currents.append(cur)
             truth.append(states[k])
             t_prev = grid[k]
             if on and kind[k] == RAW and (k + 1 == grid.size or kind[k + 1] != RAW):
@@ -462,4 +469,5 @@ def run_life(
         failure_time=failure_time,
         startup_ends=np.array(startup_ends, dtype=int),
         switch_on_times=np.array(switch_on),
+        current=np.array(currents),
     )

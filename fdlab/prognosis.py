@@ -1,0 +1,414 @@
+"""Remaining useful life (RUL) as a distribution, wear-law learning, and prognostic metrics.
+
+**Propagation.** From the filter's estimate at time t (α̂ or D̂ and its variance) the RUL
+is a distribution: samples of the state (and of the wear law, when it is unknown) are
+propagated through the two-time-scale reduced model of :mod:`fdlab.reduced` under an
+assumed future usage (:class:`Usage`: a step, the Fig. 10 square, or the stochastic square
+of Section 2.4) until D̄ = 0.99. Each smooth stage uses the closed-form quasi-steady flow
+(:func:`fdlab.reduced.alpha_after`, :func:`fdlab.reduced.smooth_time`), each stop + rest +
+restart the tabulated sharp-stage increment
+(:meth:`fdlab.reduced.SharpStageTable.cycle_increment`). The wear slope m only scales time
+in the quasi-steady flow (``dΦ/dt = m·c·K²``), so different m per sample are handled by
+scaling durations. Point estimate: the median; interval: the 5–95 % quantiles.
+
+**Unknown wear law.** With the α-state filter the unit's b and m are unknown.
+:class:`WearLawEstimator` learns them jointly, the wear-rate-as-state pattern of ProgPy:
+a filterpy :class:`~filterpy.kalman.KalmanFilter` with state ``(b, m)`` (a random walk,
+prior = the population's internal distribution ``b ~ N(10, 1²)``, ``m ~ N(0.01, 0.001²)``)
+and, after each start-up, the measurement ``α̂ = b − m·c·Êc`` (eq. 15 with D = c·Ec,
+eq. 13), where Êc is the contact energy integrated along the filter's own estimates
+(:func:`contact_energy`).
+
+**Metrics** (Saxena et al. 2010): α-λ accuracy (is the RUL at ``t_λ = t_P + λ·(EOL − t_P)``
+within ``±α·RUL*``?), the prognostic horizon (``EOL − t`` from the first prediction after
+which every prediction stays within ``±5 %·EOL`` of the true RUL) and the relative
+accuracy ``RA = 1 − |RUL* − RUL|/RUL*``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from filterpy.kalman import KalmanFilter
+from numpy.typing import ArrayLike, NDArray
+
+from . import reduced
+from .params import PAPER, DriveParams
+
+__all__ = [
+    "USAGES",
+    "Usage",
+    "FIG10_USAGE",
+    "RULPrediction",
+    "predict_rul",
+    "rul_samples",
+    "contact_energy",
+    "WearLawEstimator",
+    "alpha_lambda",
+    "prognostic_horizon",
+    "relative_accuracy",
+]
+
+Array = NDArray[np.float64]
+USAGES = ("step", "square", "stochastic")
+
+
+@dataclass(frozen=True)
+class Usage:
+    """Assumed future usage.
+
+    Parameters
+    ----------
+    kind : {"step", "square", "stochastic"}
+        Constant current; Fig. 10's square (``t_high``, ``t_low``); or Section 2.4's
+        square with ``th ~ Exp(t_high)``, ``tl ~ Exp(t_low)`` drawn per cycle (the same law
+        as :class:`fdlab.sampling.RandomSquare`).
+    amplitude : float
+        Current while on [A].
+    t_high, t_low : float
+        On and off durations, or their means for ``"stochastic"`` [s].
+    """
+
+    kind: str = "square"
+    amplitude: float = 20.0
+    t_high: float = 10000.0
+    t_low: float = 10.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in USAGES:
+            raise ValueError(f"usage kind must be one of {USAGES}, got {self.kind!r}")
+        for name in ("amplitude", "t_high", "t_low"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be finite and > 0, got {v!r}")
+
+    def cycles(self, n: int, k: int, rng: np.random.Generator | None) -> tuple[Array, Array]:
+        """On and off durations (n, k) of the next k cycles for n samples [s]."""
+        if self.kind == "step":
+            return np.full((n, k), np.inf), np.zeros((n, k))
+        if self.kind == "square":
+            return np.full((n, k), self.t_high), np.full((n, k), self.t_low)
+        if rng is None:
+            raise ValueError("rng is required for the stochastic usage")
+        return rng.exponential(self.t_high, (n, k)), rng.exponential(self.t_low, (n, k))
+
+
+FIG10_USAGE = Usage()
+"""Fig. 10's square: 20 A, on 10000 s, off 10 s."""
+
+
+@dataclass(frozen=True)
+class RULPrediction:
+    """RUL distribution predicted at time ``t``.
+
+    Attributes
+    ----------
+    t : float
+        Prediction time [s].
+    samples : ndarray
+        RUL samples [s] (inf where no failure within the horizon).
+    median, lo, hi : float
+        Point estimate and the 5 % / 95 % quantiles [s].
+    """
+
+    t: float
+    samples: Array = field(repr=False)
+    median: float
+    lo: float
+    hi: float
+
+    @property
+    def as_hours(self) -> dict[str, float]:
+        return {
+            "t_h": self.t / 3600.0,
+            "rul_h": self.median / 3600.0,
+            "rul_lo_h": self.lo / 3600.0,
+            "rul_hi_h": self.hi / 3600.0,
+        }
+
+
+def rul_samples(
+    alpha: ArrayLike,
+    b: ArrayLike,
+    m: ArrayLike,
+    usage: Usage = FIG10_USAGE,
+    params: DriveParams = PAPER,
+    on_remaining: float | None = None,
+    rng: np.random.Generator | None = None,
+    threshold: float = 0.99,
+    horizon: float = 2e7,
+) -> Array:
+    """Time to failure [s] of units at contact coefficient ``alpha`` with wear laws (b, m).
+
+    Parameters
+    ----------
+    alpha, b, m : array_like (n,)
+        Current α [N·s/m] and the linear law's b [N·s/m] and m of each sample.
+    usage : Usage
+    params : DriveParams
+        Drive fields (B1 … c) of the reduced model.
+    on_remaining : float, optional
+        Remaining on-time of the current cycle [s] (the prediction is made just after a
+        start-up); default a full ``usage`` cycle starts now, sharp stage already passed.
+    rng : numpy.random.Generator, optional
+        For the stochastic usage.
+    threshold : float
+        Failure at D̄ = threshold, i.e. ``α = (1 − threshold)·b``.
+    horizon : float
+        Give up after this time [s] (inf returned).
+    """
+    a = np.array(alpha, dtype=float, ndmin=1)
+    b = np.broadcast_to(np.asarray(b, dtype=float), a.shape)
+    m = np.broadcast_to(np.asarray(m, dtype=float), a.shape)
+    if np.any(m <= 0) or np.any(b <= 0):
+        raise ValueError("b and m samples must be > 0")
+    current = usage.amplitude
+    p_ref = params.with_values(m=PAPER.wear.m, b=PAPER.wear.b)
+    m_ref = p_ref.wear.m
+    scale = m / m_ref  # time runs m/m_ref faster for slope m
+    a_fail = (1.0 - threshold) * b
+    n = a.size
+    t = np.zeros(n)
+    ttf = np.full(n, np.inf)
+    done = a <= a_fail
+    ttf[done] = 0.0
+    table = reduced.sharp_stage_table(params, current) if usage.kind != "step" else None
+    block = 64
+    th = tl = np.zeros((n, 0))
+    k = 0
+    first = True
+    while not done.all():
+        if k >= th.shape[1]:
+            h, low = usage.cycles(n, block, rng)
+            th, tl = np.hstack([th, h]), np.hstack([tl, low])
+        live = ~done
+        on = th[:, k].copy()
+        if first and on_remaining is not None and usage.kind != "stochastic":
+            on[:] = on_remaining  # (stochastic: the exponential on-time is memoryless)
+        first = False
+        aa = a[live]
+        t_fail = reduced.smooth_time(aa, a_fail[live], current, p_ref) / scale[live]
+        hit = t_fail <= on[live]
+        idx = np.nonzero(live)[0]
+        ttf[idx[hit]] = t[idx[hit]] + t_fail[hit]
+        done[idx[hit]] = True
+        go = idx[~hit]
+        if go.size:
+            a[go] = reduced.alpha_after(a[go], on[go] * scale[go], current, p_ref)
+            t[go] += on[go] + tl[go, k]
+            assert table is not None  # the step usage always fails in its single on-stage
+            inc = table.cycle_increment(a[go], np.maximum(tl[go, k], 1e-3))
+            a[go] = a[go] - m[go] * inc
+            fail_now = a[go] <= a_fail[go]
+            ttf[go[fail_now]] = t[go[fail_now]]
+            done[go[fail_now]] = True
+            over = t[go] > horizon
+            done[go[over]] = True
+        k += 1
+    return ttf
+
+
+def predict_rul(
+    t: float,
+    alpha: ArrayLike,
+    b: ArrayLike,
+    m: ArrayLike,
+    usage: Usage = FIG10_USAGE,
+    params: DriveParams = PAPER,
+    on_remaining: float | None = None,
+    rng: np.random.Generator | None = None,
+    threshold: float = 0.99,
+) -> RULPrediction:
+    """RUL distribution at time ``t`` [s] from samples of (α, b, m) (see :func:`rul_samples`)."""
+    s = rul_samples(alpha, b, m, usage, params, on_remaining, rng, threshold)
+    finite = s[np.isfinite(s)]
+    if finite.size == 0:
+        return RULPrediction(t, s, math.inf, math.inf, math.inf)
+    q = (
+        np.quantile(s, [0.5, 0.05, 0.95])
+        if finite.size == s.size
+        else np.quantile(np.where(np.isfinite(s), s, 1e30), [0.5, 0.05, 0.95])
+    )
+    q = np.where(q >= 1e30, np.inf, q)
+    return RULPrediction(float(t), s, float(q[0]), float(q[1]), float(q[2]))
+
+
+def contact_energy(
+    t: ArrayLike,
+    x: ArrayLike,
+    alpha: ArrayLike,
+    current: ArrayLike,
+    params: DriveParams = PAPER,
+    coast: float = 0.02,
+) -> Array:
+    """Contact energy Êc(t) [J] (eq. 12) integrated along a filter's estimates.
+
+    On a sample interval (≤ ``coast`` seconds) ``Pc = α̂·Δv̂²`` with ``Δv̂ = r1·ω̂1 − r2·ω̂2``
+    from the filter's speeds. Over a longer (coasting) interval the model is run from the
+    filter's state at its start: eq. 14 integrated with the law ``α = α̂ − m·D`` (``m``:
+    the nominal slope of ``params``; it only bends α within the interval) by
+    :func:`fdlab.discrete.propagate`. This matters after a switch-off: the wheel runs
+    down for tens of seconds with the roller stopped, dissipating its kinetic energy in
+    the contact (≈ 2 J per 10 s rest that a 0.5 s full-rate window does not see), and in
+    the smooth stage, where the estimated speeds are too noisy to square (0.1 rad/s on
+    ω̂1 is 3 mm/s of slip against 7 mm/s of true slip).
+
+    Parameters
+    ----------
+    t : (n,) [s]; x : (n, 3) estimates; alpha : (n,) α̂ [N·s/m]
+    current : (n,)
+        Current on the interval ending at ``t[k]`` [A].
+    """
+    from . import discrete
+
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    a = np.maximum(np.asarray(alpha, dtype=float), 1e-9)
+    cur = np.asarray(current, dtype=float)
+    dt = np.diff(t)
+    dv = params.r1 * x[:-1, 0] - params.r2 * x[:-1, 1]
+    inc = a[:-1] * dv * dv * dt
+    for i in np.nonzero(dt > coast)[0]:
+        p_i = params.with_values(b=float(a[i]))
+        x1, _ = discrete.propagate(
+            np.array([x[i, 0], x[i, 1], 0.0]), float(cur[i + 1]), float(dt[i]), p_i, "known"
+        )
+        inc[i] = max(float(x1[2]), 0.0) / params.c
+    return np.r_[0.0, np.cumsum(inc)]
+
+
+class WearLawEstimator:
+    """Joint estimate of the linear wear law ``α = b − m·c·Ec`` from (Êc, α̂) pairs.
+
+    A filterpy :class:`~filterpy.kalman.KalmanFilter` on ``x = (b, m)`` with ``F = I``,
+    optional random-walk noise ``Q``, and one scalar measurement per start-up:
+    ``z = α̂`` with ``H = [1, −c·Êc]`` and ``R = σ²(α̂) + (m̂·c·σ(Êc))²``.
+
+    Parameters
+    ----------
+    prior_mean : (b [N·s/m], m [–])
+        Default: the population means of the internal randomness (10, 0.01).
+    prior_std : (σ_b, σ_m)
+        Default: the population standard deviations (1, 0.001).
+    c : float
+        Deterioration per joule (eq. 13).
+    energy_rel_sigma : float
+        Relative uncertainty of Êc (from the α̂ and speed errors it is integrated from).
+    """
+
+    def __init__(
+        self,
+        prior_mean: tuple[float, float] = (10.0, 0.01),
+        prior_std: tuple[float, float] = (1.0, 0.001),
+        c: float = 1.0,
+        energy_rel_sigma: float = 0.01,
+        q: tuple[float, float] = (0.0, 0.0),
+    ) -> None:
+        if min(prior_std) <= 0:
+            raise ValueError(f"prior_std must be > 0, got {prior_std!r}")
+        kf = KalmanFilter(dim_x=2, dim_z=1)
+        kf.x = np.array([[prior_mean[0]], [prior_mean[1]]], dtype=float)
+        kf.P = np.diag(np.square(np.asarray(prior_std, dtype=float)))
+        kf.F = np.eye(2)
+        kf.Q = np.diag(np.asarray(q, dtype=float))
+        self.kf = kf
+        self.c = float(c)
+        self.energy_rel_sigma = float(energy_rel_sigma)
+
+    def update(self, energy: float, alpha_hat: float, alpha_sigma: float) -> None:
+        """Add one start-up's ``(Êc [J], α̂ [N·s/m], σ(α̂))``."""
+        kf = self.kf
+        kf.predict()
+        m_hat = float(kf.x[1, 0])
+        H = np.array([[1.0, -self.c * energy]])
+        R = alpha_sigma**2 + (m_hat * self.c * self.energy_rel_sigma * energy) ** 2
+        kf.update(np.array([[alpha_hat]]), R=np.array([[R]]), H=H)
+        kf.P = 0.5 * (kf.P + kf.P.T)
+
+    @property
+    def mean(self) -> Array:
+        """``(b̂, m̂)``."""
+        return self.kf.x[:, 0].copy()
+
+    @property
+    def cov(self) -> Array:
+        return self.kf.P.copy()
+
+    def sample(self, n: int, rng: np.random.Generator) -> tuple[Array, Array]:
+        """n samples of (b, m), truncated to positive values."""
+        s = rng.multivariate_normal(self.mean, self.cov, size=n)
+        s[:, 0] = np.maximum(s[:, 0], 1e-3)
+        s[:, 1] = np.maximum(s[:, 1], 1e-6)
+        return s[:, 0], s[:, 1]
+
+
+# --- metrics -------------------------------------------------------------------------
+def _truth(t: Array, eol: float) -> Array:
+    return eol - t
+
+
+def alpha_lambda(
+    t: ArrayLike,
+    rul: ArrayLike,
+    eol: float,
+    alpha: float = 0.2,
+    lambdas: tuple[float, ...] = (0.25, 0.5, 0.75),
+    lo: ArrayLike | None = None,
+    hi: ArrayLike | None = None,
+) -> dict[str, object]:
+    """α-λ accuracy: at ``t_λ = t_P + λ(EOL − t_P)`` is the RUL within ``±α·RUL*(t_λ)``?
+
+    The prediction used at ``t_λ`` is the last one made at or before ``t_λ``; it is
+    compared with the true RUL at its own time. ``t_P`` is the first prediction time.
+    Returns ``alpha``, ``lambdas``, ``t_lambda_h``, ``rul_true_h``, ``rul_pred_h``,
+    ``pass`` (list of bools) and, if ``lo``/``hi`` are given, whether the 90 % interval
+    overlaps the cone.
+    """
+    t = np.asarray(t, dtype=float)
+    r = np.asarray(rul, dtype=float)
+    t_p = float(t[0])
+    out: dict[str, list] = {
+        "t_lambda_h": [],
+        "rul_true_h": [],
+        "rul_pred_h": [],
+        "pass": [],
+        "relative_accuracy": [],
+    }
+    for lam in lambdas:
+        t_l = t_p + lam * (eol - t_p)
+        k = int(np.searchsorted(t, t_l, side="right") - 1)
+        k = max(k, 0)
+        truth = eol - t[k]
+        ok = abs(r[k] - truth) <= alpha * truth
+        out["t_lambda_h"].append(t_l / 3600.0)
+        out["rul_true_h"].append(truth / 3600.0)
+        out["rul_pred_h"].append(r[k] / 3600.0)
+        out["pass"].append(bool(ok))
+        out["relative_accuracy"].append(float(1.0 - abs(truth - r[k]) / truth))
+    res: dict[str, object] = {"alpha": alpha, "lambdas": list(lambdas), **out}
+    return res
+
+
+def prognostic_horizon(t: ArrayLike, rul: ArrayLike, eol: float, alpha: float = 0.05) -> float:
+    """``EOL − t_i`` [s] for the first prediction t_i after which all stay within ±α·EOL.
+
+    0 if even the last prediction is outside the bound.
+    """
+    t = np.asarray(t, dtype=float)
+    r = np.asarray(rul, dtype=float)
+    inside = np.abs(r - (eol - t)) <= alpha * eol
+    if not inside[-1]:
+        return 0.0
+    # last index that is outside; the horizon starts right after it
+    bad = np.nonzero(~inside)[0]
+    i = 0 if bad.size == 0 else int(bad[-1]) + 1
+    return float(eol - t[i])
+
+
+def relative_accuracy(t: ArrayLike, rul: ArrayLike, eol: float) -> Array:
+    """``RA = 1 − |RUL* − RUL|/RUL*`` at every prediction (RUL* = EOL − t)."""
+    t = np.asarray(t, dtype=float)
+    truth = eol - t
+    return 1.0 - np.abs(truth - np.asarray(rul, dtype=float)) / truth

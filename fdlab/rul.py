@@ -1,0 +1,154 @@
+"""RUL prognosis along a tracked life: filter → (wear-law learning) → RUL distribution → metrics.
+
+Scenarios (:data:`SCENARIOS`):
+
+``paper-square``
+    The paper's unit (b = 10, m = 0.01) under Fig. 10's square; the wear law is known, so
+    the filter tracks ``(ω1, ω2, D)`` and the RUL samples are drawn from ``N(D̂, P_DD)``.
+``internal``
+    A unit drawn from the internal randomness (``m ~ N(0.01, 0.001²)``, ``b ~ N(10, 1²)``,
+    :func:`fdlab.sampling.paper_study`) whose m and b the estimator does not know: the
+    filter tracks ``(ω1, ω2, α)`` and :class:`fdlab.prognosis.WearLawEstimator` learns
+    (b, m) from α̂ against the estimated contact energy after every start-up.
+
+One prediction is made at the end of every start-up window (once per duty cycle), with the
+future usage assumed to be the same square (or another :class:`~fdlab.prognosis.Usage`).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .estimation import FilterConfig
+from .params import PAPER, DriveParams
+from .prognosis import (
+    FIG10_USAGE,
+    RULPrediction,
+    Usage,
+    WearLawEstimator,
+    alpha_lambda,
+    contact_energy,
+    predict_rul,
+    prognostic_horizon,
+    relative_accuracy,
+)
+from .tracking import LIFE, TrackResult, run_life
+
+__all__ = ["SCENARIOS", "RULStudy", "unit_for", "run_rul"]
+
+Array = NDArray[np.float64]
+SCENARIOS = ("paper-square", "internal")
+
+
+@dataclass(frozen=True)
+class RULStudy:
+    """Everything a RUL study produced (see :func:`run_rul`)."""
+
+    scenario: str
+    unit: DriveParams
+    track: TrackResult
+    predictions: list[RULPrediction]
+    eol: float
+    wear_law: list[tuple[float, float, float, float]]  # (b̂, m̂, σb, σm) after each start-up
+    wall_s: float
+
+    @property
+    def t(self) -> Array:
+        return np.array([p.t for p in self.predictions])
+
+    @property
+    def rul(self) -> Array:
+        return np.array([p.median for p in self.predictions])
+
+    @property
+    def rul_true(self) -> Array:
+        return self.eol - self.t
+
+    def metrics(self, alpha: float = 0.2, lambdas: tuple[float, ...] = (0.25, 0.5, 0.75)) -> dict:
+        al = alpha_lambda(self.t, self.rul, self.eol, alpha, lambdas)
+        ra = relative_accuracy(self.t, self.rul, self.eol)
+        lo = np.array([p.lo for p in self.predictions])
+        hi = np.array([p.hi for p in self.predictions])
+        covered = (lo <= self.rul_true) & (self.rul_true <= hi)
+        return {
+            "life_h": self.eol / 3600.0,
+            "prognostic_horizon_h": prognostic_horizon(self.t, self.rul, self.eol) / 3600.0,
+            "prognostic_horizon_alpha": 0.05,
+            "alpha_lambda": al,
+            "relative_accuracy_mean": float(np.mean(ra)),
+            "interval_coverage_90": float(np.mean(covered)),
+        }
+
+
+def unit_for(scenario: str, unit_seed: int = 0) -> DriveParams:
+    """The true unit of a scenario (``internal``: drawn with ``unit_seed``)."""
+    if scenario == "paper-square":
+        return PAPER
+    if scenario == "internal":
+        from .sampling import paper_study
+
+        return paper_study("internal").draw(unit_seed)[0]
+    raise ValueError(f"scenario must be one of {SCENARIOS}, got {scenario!r}")
+
+
+def run_rul(
+    scenario: str = "internal",
+    unit_seed: int = 0,
+    kind: str = "ekf",
+    usage: Usage = FIG10_USAGE,
+    n_samples: int = 400,
+    seed: int | None = None,
+) -> RULStudy:
+    """Track a unit's life, predict its RUL after every start-up, and return the study.
+
+    ``seed`` (default: ``unit_seed``) drives the sensor noise and the RUL sampling.
+    """
+    if scenario not in SCENARIOS:
+        raise ValueError(f"scenario must be one of {SCENARIOS}, got {scenario!r}")
+    if n_samples < 10:
+        raise ValueError(f"n_samples must be >= 10, got {n_samples!r}")
+    wall0 = time.perf_counter()
+    unit = unit_for(scenario, unit_seed)
+    known = scenario == "paper-square"
+    form = "known" if known else "unknown"
+    sc = LIFE if known else replace(LIFE, q_third_coast=1e-6)
+    noise_ss, sample_ss = np.random.SeedSequence(unit_seed if seed is None else seed).spawn(2)
+    track = run_life(FilterConfig(kind, form), sc, np.random.default_rng(noise_ss), PAPER, unit)
+    if track.failure_time is None:
+        raise RuntimeError("the tracked unit did not fail within the simulated horizon")
+    rng = np.random.default_rng(sample_ss)
+    eol = float(track.failure_time)
+    energy = contact_energy(track.t, track.x, track.alpha_hat, track.current, PAPER)
+    law = WearLawEstimator(c=PAPER.c)
+    preds: list[RULPrediction] = []
+    laws: list[tuple[float, float, float, float]] = []
+    th = usage.t_high
+    for j, k in enumerate(track.startup_ends):
+        t_k = float(track.t[k])
+        t_on = float(track.switch_on_times[j]) if j < track.switch_on_times.size else t_k
+        remaining = max(t_on + th - t_k, 0.0)
+        if known:
+            d = rng.normal(track.x[k, 2], np.sqrt(track.P[k, 2, 2]), n_samples)
+            b = np.full(n_samples, PAPER.wear.b)
+            m = np.full(n_samples, PAPER.wear.m)
+            alpha = b - m * d
+        else:
+            law.update(float(energy[k]), float(track.alpha_hat[k]), float(track.alpha_sigma[k]))
+            b, m = law.sample(n_samples, rng)
+            alpha = rng.normal(track.alpha_hat[k], track.alpha_sigma[k], n_samples)
+            mean, cov = law.mean, law.cov
+            laws.append(
+                (
+                    float(mean[0]),
+                    float(mean[1]),
+                    float(np.sqrt(cov[0, 0])),
+                    float(np.sqrt(cov[1, 1])),
+                )
+            )
+        alpha = np.maximum(alpha, 1e-6)
+        preds.append(predict_rul(t_k, alpha, b, m, usage, PAPER, remaining, rng))
+    return RULStudy(scenario, unit, track, preds, eol, laws, time.perf_counter() - wall0)
