@@ -26,7 +26,7 @@ python-control traps handled here (measured with control 0.10.2):
 
 * ``find_operating_point`` returns ``states=None`` *silently* when the root search fails;
   we always pass ``return_result=True`` and raise :class:`OperatingPointError`.
-* Its ``*_indices`` arguments must be integer positions (names are not accepted); on the
+* Its ``*_indices`` arguments must be integer positions (names raise an ``IndexError``); on the
   3-state model, ``state_indices=[2]`` with ``input_indices=[0]`` but no
   ``deriv_indices`` raises a ``TypeError`` (shape mismatch in ``scipy.optimize.root``),
   ``state_indices`` alone frees the input and returns the trivial point ``I = 0``, and even

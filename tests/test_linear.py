@@ -77,6 +77,17 @@ def test_python_control_traps_still_exist():
             sys, x0, [20.0], state_indices=[2], input_indices=[0], deriv_indices=[0, 1]
         )
     assert op.states[0] == pytest.approx(linear.operating_point(20.0, 0.5).omega_motor)
+    # signal names are not accepted as indices
+    with pytest.raises(IndexError), warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        ct.find_operating_point(
+            sys,
+            x0,
+            [20.0],
+            state_indices=["deterioration"],
+            input_indices=["current"],
+            deriv_indices=["omega_motor", "omega_wheel"],
+        )
     # a failed search returns None silently unless return_result=True
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
