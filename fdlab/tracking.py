@@ -454,6 +454,8 @@ def run_life(
         wall += time.perf_counter() - wall0
         if res.failure_time is None:
             x_true = res.states[-1].copy()
+            # the solver's round-off may leave a stopped roller at −1e-12 rad/s
+            x_true[:2] = np.maximum(x_true[:2], 0.0)
         t = t_next
     return _assemble(
         est,
