@@ -489,6 +489,7 @@ def closed_loop_life(
     max_time_h: float = 3000.0,
     settle: tuple[float, float] = (2e-3, 1.0),
     max_start_s: float = 180.0,
+    label: str | None = None,
 ) -> LifeResult:
     """Simulate the closed loop over a whole life under an on/off usage.
 
@@ -524,6 +525,10 @@ def closed_loop_life(
         Horizon [h].
     settle : (tol [m/s], hold [s])
         When a start stage hands over to the quasi-steady smooth stage.
+    max_start_s : float
+        Longest sampled start stage [s].
+    label : str, optional
+        Name of the result (plots, tables).
     """
     from .estimation import DriveEstimator  # noqa: F401  (fail early if missing)
 
@@ -591,7 +596,7 @@ def closed_loop_life(
                 break
     end_t = fail_t if fail_t is not None else state.t
     return LifeResult(
-        label=f"closed loop ({feedback} D̄)",
+        label=label or f"closed loop ({feedback} D̄)",
         life_h=None if fail_t is None else fail_t / 3600.0,
         end_time_h=end_t / 3600.0,
         distance_km=tot.distance / 1e3,
