@@ -7,7 +7,8 @@ frozen: ``ẋ = A(α)·x + B·I``. Over a step of length h with α frozen the sp
 ``Δv(s) = Δv* + g1·e^{λ1 s} + g2·e^{λ2 s}`` gives ``∫Δv² ds`` in closed form, hence the
 deterioration increment ``ΔD = c·α·∫Δv² ds`` (eq. 14). The only approximation is that α
 varies within a step: α is taken at the step's predicted midpoint (exponential midpoint
-rule, second order) and the step is chosen so that ``|Δα|/α ≤ eps``. Stiffness costs
+rule, second order) and the step is chosen so that ``|Δα|/α ≤ eps`` (α floored at
+0.1 % of b, i.e. D̄ > 0.999, where its accuracy no longer matters). Stiffness costs
 nothing, the sharp stage takes a handful of steps and the smooth stage a few per cycle.
 
 Every unit advances with its own step, phase and clock; the units only share the numpy
@@ -139,6 +140,9 @@ def lives(
     grid: Array | None = None,
     eps: float = 2e-3,
     h_init: float = 1e-3,
+    initial_state: Array | None = None,
+    first_off: Array | None = None,
+    final_state: dict[str, Array] | None = None,
 ) -> tuple[Array, Array]:
     """Integrate the full model for many units from rest and new, until failure or horizon.
 
@@ -158,6 +162,13 @@ def lives(
         Bound on the relative change of α within a step [–].
     h_init : float
         First step after each switch [s].
+    initial_state : ndarray (n, 3), optional
+        ``(ω1, ω2, D)`` at t = 0 per unit (default at rest and new).
+    first_off : ndarray (n,), optional
+        Length of an off phase the units start with [s] (default 0: start on).
+    final_state : dict, optional
+        If given, filled with ``t``, ``omega_motor``, ``omega_wheel``, ``deterioration``
+        at the end (failure or horizon); ``horizon`` may then be an array (n,).
 
     Returns
     -------
@@ -189,12 +200,13 @@ def lives(
 
     fetch(0)
     t = np.zeros(n)
-    w1 = np.zeros(n)
-    w2 = np.zeros(n)
-    D = np.zeros(n)
-    k = np.zeros(n, dtype=int)
-    on = np.ones(n, dtype=bool)
-    t_end_phase = th[:, 0].copy()
+    x0 = np.zeros((n, 3)) if initial_state is None else np.asarray(initial_state, dtype=float)
+    w1, w2, D = x0[:, 0].copy(), x0[:, 1].copy(), x0[:, 2].copy()
+    off0 = np.zeros(n) if first_off is None else np.asarray(first_off, dtype=float)
+    on = off0 <= 0.0
+    k = np.where(on, 0, -1)
+    t_end_phase = np.where(on, th[:, 0], off0)
+    horizon = np.broadcast_to(np.asarray(horizon, dtype=float), (n,))
     h = np.full(n, h_init)
     failure = np.full(n, np.nan)
     dbar = np.full((n, grid.size), np.nan)
@@ -206,14 +218,15 @@ def lives(
         cur = np.where(on[a], amp[a], 0.0)
         t_a, D_a = t[a], D[a]
         left = t_end_phase[a] - t_a
-        hh = np.minimum(np.minimum(h[a], left), horizon - t_a)
+        hh = np.minimum(np.minimum(h[a], left), horizon[a] - t_a)
         alpha0 = np.maximum(pa["b"] - pa["m"] * D_a, 0.0)
         p1 = _Prop(pa, alpha0, cur, w1[a], w2[a])
         dd1 = p1.dD(hh)
         alpha_m = np.maximum(pa["b"] - pa["m"] * (D_a + 0.5 * dd1), 0.0)
         p2 = _Prop(pa, alpha_m, cur, w1[a], w2[a])
         dd2 = p2.dD(hh)
-        rel = pa["m"] * dd2 / np.maximum(alpha0, 1e-300)
+        # relative change of α; below 0.1 % of b (D̄ > 0.999) its accuracy no longer matters
+        rel = pa["m"] * dd2 / np.maximum(alpha0, 1e-3 * pa["b"])
         reject = (rel > 2.0 * eps) & (hh > 1e-9)
         if not np.all(np.isfinite(dd2)):
             bad = a[~np.isfinite(dd2)]
@@ -252,12 +265,16 @@ def lives(
             t_end_phase[on_units] += th[on_units, k[on_units]]
             on[ie] = ~on[ie]
             h[ie] = h_init
-        done = ~np.isnan(failure[a]) | (t[a] >= horizon * (1 - 1e-15))
+        done = ~np.isnan(failure[a]) | (t[a] >= horizon[a] * (1 - 1e-15))
         active = a[~done]
+    if final_state is not None:
+        final_state.update(t=t, omega_motor=w1, omega_wheel=w2, deterioration=D)
     return failure, dbar
 
 
-def _crossing(pr: _Prop, j: NDArray[np.intp], d0: Array, d_fail: Array, h: Array, dd: Array) -> Array:
+def _crossing(
+    pr: _Prop, j: NDArray[np.intp], d0: Array, d_fail: Array, h: Array, dd: Array
+) -> Array:
     """Time within the step where D reaches ``d_fail`` (Newton on the exact D(s))."""
     sub = _Prop.__new__(_Prop)
     for name in ("w1s", "w2s", "u11", "u12", "u21", "u22", "lam1", "lam2", "dvs", "g1", "g2", "ca"):

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from concurrent.futures import Executor
 
+import numpy as np
+
 from . import inputs
 from .mcstats import summary
 from .montecarlo import MonteCarloResult, run_study
@@ -15,7 +17,10 @@ from .params import PAPER
 from .sampling import paper_study
 from .simulate import simulate
 
-__all__ = ["FIGURES", "reference_run", "paper_fan_study", "summary"]
+__all__ = [
+    "FIGURES", "reference_run", "paper_fan_study", "summary", "delta_method_estimate",
+    "renewal_estimate",
+]
 
 FIGURES = {"internal": "fig12", "external": "fig13"}
 
@@ -47,3 +52,93 @@ def paper_fan_study(
     return res.with_reference(reference_run())
 
 
+
+
+def delta_method_estimate(
+    sigma_m: float = 0.001, sigma_b: float = 1.0, schedule: inputs.Schedule | None = None
+) -> dict[str, float]:
+    """Independent estimate of Fig. 12's failure-time mean and std [h] (delta method).
+
+    Seven deterministic lives ``T(m, b)`` (:func:`fdlab.simulate.simulate`) give the
+    gradient and the diagonal curvature at (0.01, 10); for independent normal m, b:
+    ``std ≈ sqrt((∂T/∂m·σm)² + (∂T/∂b·σb)²)``, ``mean ≈ T0 + ½(∂²T/∂m²·σm² + ∂²T/∂b²·σb²)``.
+    """
+    sched = schedule or inputs.square(20.0, 10000.0, 10.0)
+    m0, b0 = PAPER.wear.m, PAPER.wear.b
+
+    def life_h(m: float, b: float) -> float:
+        ft = simulate(sched, PAPER.with_values(m=m, b=b)).failure_time
+        if ft is None:
+            raise ValueError("a deterministic life did not fail within 10,000 h")
+        return ft / 3600.0
+
+    t0 = life_h(m0, b0)
+    tm_p, tm_m = life_h(m0 + sigma_m, b0), life_h(m0 - sigma_m, b0)
+    tb_p, tb_m = life_h(m0, b0 + sigma_b), life_h(m0, b0 - sigma_b)
+    dm, db = (tm_p - tm_m) / 2.0, (tb_p - tb_m) / 2.0  # already × σ
+    cm, cb = tm_p - 2 * t0 + tm_m, tb_p - 2 * t0 + tb_m  # already × σ²
+    return {
+        "fixed_h": t0,
+        "dT_m_h": dm,
+        "dT_b_h": db,
+        "mean": t0 + 0.5 * (cm + cb),
+        "std": float(np.hypot(dm, db)),
+    }
+
+
+def renewal_estimate(
+    mean_high: float = 10000.0, mean_low: float = 10.0, current: float = 20.0
+) -> dict[str, float]:
+    """Independent estimate of Fig. 13's mean and std [h] by a renewal-reward argument.
+
+    Follow the deterministic life (th = 10000 s, tl = 10 s) cycle by cycle. At cycle k,
+    with contact coefficient α_k, a random cycle (th, tl) consumes
+    ``W = (a(α_k, tl) + r(α_k)·th) / (a(α_k, 10) + r(α_k)·10⁴)`` deterministic cycles'
+    worth of wear, where ``a`` is the sharp-stage increment (stop + rest + start, from
+    the table) and ``r`` the quasi-steady rate. Each deterministic cycle therefore lasts
+    on average ``C0/g_k`` with ``g_k = E[W]`` (Jensen: ``a`` is concave in tl, so random
+    rests wear *less* on average and lives get longer), and the renewal CLT gives the
+    variance ``Σ_k Var(C − (C0/g_k)·W)/g_k`` with ``C = th + tl``, th and tl exponential.
+    """
+    from . import reduced
+
+    table = reduced.sharp_stage_table(PAPER, current)
+    c0 = 10000.0 + 10.0
+    alpha = PAPER.alpha0
+    a_fail = PAPER.alpha0 * 0.01
+    # E over tl ~ Exp(mean_low) by the trapezoid rule on a fine grid (a(tl) is tabulated)
+    x = np.linspace(0.0, 40.0 * mean_low, 40001)
+    w = np.exp(-x / mean_low) / mean_low
+    w /= np.trapezoid(w, x)
+    mean_s = var_s = 0.0
+    first = True
+    while alpha > a_fail:
+        a10 = float(table.start_increment(alpha) if first else table.cycle_increment(alpha, 10.0))
+        r = float(reduced.quasi_steady_rate(alpha, current, PAPER))
+        d = a10 + r * 1e4
+        a_tl = table.cycle_increment(alpha, np.maximum(x, 1e-3))
+        e_a = a10 if first else float(np.trapezoid(a_tl * w, x))
+        g = (e_a + r * mean_high) / d
+        kappa = c0 / (g * d)
+        # Var(C − κ·(a(tl) + r·th)) = (1 − κr)² Var(th) + Var(tl − κ a(tl))
+        if first:
+            var_tl = mean_low**2
+        else:
+            y = x - kappa * a_tl
+            e1 = float(np.trapezoid(y * w, x))
+            var_tl = float(np.trapezoid(y * y * w, x)) - e1 * e1
+        var_c = (1.0 - kappa * r) ** 2 * mean_high**2 + var_tl
+        mean_s += c0 / g
+        var_s += var_c / g
+        # advance α by one deterministic cycle: jump, then 10000 s of smooth wear
+        alpha = alpha - PAPER.wear.m * a10
+        if alpha <= a_fail:
+            break
+        alpha_next = float(reduced.alpha_after(alpha, 1e4, current, PAPER))
+        if alpha_next <= a_fail:
+            mean_s -= c0 / g * (1.0 - float(reduced.smooth_time(alpha, a_fail, current, PAPER))
+                                / 1e4)
+            break
+        alpha = alpha_next
+        first = False
+    return {"mean": mean_s / 3600.0, "std": float(np.sqrt(var_s)) / 3600.0}

@@ -95,9 +95,11 @@ def reliability(
 class NormalityReport:
     """A normal fit of the failure times and two goodness-of-fit tests.
 
-    Shapiro–Wilk and Anderson–Darling (parameters estimated from the data, p-value
-    interpolated from scipy's tables). ``normal_at_5pct`` is True when neither test
-    rejects normality at the 5 % level.
+    Shapiro–Wilk (only for n ≤ 5000, where scipy's p-value is accurate; NaN above),
+    Anderson–Darling (parameters estimated from the data, p-value interpolated from
+    scipy's tables, so it saturates at 0.15 and 0.01) and D'Agostino–Pearson (skewness and
+    kurtosis). ``normal_at_5pct`` is True when none of them rejects at the 5 % level.
+    With thousands of lives the tests detect even a small skewness: read ``skewness``.
     """
 
     mean_h: float
@@ -109,6 +111,7 @@ class NormalityReport:
     shapiro_p: float
     anderson_stat: float
     anderson_p: float
+    dagostino_p: float
     normal_at_5pct: bool
 
     def as_dict(self) -> dict[str, float | int | bool]:
@@ -120,20 +123,25 @@ def normality(result_or_times: object) -> NormalityReport:
     from scipy import stats
 
     x = failure_times_h(result_or_times)
-    if x.size < 8:
-        raise ValueError(f"normality tests need at least 8 failure times, got {x.size}")
+    if x.size < 20:
+        raise ValueError(f"normality tests need at least 20 failure times, got {x.size}")
     mu, sigma = stats.norm.fit(x)
-    sw = stats.shapiro(x)
+    sw_w, sw_p = (float("nan"),) * 2
+    if x.size <= 5000:
+        sw = stats.shapiro(x)
+        sw_w, sw_p = float(sw.statistic), float(sw.pvalue)
     ad = stats.anderson(x, dist="norm", method="interpolate")
+    dp = float(stats.normaltest(x).pvalue)
     return NormalityReport(
         mean_h=float(mu),
         std_h=float(sigma),
         n=int(x.size),
         skewness=float(stats.skew(x)),
         excess_kurtosis=float(stats.kurtosis(x)),
-        shapiro_w=float(sw.statistic),
-        shapiro_p=float(sw.pvalue),
+        shapiro_w=sw_w,
+        shapiro_p=sw_p,
         anderson_stat=float(ad.statistic),
         anderson_p=float(ad.pvalue),
-        normal_at_5pct=bool(sw.pvalue > 0.05 and ad.pvalue > 0.05),
+        dagostino_p=dp,
+        normal_at_5pct=bool(not sw_p <= 0.05 and ad.pvalue > 0.05 and dp > 0.05),
     )

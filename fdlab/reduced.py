@@ -29,6 +29,7 @@ where α ≈ 0.1 makes the slow mechanical mode (≈ 15 s) comparable with the w
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -36,10 +37,10 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import inputs, model
-from .lockstep import cycle_source
+from . import inputs, lockstep, model
+from .lockstep import SquareCycles, cycle_source
 from .params import DRIVE_FIELDS, PAPER, DriveParams, LinearWear
-from .simulate import DEFAULT_MAX_TIME, simulate
+from .simulate import DEFAULT_MAX_TIME
 
 __all__ = [
     "quasi_steady_rate",
@@ -54,8 +55,8 @@ __all__ = [
 Array = NDArray[np.float64]
 ALPHA_GRID = np.geomspace(0.05, 20.0, 22)
 """α at which the sharp stage is tabulated [N·s/m] (clamped outside)."""
-REST_GRID = np.array([1e-3, 0.03, 0.2, 0.5, 1.0, 2.0, 4.0, 7.0, 10.0, 15.0, 25.0, 50.0,
-                      100.0, 1000.0])
+REST_GRID = np.array([1e-3, 0.01, 0.02, 0.04, 0.07, 0.12, 0.2, 0.35, 0.6, 1.0, 2.0, 4.0, 7.0,
+                      10.0, 15.0, 25.0, 50.0, 100.0, 1000.0])
 """Rest times at which the stop + rest + restart increment is tabulated [s]."""
 M_REF = 0.01
 """Wear slope used to tabulate the sharp stage (the increments depend on m only at
@@ -156,8 +157,9 @@ class SharpStageTable:
 
 def _settle_time(alpha: float, current: float, params: DriveParams) -> float:
     a = alpha
-    A = np.array([[-(params.B1 + a * params.r1**2) / params.J1, a * params.r1 * params.r2 / params.J1],
-                  [a * params.r1 * params.r2 / params.J2, -(params.B2 + a * params.r2**2) / params.J2]])
+    p = params
+    A = np.array([[-(p.B1 + a * p.r1**2) / p.J1, a * p.r1 * p.r2 / p.J1],
+                  [a * p.r1 * p.r2 / p.J2, -(p.B2 + a * p.r2**2) / p.J2]])
     slow = float(np.max(np.linalg.eigvals(A).real))
     # long enough for the boundary layer to die out, short enough that α is not worn away
     halving = float(smooth_time(alpha, 0.5 * alpha, current, params))
@@ -180,31 +182,45 @@ def _shift(alpha: float, d_end: float, t_settle: float, current: float, p: Drive
 
 
 def sharp_stage_table(params: DriveParams = PAPER, current: float = 20.0,
-                      alphas: ArrayLike = ALPHA_GRID, rests: ArrayLike = REST_GRID) -> SharpStageTable:
-    """Tabulate the sharp-stage increments with the full model (~2 s; cached per drive)."""
+                      alphas: ArrayLike = ALPHA_GRID,
+                      rests: ArrayLike = REST_GRID) -> SharpStageTable:
+    """Tabulate the sharp-stage increments with the full model (cached per drive).
+
+    All cases run as one vectorised full-model integration (:func:`fdlab.lockstep.lives`,
+    validated against :func:`fdlab.simulate.simulate`); it takes about a second.
+    """
     key = tuple(getattr(params, k) for k in DRIVE_FIELDS)
-    return _table(key, float(current), tuple(np.asarray(alphas, float)), tuple(np.asarray(rests, float)))
+    alphas_t = tuple(np.asarray(alphas, float))
+    return _table(key, float(current), alphas_t, tuple(np.asarray(rests, float)))
 
 
 @lru_cache(maxsize=16)
 def _table(key: tuple, current: float, alphas: tuple, rests: tuple) -> SharpStageTable:
     base = DriveParams(**dict(zip(DRIVE_FIELDS, key, strict=True)))
-    start, cycle = [], []
-    kw = {"stop_at_failure": False, "max_points_per_segment": 2}
+    # every (α, rest) case is one unit of a single vectorised full-model run (lockstep):
+    # column 0 starts from rest, column j ≥ 1 from the slow manifold, off for rests[j-1]
+    units, x0, off, horizon, settle = [], [], [], [], []
+    on_forever = SquareCycles(current, math.inf, 1.0)
     for a in alphas:
         p = base.with_values(b=a, m=M_REF)
         ts = _settle_time(a, current, p)
-        r = simulate(inputs.step(current), p, t_end=ts, **kw)
-        start.append(_shift(a, r.deterioration[-1], ts, current, p))
         w1, w2 = model.steady_state(current, a, p)
-        row = []
-        for tl in rests:
-            sch = inputs.from_arrays([0.0, tl], [0.0, current])
-            r = simulate(sch, p, t_end=tl + ts, initial_state=(float(w1), float(w2), 0.0), **kw)
-            row.append(_shift(a, r.deterioration[-1], ts, current, p))
-        cycle.append(row)
-    return SharpStageTable(current, np.array(alphas), np.array(rests), np.array(start),
-                           np.array(cycle))
+        for j, tl in enumerate((0.0, *rests)):
+            units.append(p)
+            x0.append((0.0, 0.0, 0.0) if j == 0 else (float(w1), float(w2), 0.0))
+            off.append(tl)
+            horizon.append(tl + ts)
+            settle.append(ts)
+    end: dict[str, Array] = {}
+    lockstep.lives(units, [on_forever] * len(units), threshold=1.0 - 1e-12,
+                   horizon=np.array(horizon), initial_state=np.array(x0),
+                   first_off=np.array(off), final_state=end)
+    shifts = np.array([
+        _shift(p.wear.b, d, ts, current, p)
+        for p, d, ts in zip(units, end["deterioration"], settle, strict=True)
+    ]).reshape(len(alphas), len(rests) + 1)
+    return SharpStageTable(current, np.array(alphas), np.array(rests), shifts[:, 0],
+                           shifts[:, 1:])
 
 
 def lives(
@@ -265,8 +281,9 @@ def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001,
             tl_all = np.hstack([tl_all, np.array([bl[1] for bl in blocks])])
         a = active
         th, tl = th_all[a, kc], tl_all[a, kc]
-        inc = np.where(np.isinf(prev_tl[a]), table.start_increment(alpha[a]),
-                       table.cycle_increment(alpha[a], np.where(np.isinf(prev_tl[a]), 1.0, prev_tl[a])))
+        first = np.isinf(prev_tl[a])
+        inc = np.where(first, table.start_increment(alpha[a]),
+                       table.cycle_increment(alpha[a], np.where(first, 1.0, prev_tl[a])))
         # D̄ on the grid during the previous rest: constant (the stop is booked at restart)
         alpha_on = np.maximum(alpha[a] - m[a] * inc, a_fail[a] * 0.5)
         failed_now = alpha_on <= a_fail[a]
@@ -300,8 +317,7 @@ def _record(db, grid, a, t0, t1, alpha_before, alpha_on, phi_on, rate, b, m, bet
     cnt = np.maximum(hi - lo, 0)
     if not cnt.any():
         return
-    rows = np.repeat(np.arange(a.size), cnt)
-    cols = np.concatenate([np.arange(x, y) for x, y in zip(lo, hi, strict=True) if y > x])
+    rows, cols = _ranges(lo, cnt)
     tau = grid[cols] - t0[rows]
     al = _alpha_from_phi(phi_on[rows] - rate[rows] * tau, alpha_on[rows], beta, s)
     db[a[rows], cols] = (b[rows] - al) / b[rows]
@@ -312,7 +328,17 @@ def _record_const(db, grid, a, t0, t1, value):  # noqa: ANN001, ANN202
         return
     lo = np.searchsorted(grid, t0, side="right")
     hi = np.searchsorted(grid, t1, side="right")
-    for j in np.nonzero(hi > lo)[0]:
-        db[a[j], lo[j]:hi[j]] = value[j]
+    rows, cols = _ranges(lo, np.maximum(hi - lo, 0))
+    db[a[rows], cols] = value[rows]
+
+
+def _ranges(
+    lo: NDArray[np.intp], cnt: NDArray[np.intp]
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Row and column indices of the ranges ``lo[j] .. lo[j] + cnt[j] - 1`` (vectorised)."""
+    rows = np.repeat(np.arange(lo.size), cnt)
+    starts = np.cumsum(cnt) - cnt
+    cols = np.repeat(lo, cnt) + np.arange(rows.size) - np.repeat(starts, cnt)
+    return rows, cols
 
 

@@ -35,7 +35,13 @@ def test_normality_accepts_normal_and_rejects_exponential():
 def test_bad_input():
     with pytest.raises(ValueError, match="no finite"):
         mcstats.summary([np.nan])
-    with pytest.raises(ValueError, match="at least 8"):
+    with pytest.raises(ValueError, match="at least 20"):
         mcstats.normality([1.0, 2.0, 3.0])
     with pytest.raises(ValueError, match="confidence"):
         mcstats.reliability([1.0, 2.0], confidence=1.5)
+
+
+def test_normality_of_a_large_sample_without_shapiro():
+    rng = np.random.default_rng(2)
+    rep = mcstats.normality(rng.normal(0.0, 1.0, 6000))
+    assert np.isnan(rep.shapiro_p) and rep.normal_at_5pct

@@ -11,7 +11,9 @@ _MODELS = ("full", "reduced", "ivp")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--mode", default="internal", help="internal (Fig. 12), external (Fig. 13) or both")
+    p.add_argument(
+        "--mode", default="internal", help="internal (Fig. 12), external (Fig. 13) or both"
+    )
     p.add_argument("--runs", default="100", metavar="N", help="number of lives (default 100)")
     p.add_argument("--seed", default="0", metavar="S", help="root seed, an int >= 0 (default 0)")
     p.add_argument("--jobs", metavar="J", help="worker processes (default: all cores)")
@@ -71,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
         "failed_runs": res.failed_runs,
         "censored_runs": int(sum(res.status == "censored")),
         "failure_time_h": summary(res) if ok else None,
-        "normality": normality(res).as_dict() if ok >= 8 else None,
+        "normality": normality(res).as_dict() if ok >= 20 else None,
         "errors": list(res.errors),
         "wall_s": wall,
     }
@@ -97,8 +99,11 @@ def run(args: argparse.Namespace) -> int:
               f"p50 {s['p50']:.2f}, p95 {s['p95']:.2f}")
     if out["normality"]:
         nr = out["normality"]
-        print(f"normality: Shapiro-Wilk p = {nr['shapiro_p']:.3g}, Anderson-Darling p = "
-              f"{nr['anderson_p']:.3g} -> {'not rejected' if nr['normal_at_5pct'] else 'rejected'} at 5 %")
+        print(f"normality: skewness {nr['skewness']:.2f}, Shapiro-Wilk p = "
+              f"{nr['shapiro_p']:.3g}, D'Agostino p = {nr['dagostino_p']:.3g}, "
+              f"Anderson-Darling p = "
+              f"{nr['anderson_p']:.3g} -> "
+              f"{'not rejected' if nr['normal_at_5pct'] else 'rejected'} at 5 %")
     for e in res.errors[:5]:
         print(f"run {e['run']} (seed {e['seed']}, spawn_key {e['spawn_key']}): {e['reason']}")
     if "saved" in out:
