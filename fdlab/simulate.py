@@ -121,9 +121,7 @@ class SimulationResult:
     def signals(self) -> dict[str, Array]:
         """All derived signals (see :func:`fdlab.model.signals`), computed once."""
         if "signals" not in self._cache:
-            self._cache["signals"] = model.signals(
-                self.t, self.states, self.current, self.params
-            )
+            self._cache["signals"] = model.signals(self.t, self.states, self.current, self.params)
         return self._cache["signals"]
 
 
@@ -142,7 +140,9 @@ def check_state(state: ArrayLike, params: DriveParams) -> Array:
     """Validate an initial state ``(ω1, ω2, D)``: finite, speeds ≥ 0, 0 ≤ D ≤ Dmax."""
     x = np.asarray(state, dtype=float)
     if x.shape != (3,):
-        raise ValueError(f"initial_state must be (omega_motor, omega_wheel, D), got shape {x.shape}")
+        raise ValueError(
+            f"initial_state must be (omega_motor, omega_wheel, D), got shape {x.shape}"
+        )
     for name, value in zip(model.STATE_NAMES, x, strict=True):
         if not math.isfinite(value):
             raise ValueError(f"initial_state.{name} must be finite, got {value!r}")
@@ -159,6 +159,24 @@ def _check_method(method: str) -> str:
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     return method
+
+
+def _solve_segment(f, jac, ta, tb, x, *, event, method, rtol, atol, t_eval):  # noqa: ANN001, ANN202
+    """One solve_ivp call on a piece with no breakpoint inside; solver failure is an error."""
+    sol = solve_ivp(
+        f,
+        (ta, tb),
+        x,
+        method=method,
+        jac=jac,
+        rtol=rtol,
+        atol=atol,
+        t_eval=t_eval,
+        events=event,
+    )
+    if sol.status < 0:
+        raise RuntimeError(f"solver {method} failed on [{ta:.6g}, {tb:.6g}] s: {sol.message}")
+    return sol
 
 
 def simulate(
@@ -232,7 +250,7 @@ def simulate(
     def event(t: float, x: Array) -> float:
         return x[2] - d_fail
 
-    event.terminal = True  # type: ignore[attr-defined]
+    event.terminal = stop_at_failure  # type: ignore[attr-defined]
     event.direction = 1.0  # type: ignore[attr-defined]
 
     edges = np.concatenate(([t_start], schedule.breakpoints(t_start, t_stop), [t_stop]))
@@ -244,31 +262,17 @@ def simulate(
             seg_eval = None
             if grid is not None:
                 seg_eval = grid[(grid > ta) & (grid <= tb)]
-                seg_eval = np.append(seg_eval, tb) if seg_eval.size == 0 or seg_eval[-1] < tb else seg_eval
-            def run(with_event: bool):  # noqa: ANN202 - scipy's OdeResult
-                sol = solve_ivp(
-                    f,
-                    (ta, tb),
-                    x,
-                    method=method,
-                    jac=jac,
-                    rtol=rtol,
-                    atol=atol,
-                    t_eval=seg_eval,
-                    events=event if with_event else None,
+                seg_eval = (
+                    np.append(seg_eval, tb) if seg_eval.size == 0 or seg_eval[-1] < tb else seg_eval
                 )
-                if sol.status < 0:
-                    raise RuntimeError(
-                        f"solver {method} failed on [{ta:.6g}, {tb:.6g}] s: {sol.message}"
-                    )
-                return sol
 
             # Event location costs ~30% of a life; D is monotone, so integrate without it
             # and redo only the one segment whose end crosses the threshold.
-            sol = run(with_event=False)
+            solve = dict(method=method, rtol=rtol, atol=atol, t_eval=seg_eval)
+            sol = _solve_segment(f, jac, ta, tb, x, event=None, **solve)
             if failure_time is None and sol.y[2, -1] >= d_fail:
                 nfev += sol.nfev
-                sol = run(with_event=True)
+                sol = _solve_segment(f, jac, ta, tb, x, event=event, **solve)
             n_segments += 1
             n_steps += max(len(sol.t) - 1, 0) if seg_eval is None else 0
             nfev += sol.nfev
@@ -291,9 +295,11 @@ def simulate(
             if hit:
                 failure_time = float(sol.t_events[0][0])
                 x_fail = sol.y_events[0][0]
-                keep_mask = seg_t < failure_time
-                seg_t = np.append(seg_t[keep_mask], failure_time)
-                seg_x = np.vstack([seg_x[keep_mask], x_fail])
+                before, after = seg_t < failure_time, seg_t > failure_time
+                if stop_at_failure:
+                    after[:] = False
+                seg_t = np.concatenate([seg_t[before], [failure_time], seg_t[after]])
+                seg_x = np.vstack([seg_x[before], x_fail, seg_x[after]])
             ts.append(seg_t)
             xs.append(seg_x)
             if hit and stop_at_failure:

@@ -17,11 +17,15 @@ def _augmented(params, current):
     def f(t, y):
         w1, w2, d = y[:3]
         dx = model.rhs(y[:3], current, params)
-        return np.concatenate([
-            dx,
-            [model.power_motor(current, w1, params),
-             model.power_damping_motor(w1, params) + model.power_damping_wheel(w2, params)],
-        ])
+        return np.concatenate(
+            [
+                dx,
+                [
+                    model.power_motor(current, w1, params),
+                    model.power_damping_motor(w1, params) + model.power_damping_wheel(w2, params),
+                ],
+            ]
+        )
 
     return f
 
@@ -32,8 +36,9 @@ def test_energy_balance_over_a_sharp_stage():
     res = simulate(inputs.step(20.0), t_end=5.0, t_eval=t, rtol=1e-11, atol=1e-12)
     s = res.signals()
     e_in = cumulative_simpson(s["power_motor"], x=res.t, initial=0.0)[-1]
-    e_damp = cumulative_simpson(s["power_damping_motor"] + s["power_damping_wheel"], x=res.t,
-                                initial=0.0)[-1]
+    e_damp = cumulative_simpson(
+        s["power_damping_motor"] + s["power_damping_wheel"], x=res.t, initial=0.0
+    )[-1]
     e_contact = res.deterioration[-1] / PAPER.c  # eq. 13: D = c·Ec
     balance = s["kinetic_energy"][-1] + e_damp + e_contact
     assert abs(e_in - balance) / e_in <= 1e-6
@@ -47,8 +52,15 @@ def test_energy_balance_over_a_whole_life():
     """
     f = _augmented(PAPER, 20.0)
     t_end = 300 * HOUR
-    sol = solve_ivp(f, (0, t_end), np.zeros(5), method="Radau", rtol=1e-10,
-                    atol=[1e-8, 1e-9, 1e-8, 1e-6, 1e-6], t_eval=[250 * HOUR, t_end])
+    sol = solve_ivp(
+        f,
+        (0, t_end),
+        np.zeros(5),
+        method="Radau",
+        rtol=1e-10,
+        atol=[1e-8, 1e-9, 1e-8, 1e-6, 1e-6],
+        t_eval=[250 * HOUR, t_end],
+    )
     w1, w2, d, e_in, e_damp = sol.y[:, -1]
     ke = model.kinetic_energy(w1, w2, PAPER)
     assert abs(e_in - (ke + e_damp + d / PAPER.c)) / e_in <= 1e-6
@@ -58,21 +70,28 @@ def test_energy_balance_over_a_whole_life():
 
 def test_fig8_and_fig10_failure_times():
     assert simulate(inputs.step(20.0)).failure_time_h == pytest.approx(300.0, rel=0.01)
-    assert simulate(inputs.square(20.0, 10000.0, 10.0)).failure_time_h == pytest.approx(96.7, rel=0.01)
+    assert simulate(inputs.square(20.0, 10000.0, 10.0)).failure_time_h == pytest.approx(
+        96.7, rel=0.01
+    )
 
 
-@pytest.mark.parametrize("schedule", [inputs.step(20.0), inputs.square(20.0, 10000.0, 10.0)],
-                         ids=["step", "square"])
+@pytest.mark.parametrize(
+    "schedule", [inputs.step(20.0), inputs.square(20.0, 10000.0, 10.0)], ids=["step", "square"]
+)
 def test_failure_time_is_converged(schedule):
     coarse = simulate(schedule).failure_time
-    fine = simulate(schedule, rtol=1e-7 / 2, atol=tuple(a / 2 for a in (1e-6, 1e-7, 1e-6))).failure_time
+    fine = simulate(
+        schedule, rtol=1e-7 / 2, atol=tuple(a / 2 for a in (1e-6, 1e-7, 1e-6))
+    ).failure_time
     assert abs(coarse - fine) / fine < 5e-4
 
 
 def test_methods_agree():
     sq = inputs.square(20.0, 2000.0, 10.0)
-    lives = [simulate(sq, t_end=20 * HOUR, stop_at_failure=False, method=m).final_dbar
-             for m in ("LSODA", "BDF", "Radau")]
+    lives = [
+        simulate(sq, t_end=20 * HOUR, stop_at_failure=False, method=m).final_dbar
+        for m in ("LSODA", "BDF", "Radau")
+    ]
     assert max(lives) - min(lives) < 1e-5
 
 
@@ -143,20 +162,36 @@ param_factor = st.floats(0.5, 2.0)
 
 @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
-    b1=param_factor, b2=param_factor, j1=param_factor, j2=param_factor, km=param_factor,
-    m=st.floats(0.005, 0.05), b=st.floats(2.0, 30.0), amplitude=st.floats(1.0, 30.0),
+    b1=param_factor,
+    b2=param_factor,
+    j1=param_factor,
+    j2=param_factor,
+    km=param_factor,
+    m=st.floats(0.005, 0.05),
+    b=st.floats(2.0, 30.0),
+    amplitude=st.floats(1.0, 30.0),
     exponential=st.booleans(),
 )
 def test_invariants_over_random_parameters(b1, b2, j1, j2, km, m, b, amplitude, exponential):
     p0 = PAPER
     params = DriveParams(B1=p0.B1 * b1, B2=p0.B2 * b2, J1=p0.J1 * j1, J2=p0.J2 * j2, Km=p0.Km * km)
-    params = params.with_values(m=m, b=b) if not exponential else DriveParams(
-        B1=params.B1, B2=params.B2, J1=params.J1, J2=params.J2, Km=params.Km,
-        wear=ExponentialWear(b=b, d_max=b / m, k=2.0))
+    params = (
+        params.with_values(m=m, b=b)
+        if not exponential
+        else DriveParams(
+            B1=params.B1,
+            B2=params.B2,
+            J1=params.J1,
+            J2=params.J2,
+            Km=params.Km,
+            wear=ExponentialWear(b=b, d_max=b / m, k=2.0),
+        )
+    )
     # a short, heavily-switched duty cycle and enough wear to approach Dmax
     params = params.with_values(c=200.0)
-    res = simulate(inputs.square(amplitude, 300.0, 5.0), params, t_end=30 * 305.0,
-                   stop_at_failure=False)
+    res = simulate(
+        inputs.square(amplitude, 300.0, 5.0), params, t_end=30 * 305.0, stop_at_failure=False
+    )
     d = res.deterioration
     assert np.all(d >= 0.0) and np.all(d <= params.d_max)
     assert np.all(np.diff(d) >= 0.0)
@@ -164,3 +199,11 @@ def test_invariants_over_random_parameters(b1, b2, j1, j2, km, m, b, amplitude, 
     assert np.all(s["alpha"] >= 0.0)
     assert np.all(model.rhs(res.states.T, res.current, params)[2] >= 0.0)
     assert np.all(res.states[:, :2] >= -1e-6)  # no motion reversal
+
+
+def test_running_past_failure_keeps_the_grid_and_the_failure_instant():
+    grid = np.linspace(0, 320 * HOUR, 321)
+    res = simulate(inputs.step(20.0), t_eval=grid, stop_at_failure=False, t_end=320 * HOUR)
+    assert res.failure_time_h == pytest.approx(300.0, rel=0.01)
+    assert res.t.size == grid.size + 1 and np.all(np.diff(res.t) > 0)
+    assert res.final_dbar > 0.99
