@@ -32,24 +32,37 @@ def main() -> None:
         ("square 20 A, 10000/10 s (Fig. 10)", inputs.square(20.0, 10000.0, 10.0), 96.7, 0.5),
     ]:
         wall, res = best_of(lambda s=sched: simulate(s))
-        rows.append({
-            "life": name,
-            "failure_time_h": res.failure_time_h,
-            "rel_error_vs_paper": res.failure_time_h / paper_h - 1.0,
-            "wall_s": wall,
-            "budget_s": budget,
-            "points": int(res.t.size),
-            "nfev": res.stats.nfev,
-        })
-    cmd = [sys.executable, "-m", "fdlab", "simulate", "--current", "20", "--square", "10000", "10",
-           "--json"]
+        rows.append(
+            {
+                "life": name,
+                "failure_time_h": res.failure_time_h,
+                "rel_error_vs_paper": res.failure_time_h / paper_h - 1.0,
+                "wall_s": wall,
+                "budget_s": budget,
+                "points": int(res.t.size),
+                "nfev": res.stats.nfev,
+            }
+        )
+    cmd = [
+        sys.executable,
+        "-m",
+        "fdlab",
+        "simulate",
+        "--current",
+        "20",
+        "--square",
+        "10000",
+        "10",
+        "--json",
+    ]
     walls = []
     for _ in range(5):
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, capture_output=True)
         walls.append(time.perf_counter() - t0)
-    rows.append({"life": "process: " + " ".join(["fdlab", *cmd[3:]]), "wall_s": min(walls),
-                 "budget_s": 1.5})
+    rows.append(
+        {"life": "process: " + " ".join(["fdlab", *cmd[3:]]), "wall_s": min(walls), "budget_s": 1.5}
+    )
     for r in rows:
         ok = "ok" if r["wall_s"] <= r["budget_s"] else "OVER BUDGET"
         extra = ""

@@ -169,8 +169,16 @@ def jacobian(state: ArrayLike, params: DriveParams) -> Array:
     dv = p.r1 * w1 - p.r2 * w2
     return np.array(
         [
-            [-(p.B1 + alpha * p.r1**2) / p.J1, alpha * p.r1 * p.r2 / p.J1, -p.r1 * dalpha * dv / p.J1],
-            [alpha * p.r1 * p.r2 / p.J2, -(p.B2 + alpha * p.r2**2) / p.J2, p.r2 * dalpha * dv / p.J2],
+            [
+                -(p.B1 + alpha * p.r1**2) / p.J1,
+                alpha * p.r1 * p.r2 / p.J1,
+                -p.r1 * dalpha * dv / p.J1,
+            ],
+            [
+                alpha * p.r1 * p.r2 / p.J2,
+                -(p.B2 + alpha * p.r2**2) / p.J2,
+                p.r2 * dalpha * dv / p.J2,
+            ],
             [2 * p.c * alpha * dv * p.r1, -2 * p.c * alpha * dv * p.r2, p.c * dalpha * dv * dv],
         ]
     )

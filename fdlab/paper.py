@@ -69,15 +69,30 @@ class Claim:
 CLAIMS = (
     Claim("fig05", "PL and PL* peak early then drop; PL > PL*", "fig05.pl_gt_pl_star"),
     Claim("fig05", "Pmotor and PB1 high and close", "fig05.pb1_over_pmotor_at_5s"),
-    Claim("fig06", "peak contact loss largest at α ≈ 5.25", "fig06.alpha_at_peak_loss", 5.25, None, 0.25),
+    Claim(
+        "fig06",
+        "peak contact loss largest at α ≈ 5.25",
+        "fig06.alpha_at_peak_loss",
+        5.25,
+        None,
+        0.25,
+    ),
     Claim("fig06", "contact-loss axis up to 25 W", "fig06.peak_loss_W"),
     Claim("fig07", "larger slip, larger D (axis up to 15)", "fig07.d_at_5s_alpha_1"),
     Claim("fig08", "failure (D reaches Dmax) at about 300 h", "fig08.failure_time_h", 300.0, 0.01),
     Claim("fig09", "η at the sharp stage and near failure", "fig09.eta_steady_new"),
     Claim("fig10", "failure near 96.7 h", "fig10.failure_time_h", 96.7, 0.01),
     Claim("fig11", "α(t) over 0–140 h (axis dips below 0)", "fig11.alpha_min"),
-    Claim("fig12", "100 runs, internal randomness: spread around the fixed run", "fig12.failure_time_h.mean"),
-    Claim("fig13", "100 runs, external randomness: failure times look normal", "fig13.failure_time_h.mean"),
+    Claim(
+        "fig12",
+        "100 runs, internal randomness: spread around the fixed run",
+        "fig12.failure_time_h.mean",
+    ),
+    Claim(
+        "fig13",
+        "100 runs, external randomness: failure times look normal",
+        "fig13.failure_time_h.mean",
+    ),
 )
 
 
@@ -144,7 +159,9 @@ def alpha_at_peak_loss(
     return float(math.exp(opt.x)), float(-opt.fun)
 
 
-def step_life(params: DriveParams = PAPER, *, current: float = 20.0, **kwargs: Any) -> SimulationResult:
+def step_life(
+    params: DriveParams = PAPER, *, current: float = 20.0, **kwargs: Any
+) -> SimulationResult:
     """Fig. 8: a 20 A step from rest until failure (D̄ ≥ 0.99)."""
     return simulate(inputs.step(current), params, **kwargs)
 
@@ -339,8 +356,11 @@ def monte_carlo_figure(
         "reference_inside_5_95": bool(stats["p5"] <= ref_h <= stats["p95"]),
         "seed": fig_seed,
     }
-    label = "Fig. 12 — internal randomness (m, b)" if mode == "internal" else (
-        "Fig. 13 — external randomness (th, tl)")
+    label = (
+        "Fig. 12 — internal randomness (m, b)"
+        if mode == "internal"
+        else ("Fig. 13 — external randomness (th, tl)")
+    )
     return numbers, fan_figure(result, title=f"{label}, {runs} runs")
 
 

@@ -8,8 +8,9 @@ from fdlab.cli import main
 
 
 def run_cli(*args):
-    proc = subprocess.run([sys.executable, "-m", "fdlab", *args], capture_output=True, text=True,
-                          timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "fdlab", *args], capture_output=True, text=True, timeout=120
+    )
     return proc.returncode, proc.stdout, proc.stderr
 
 

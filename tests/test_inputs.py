@@ -6,8 +6,9 @@ from fdlab import inputs
 
 def test_square_values_and_breakpoints():
     sq = inputs.square(20.0, 100.0, 10.0)
-    np.testing.assert_array_equal(sq.current([0.0, 50.0, 99.999, 100.0, 105.0, 110.0]),
-                                  [20, 20, 20, 0, 0, 20])
+    np.testing.assert_array_equal(
+        sq.current([0.0, 50.0, 99.999, 100.0, 105.0, 110.0]), [20, 20, 20, 0, 0, 20]
+    )
     np.testing.assert_allclose(sq.breakpoints(0.0, 250.0), [100, 110, 210, 220])
     assert sq.piece(110.0, 210.0) == (20.0, 0.0)
 

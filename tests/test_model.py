@@ -60,10 +60,14 @@ def test_power_identity_table2():
         + model.power_damping_wheel(w2, PAPER)
         + model.power_contact(w1, w2, d, PAPER)
     )
-    np.testing.assert_allclose(model.power_motor(current, w1, PAPER), dke + losses, rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(
+        model.power_motor(current, w1, PAPER), dke + losses, rtol=1e-10, atol=1e-9
+    )
     # Pc = PL − PL* (eq. 8) and η = PL*/PL = v2/v1 (eqs. 10–11)
     pl, pls = model.power_load(w1, w2, d, PAPER), model.power_load_wheel(w1, w2, d, PAPER)
-    np.testing.assert_allclose(pl - pls, model.power_contact(w1, w2, d, PAPER), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(
+        pl - pls, model.power_contact(w1, w2, d, PAPER), rtol=1e-9, atol=1e-12
+    )
     np.testing.assert_allclose(model.efficiency(w1, w2, PAPER), pls / pl, rtol=1e-9)
 
 
@@ -76,8 +80,12 @@ def test_steady_state_solves_the_linear_equations(alpha):
     current = 17.0
     w1, w2 = model.steady_state(current, alpha, PAPER)
     p = PAPER
-    a = np.array([[p.B1 + alpha * p.r1**2, -alpha * p.r1 * p.r2],
-                  [-alpha * p.r1 * p.r2, p.B2 + alpha * p.r2**2]])
+    a = np.array(
+        [
+            [p.B1 + alpha * p.r1**2, -alpha * p.r1 * p.r2],
+            [-alpha * p.r1 * p.r2, p.B2 + alpha * p.r2**2],
+        ]
+    )
     np.testing.assert_allclose([w1, w2], np.linalg.solve(a, [p.Km * current, 0.0]), rtol=1e-12)
     frozen = p.with_values(b=alpha, m=alpha * 1e-12)
     np.testing.assert_allclose(model.rhs([w1, w2, 0.0], current, frozen)[:2], 0.0, atol=1e-9)
@@ -86,8 +94,14 @@ def test_steady_state_solves_the_linear_equations(alpha):
 def test_steady_state_is_where_a_frozen_alpha_simulation_settles():
     alpha = 4.0
     p = PAPER.with_values(b=alpha, m=alpha * 1e-12)  # α frozen
-    sol = solve_ivp(lambda t, x: model.rhs(x, 20.0, p), (0, 60), [0, 0, 0], method="Radau",
-                    rtol=1e-10, atol=1e-12)
+    sol = solve_ivp(
+        lambda t, x: model.rhs(x, 20.0, p),
+        (0, 60),
+        [0, 0, 0],
+        method="Radau",
+        rtol=1e-10,
+        atol=1e-12,
+    )
     np.testing.assert_allclose(sol.y[:2, -1], model.steady_state(20.0, alpha, p), rtol=1e-7)
 
 

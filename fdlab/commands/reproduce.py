@@ -11,9 +11,13 @@ DEFAULT_OUT = "fdlab-results"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
+    p.add_argument(
+        "--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})"
+    )
     p.add_argument("--quick", action="store_true", help="faster, coarser run of the same figures")
-    p.add_argument("--seed", type=int, default=2016, help="seed of the Monte Carlo figures (default 2016)")
+    p.add_argument(
+        "--seed", type=int, default=2016, help="seed of the Monte Carlo figures (default 2016)"
+    )
     p.add_argument("--no-mc", action="store_true", help="skip the Monte Carlo figures 12-13")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print numbers.json on stdout")
@@ -37,11 +41,15 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(numbers)
     else:
-        print(f"wrote {len(numbers['meta']['files'])} files to {args.out}/ "
-              f"in {numbers['meta']['wall_s']:.1f} s:")
+        print(
+            f"wrote {len(numbers['meta']['files'])} files to {args.out}/ "
+            f"in {numbers['meta']['wall_s']:.1f} s:"
+        )
         print("  " + ", ".join(numbers["meta"]["files"]))
         print(f"  Fig. 8 failure: {numbers['fig08']['failure_time_h']:.2f} h (paper: about 300 h)")
         print(f"  Fig. 10 failure: {numbers['fig10']['failure_time_h']:.2f} h (paper: 96.7 h)")
-        print(f"  Fig. 6 peak loss at alpha = {numbers['fig06']['alpha_at_peak_loss']:.3f} (paper: 5.25)")
+        print(
+            f"  Fig. 6 peak loss at alpha = {numbers['fig06']['alpha_at_peak_loss']:.3f} (paper: 5.25)"
+        )
         print(f"  see {args.out}/report.md")
     return 0

@@ -10,7 +10,9 @@ HELP = "simulate the drive under a step or square current, until failure or a ti
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--current", default="20", metavar="A", help="current amplitude [A] (default 20)")
+    p.add_argument(
+        "--current", default="20", metavar="A", help="current amplitude [A] (default 20)"
+    )
     p.add_argument(
         "--square", nargs=2, metavar=("TH", "TL"), help="square current: on TH s, off TL s"
     )
@@ -69,7 +71,11 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(out)
     else:
-        ft = "none before the end" if result.failure_time_h is None else f"{result.failure_time_h:.3f} h"
+        ft = (
+            "none before the end"
+            if result.failure_time_h is None
+            else f"{result.failure_time_h:.3f} h"
+        )
         print(f"failure (D̄ ≥ {threshold}): {ft}")
         print(f"final D̄ = {result.final_dbar:.4f}, α = {out['final_alpha']:.4f} N·s/m")
         s = result.stats

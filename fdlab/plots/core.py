@@ -27,7 +27,9 @@ def life_figure(result: SimulationResult, title: str | None = None) -> Figure:
     t_h = result.t / 3600.0
     sig = result.signals()
     ax_d.plot(t_h, result.dbar, color="C3")
-    ax_d.axhline(result.threshold, color="k", lw=0.8, ls="--", label=f"failure D̄ = {result.threshold}")
+    ax_d.axhline(
+        result.threshold, color="k", lw=0.8, ls="--", label=f"failure D̄ = {result.threshold}"
+    )
     if result.failure_time_h is not None:
         ax_d.axvline(result.failure_time_h, color="k", lw=0.8, ls=":")
     ax_d.set_ylabel("D̄ [–]")
