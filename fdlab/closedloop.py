@@ -106,10 +106,6 @@ class StageRecord:
     measured: Array
     integral: Array
 
-    @property
-    def v2(self) -> Array:
-        return self.omega_wheel * PAPER.r2  # pragma: no cover - convenience for PAPER only
-
 
 class _Discretiser:
     """Exact ZOH discretisation of the mechanics at frozen α, cached by α."""
@@ -243,7 +239,7 @@ def sharp_stage(
         sig_w2 = sensors.sigma_wheel
     w1, w2, d = state.omega_motor, state.omega_wheel, state.deterioration
     xi, ref, u = state.integral, state.reference, state.current
-    r1, r2, c, Km = p.r1, p.r2, p.c, p.Km
+    r2, c, Km = p.r2, p.c, p.Km
     dmax = p.d_max
     wear = p.wear
     n_settle = 0 if settle is None else max(int(round(settle[1] / dt)), 1)
@@ -318,7 +314,9 @@ def sharp_stage(
     return new, out, fail_t
 
 
-def _saturated_integral(ctrl: PIController, u: float, ref: float, y: float, t_sat: float, xi0: float) -> float:
+def _saturated_integral(
+    ctrl: PIController, u: float, ref: float, y: float, t_sat: float, xi0: float
+) -> float:
     """The PI integral after ``t_sat`` [s] at a constant saturated output ``u`` [A]."""
     e = ref - y
     if ctrl.anti_windup == "back-calculation":  # equilibrium of ẋ = ki·e + (u − v)/tt
@@ -370,8 +368,13 @@ def smooth_stage(
     event.terminal = True  # type: ignore[attr-defined]
     event.direction = 1.0  # type: ignore[attr-defined]
     sol = solve_ivp(
-        f, (0.0, duration), [state.deterioration, 0.0, 0.0, 0.0, 0.0], method="LSODA",
-        rtol=rtol, atol=[1e-9, 1e-6, 1e-3, 1e-9, 1e-6], events=event,
+        f,
+        (0.0, duration),
+        [state.deterioration, 0.0, 0.0, 0.0, 0.0],
+        method="LSODA",
+        rtol=rtol,
+        atol=[1e-9, 1e-6, 1e-3, 1e-9, 1e-6],
+        events=event,
     )
     if sol.status < 0:  # pragma: no cover - solver failure
         raise RuntimeError(f"smooth stage: {sol.message}")
@@ -455,7 +458,9 @@ class LifeResult:
         }
 
 
-def _cycle_source(usage: Schedule) -> tuple[float, Callable[[int, int], tuple[Array, Array]], float]:
+def _cycle_source(
+    usage: Schedule,
+) -> tuple[float, Callable[[int, int], tuple[Array, Array]], float]:
     from .lockstep import cycle_source
 
     src = cycle_source(usage)
@@ -551,7 +556,9 @@ def closed_loop_life(
     disc = _Discretiser(params, ctrl.dt)
     state = LoopState()
     dbar_hat = 0.0
-    hist: dict[str, list[float]] = {k: [] for k in ("t_h", "dbar", "dbar_feedback", "i_max", "v_ref")}
+    hist: dict[str, list[float]] = {
+        k: [] for k in ("t_h", "dbar", "dbar_feedback", "i_max", "v_ref")
+    }
     fail_t = None
     n_cyc = 0
     k0 = 0
@@ -565,13 +572,29 @@ def closed_loop_life(
             x = state.deterioration / params.d_max if feedback == "true" else dbar_hat
             target = policy.speed_reference(v0, x)
             i_max = policy.i_max(x)
-            for key, val in zip(hist, (state.t / 3600, state.deterioration / params.d_max, x, i_max, target), strict=True):
+            for key, val in zip(
+                hist,
+                (state.t / 3600, state.deterioration / params.d_max, x, i_max, target),
+                strict=True,
+            ):
                 hist[key].append(val)
             state, rec, fail_t = sharp_stage(
-                state, ctrl, params, target=target, duration=min(th, max_start_s), i_max=i_max,
-                rate_up=policy.accel_limit(x), rate_down=decel, goal=v0, settle=settle,
-                d_fail=d_fail, sensors=sensors, rng=rng, record=feedback == "estimated",
-                disc=disc, _totals=tot,
+                state,
+                ctrl,
+                params,
+                target=target,
+                duration=min(th, max_start_s),
+                i_max=i_max,
+                rate_up=policy.accel_limit(x),
+                rate_down=decel,
+                goal=v0,
+                settle=settle,
+                d_fail=d_fail,
+                sensors=sensors,
+                rng=rng,
+                record=feedback == "estimated",
+                disc=disc,
+                _totals=tot,
             )
             if fail_t is not None:
                 break
@@ -581,16 +604,33 @@ def closed_loop_life(
             if remaining > 1e-9:
                 xs = None if feedback == "true" else dbar_hat
                 state, fail_t, _ = smooth_stage(
-                    state, ctrl, policy, params, duration=remaining, v_nominal=v0,
-                    dbar_feedback=xs, d_fail=d_fail, _totals=tot,
+                    state,
+                    ctrl,
+                    policy,
+                    params,
+                    duration=remaining,
+                    v_nominal=v0,
+                    dbar_feedback=xs,
+                    d_fail=d_fail,
+                    _totals=tot,
                 )
                 if fail_t is not None:
                     break
             x = state.deterioration / params.d_max if feedback == "true" else dbar_hat
             state, _, fail_t = sharp_stage(
-                state, ctrl, params, target=0.0, duration=tl, i_max=policy.i_max(x),
-                rate_up=policy.accel_limit(x), rate_down=decel, d_fail=d_fail,
-                sensors=sensors, rng=rng, disc=disc, _totals=tot,
+                state,
+                ctrl,
+                params,
+                target=0.0,
+                duration=tl,
+                i_max=policy.i_max(x),
+                rate_up=policy.accel_limit(x),
+                rate_down=decel,
+                d_fail=d_fail,
+                sensors=sensors,
+                rng=rng,
+                disc=disc,
+                _totals=tot,
             )
             if fail_t is not None or state.t >= horizon:
                 break
@@ -611,8 +651,13 @@ def closed_loop_life(
 
 
 def ukf_feedback(
-    params: DriveParams, sensors: EncoderSpec, dt: float, *, window: float = 2.0,
-    q_alpha: float = 1e-7, sigma_dbar0: float = 0.3,
+    params: DriveParams,
+    sensors: EncoderSpec,
+    dt: float,
+    *,
+    window: float = 2.0,
+    q_alpha: float = 1e-7,
+    sigma_dbar0: float = 0.3,
 ) -> Callable[[StageRecord, float, np.random.Generator], float]:
     """D̄̂ from :class:`fdlab.estimation.DriveEstimator` (filterpy UKF, unknown wear law).
 
@@ -648,7 +693,9 @@ def ukf_feedback(
     return update
 
 
-def open_loop_life(usage: Schedule, params: DriveParams = PAPER, *, threshold: float = 0.99) -> LifeResult:
+def open_loop_life(
+    usage: Schedule, params: DriveParams = PAPER, *, threshold: float = 0.99
+) -> LifeResult:
     """The open-loop baseline: the usage's current applied directly (:func:`fdlab.simulate`)."""
     from .simulate import simulate
 
@@ -716,12 +763,22 @@ def windup_demo(
         recs = []
         for i_max, dur in ((i_high, t_before), (i_low, t_low), (i_high, t_after)):
             st, rec, _ = sharp_stage(
-                st, c, params, target=v0, duration=dur, i_max=i_max, rate_up=math.inf,
-                rate_down=math.inf, record=True,
+                st,
+                c,
+                params,
+                target=v0,
+                duration=dur,
+                i_max=i_max,
+                rate_up=math.inf,
+                rate_down=math.inf,
+                record=True,
             )
             recs.append(rec)
         out[mode] = StageRecord(
-            *(np.concatenate([getattr(r, f) for r in recs]) for f in StageRecord.__dataclass_fields__)
+            *(
+                np.concatenate([getattr(r, f) for r in recs])
+                for f in StageRecord.__dataclass_fields__
+            )
         )
     return out
 
@@ -783,10 +840,19 @@ def pareto(
         raise ValueError(f"knob must be a field of AdaptivePolicy, got {knob!r}")
     rows = []
     for v in values:
-        r = closed_loop_life(usage, ctrl, base.with_values(**{knob: v}), params, feedback=feedback, seed=seed)
-        rows.append((v, r.life_h or math.nan, r.distance_per_cycle_km, r.energy_kJ, r.rms_error_mps))
+        r = closed_loop_life(
+            usage, ctrl, base.with_values(**{knob: v}), params, feedback=feedback, seed=seed
+        )
+        rows.append(
+            (v, r.life_h or math.nan, r.distance_per_cycle_km, r.energy_kJ, r.rms_error_mps)
+        )
     a = np.array(rows, dtype=float)
-    return {k: a[:, j] for j, k in enumerate(("value", "life_h", "distance_per_cycle_km", "energy_kJ", "rms_error_mps"))}
+    return {
+        k: a[:, j]
+        for j, k in enumerate(
+            ("value", "life_h", "distance_per_cycle_km", "energy_kJ", "rms_error_mps")
+        )
+    }
 
 
 def random_usage_study(
@@ -813,7 +879,16 @@ def random_usage_study(
         usage = random_square(ss)
         ol = open_loop_life(usage, params)
         ad = closed_loop_life(usage, ctrl, policy, params, feedback=feedback, seed=seed + j)
-        rows.append((ol.life_h, ad.life_h, ad.life_h / ol.life_h,
-                     ad.distance_per_cycle_km / ol.distance_per_cycle_km))
+        rows.append(
+            (
+                ol.life_h,
+                ad.life_h,
+                ad.life_h / ol.life_h,
+                ad.distance_per_cycle_km / ol.distance_per_cycle_km,
+            )
+        )
     a = np.array(rows, dtype=float)
-    return {k: a[:, j] for j, k in enumerate(("open_life_h", "adaptive_life_h", "life_ratio", "distance_ratio"))}
+    return {
+        k: a[:, j]
+        for j, k in enumerate(("open_life_h", "adaptive_life_h", "life_ratio", "distance_ratio"))
+    }

@@ -120,12 +120,16 @@ class PIController:
     def __post_init__(self) -> None:
         for name in ("kp", "ti", "dt"):
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
-        object.__setattr__(self, "setpoint_weight", _check_unit("setpoint_weight", self.setpoint_weight))
+        object.__setattr__(
+            self, "setpoint_weight", _check_unit("setpoint_weight", self.setpoint_weight)
+        )
         if self.anti_windup not in ANTI_WINDUP:
             raise ValueError(f"anti_windup must be one of {ANTI_WINDUP}, got {self.anti_windup!r}")
         tt = 0.5 * self.ti if self.tt is None else check_positive("tt", self.tt)
         if tt <= self.dt:
-            raise ValueError(f"tt must exceed dt = {self.dt} s for a stable tracking loop, got {tt!r}")
+            raise ValueError(
+                f"tt must exceed dt = {self.dt} s for a stable tracking loop, got {tt!r}"
+            )
         object.__setattr__(self, "tt", tt)
         object.__setattr__(self, "slew_current", _check_rate("slew_current", self.slew_current))
 
@@ -177,7 +181,11 @@ class PIController:
         """The sampled law's error → current map (forward-Euler integrator), at ``dt``."""
         # u_k = kp e_k + x_k, x_{k+1} = x_k + dt ki e_k → C(z) = kp + dt·ki/(z − 1)
         return ct.tf(
-            [self.kp, self.dt * self.ki - self.kp], [1.0, -1.0], self.dt, inputs="e", outputs="current"
+            [self.kp, self.dt * self.ki - self.kp],
+            [1.0, -1.0],
+            self.dt,
+            inputs="e",
+            outputs="current",
         )
 
 
@@ -304,7 +312,7 @@ OPEN_LOOP_LIKE = AdaptivePolicy(accel=math.inf, decel=math.inf)
 
 # --- design on the linear model -------------------------------------------------------
 def plant(dbar: float = 0.0, params: DriveParams = PAPER, current: float = 20.0) -> ct.StateSpace:
-    """The linearized speed plant ``I → v2`` at D̄ (D frozen), from :func:`fdlab.linear.linearize_at`.
+    """The linearized speed plant ``I → v2`` at D̄ (D frozen), via :func:`fdlab.linear.linearize_at`.
 
     The 2-state mechanical linearization (eqs. 4–5): on the controller's time scale
     (seconds) D is constant; the slow wear pole lives on a 10⁷ times longer scale.
@@ -317,7 +325,9 @@ def plant(dbar: float = 0.0, params: DriveParams = PAPER, current: float = 20.0)
 def _loop(ctrl: PIController, dbar: float, params: DriveParams, discrete: bool) -> ct.LTI:
     g = plant(dbar, params)
     if discrete:
-        return ct.series(ct.sample_system(g, ctrl.dt, method="zoh"), ctrl.discrete_transfer_function())
+        return ct.series(
+            ct.sample_system(g, ctrl.dt, method="zoh"), ctrl.discrete_transfer_function()
+        )
     return ct.series(g, ctrl.transfer_function())
 
 

@@ -58,12 +58,26 @@ def test_sampled_stage_matches_solve_ivp_replay(ctrl, accel):
     v0 = C.nominal_speed()
     d0 = 300.0
     st, rec, _ = L.sharp_stage(
-        L.LoopState(deterioration=d0), ctrl, PAPER, target=v0, duration=60.0, i_max=25.0,
-        rate_up=accel, rate_down=1.0, record=True,
+        L.LoopState(deterioration=d0),
+        ctrl,
+        PAPER,
+        target=v0,
+        duration=60.0,
+        i_max=25.0,
+        rate_up=accel,
+        rate_down=1.0,
+        record=True,
     )
     sched = inputs.from_arrays(rec.t, rec.current, "previous")
-    res = simulate(sched, PAPER, t_end=st.t, initial_state=(0, 0, d0), t_eval=np.append(rec.t[1:], st.t),
-                   rtol=1e-10, atol=(1e-9, 1e-10, 1e-9))
+    res = simulate(
+        sched,
+        PAPER,
+        t_end=st.t,
+        initial_state=(0, 0, d0),
+        t_eval=np.append(rec.t[1:], st.t),
+        rtol=1e-10,
+        atol=(1e-9, 1e-10, 1e-9),
+    )
     assert st.deterioration - d0 == pytest.approx(res.deterioration[-1] - d0, rel=2e-4)
     assert np.max(np.abs(res.omega_wheel[1:-1] - rec.omega_wheel[1:])) < 1e-3
     assert st.omega_wheel == pytest.approx(res.omega_wheel[-1], rel=1e-6)
@@ -74,11 +88,28 @@ def test_soft_start_and_coast_stop_cut_the_sharp_wear(ctrl):
     v0 = C.nominal_speed()
     wear = {}
     for name, pol in (("hard", C.OPEN_LOOP_LIKE), ("soft", L.SOFT_ONLY)):
-        st, _, _ = L.sharp_stage(L.LoopState(), ctrl, PAPER, target=v0, duration=90.0, i_max=25.0,
-                                 rate_up=pol.accel, rate_down=pol.decel_limit(v0), settle=(2e-3, 1.0))
+        st, _, _ = L.sharp_stage(
+            L.LoopState(),
+            ctrl,
+            PAPER,
+            target=v0,
+            duration=90.0,
+            i_max=25.0,
+            rate_up=pol.accel,
+            rate_down=pol.decel_limit(v0),
+            settle=(2e-3, 1.0),
+        )
         d1 = st.deterioration
-        st2, _, _ = L.sharp_stage(st, ctrl, PAPER, target=0.0, duration=10.0, i_max=25.0,
-                                  rate_up=pol.accel, rate_down=pol.decel_limit(v0))
+        st2, _, _ = L.sharp_stage(
+            st,
+            ctrl,
+            PAPER,
+            target=0.0,
+            duration=10.0,
+            i_max=25.0,
+            rate_up=pol.accel,
+            rate_down=pol.decel_limit(v0),
+        )
         wear[name] = (d1, st2.deterioration - d1)
     # the PI with reference steps (25 A limit) starts and stops nearly as hard as the open
     # loop's 20 A step (≈ 6.4 and ≈ 6.3)
@@ -96,24 +127,48 @@ def test_quasi_steady_shortcut_matches_full_sampling(ctrl):
     alpha = float(PAPER.alpha(d0))
     i0 = float(C.steady_current(v0 * 0.97, alpha, PAPER))
     w1, w2 = model.steady_state(i0, alpha, PAPER)
-    start = L.LoopState(float(w1), float(w2), d0, ctrl.bumpless_integral(i0, v0 * 0.97, v0 * 0.97), v0 * 0.97, i0)
+    start = L.LoopState(
+        float(w1), float(w2), d0, ctrl.bumpless_integral(i0, v0 * 0.97, v0 * 0.97), v0 * 0.97, i0
+    )
     totals = {}
     for mode in ("full", "shortcut"):
         tot = L._Totals()
         st = start
         for _ in range(3):
             x = st.deterioration / PAPER.d_max
-            kw = dict(target=pol.speed_reference(v0, x), i_max=pol.i_max(x), rate_up=pol.accel,
-                      rate_down=pol.decel_limit(v0), _totals=tot)
+            kw = dict(
+                target=pol.speed_reference(v0, x),
+                i_max=pol.i_max(x),
+                rate_up=pol.accel,
+                rate_down=pol.decel_limit(v0),
+                _totals=tot,
+            )
             t_on_end = st.t + 600.0
             if mode == "full":
                 st, _, _ = L.sharp_stage(st, ctrl, PAPER, duration=600.0, **kw)
             else:
                 st, _, _ = L.sharp_stage(st, ctrl, PAPER, duration=600.0, settle=(2e-3, 1.0), **kw)
-                st, _, _ = L.smooth_stage(st, ctrl, pol, PAPER, duration=t_on_end - st.t, v_nominal=v0,
-                                          dbar_feedback=None, _totals=tot)
-            st, _, _ = L.sharp_stage(st, ctrl, PAPER, target=0.0, duration=10.0, i_max=pol.i_max(x),
-                                     rate_up=pol.accel, rate_down=pol.decel_limit(v0), _totals=tot)
+                st, _, _ = L.smooth_stage(
+                    st,
+                    ctrl,
+                    pol,
+                    PAPER,
+                    duration=t_on_end - st.t,
+                    v_nominal=v0,
+                    dbar_feedback=None,
+                    _totals=tot,
+                )
+            st, _, _ = L.sharp_stage(
+                st,
+                ctrl,
+                PAPER,
+                target=0.0,
+                duration=10.0,
+                i_max=pol.i_max(x),
+                rate_up=pol.accel,
+                rate_down=pol.decel_limit(v0),
+                _totals=tot,
+            )
         totals[mode] = (tot.wear, tot.distance, tot.energy, st.deterioration)
     full, short = totals["full"], totals["shortcut"]
     assert short[0] == pytest.approx(full[0], rel=5e-3)
@@ -126,8 +181,16 @@ def test_controller_rate_does_not_change_the_soft_start_wear(ctrl):
     wear = []
     for dt in (0.01, 0.001):
         c = C.design_pi(dt=dt)
-        st, _, _ = L.sharp_stage(L.LoopState(), c, PAPER, target=v0, duration=60.0, i_max=25.0,
-                                 rate_up=0.1, rate_down=1.0)
+        st, _, _ = L.sharp_stage(
+            L.LoopState(),
+            c,
+            PAPER,
+            target=v0,
+            duration=60.0,
+            i_max=25.0,
+            rate_up=0.1,
+            rate_down=1.0,
+        )
         wear.append(st.deterioration)
     assert wear[0] == pytest.approx(wear[1], rel=0.02)
 
@@ -178,10 +241,35 @@ def test_cli_json_contract(capsys):
 
 @pytest.mark.parametrize(
     "args",
-    [["--feedback", "psychic"], ["--scenario", "moon"], ["--derate", "k_speed=2"],
-     ["--derate", "banana=1"], ["--rate", "1"]],
+    [
+        ["--feedback", "psychic"],
+        ["--scenario", "moon"],
+        ["--derate", "k_speed=2"],
+        ["--derate", "banana=1"],
+        ["--rate", "1"],
+    ],
 )
 def test_cli_bad_input_exits_2(args, capsys):
     assert main(["control", *args]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "Traceback" not in err
+
+
+def test_figures_build(ctrl, open_loop, adaptive):
+    from matplotlib.figure import Figure
+
+    from fdlab.plots import control as figs
+
+    front = {
+        "value": np.array([0.0, 0.1]),
+        "life_h": np.array([300.0, 320.0]),
+        "distance_per_cycle_km": np.array([47.0, 46.0]),
+    }
+    for fig in (
+        figs.design_figure(ctrl),
+        figs.windup_figure(L.windup_demo(ctrl, t_low=5.0, t_after=5.0)),
+        figs.pareto_figure({"k_speed": front}, open_loop),
+        figs.life_comparison_figure(simulate(PAPER_SQUARE), adaptive),
+        figs.estimator_figure(adaptive),
+    ):
+        assert isinstance(fig, Figure) and fig.axes

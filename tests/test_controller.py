@@ -29,7 +29,9 @@ def test_plant_matches_the_model_jacobian():
         w1, w2 = model.steady_state(20.0, alpha, PAPER)
         a = model.jacobian([w1, w2, d], PAPER)[:2, :2]
         g = C.plant(dbar)
-        assert np.sort(g.poles().real) == pytest.approx(np.sort(np.linalg.eigvals(a).real), rel=1e-6)
+        assert np.sort(g.poles().real) == pytest.approx(
+            np.sort(np.linalg.eigvals(a).real), rel=1e-6
+        )
         assert float(np.real(g.dcgain())) == pytest.approx(PAPER.r2 * w2 / 20.0, rel=1e-6)
 
 
@@ -159,17 +161,29 @@ def test_derated_loop_never_draws_more_current(ctrl, dbar):
     d = PAPER.deterioration_at(dbar)
     v0 = C.nominal_speed()
     out = {}
-    for name, pol in (("undegraded", L.SOFT_ONLY), ("derated", L.DEFAULT_POLICY.with_values(k_current=0.6))):
+    for name, pol in (
+        ("undegraded", L.SOFT_ONLY),
+        ("derated", L.DEFAULT_POLICY.with_values(k_current=0.6)),
+    ):
         st0 = L.LoopState(deterioration=d, reference=3.0)
         alpha = float(PAPER.alpha(d))
         i3 = float(C.steady_current(3.0, alpha, PAPER))
         w1, w2 = model.steady_state(i3, alpha, PAPER)
         st0 = L.LoopState(float(w1), float(w2), d, ctrl.bumpless_integral(i3, 3.0, 3.0), 3.0, i3)
         st1, rec, _ = L.sharp_stage(
-            st0, ctrl, PAPER, target=pol.speed_reference(v0, dbar), duration=40.0,
-            i_max=pol.i_max(dbar), rate_up=pol.accel, rate_down=1.0, record=True,
+            st0,
+            ctrl,
+            PAPER,
+            target=pol.speed_reference(v0, dbar),
+            duration=40.0,
+            i_max=pol.i_max(dbar),
+            rate_up=pol.accel,
+            rate_down=1.0,
+            record=True,
         )
-        _, _, i_smooth = L.smooth_stage(st1, ctrl, pol, PAPER, duration=100.0, v_nominal=v0, dbar_feedback=dbar)
+        _, _, i_smooth = L.smooth_stage(
+            st1, ctrl, pol, PAPER, duration=100.0, v_nominal=v0, dbar_feedback=dbar
+        )
         out[name] = (rec.current, i_smooth)
         assert rec.current.max() <= pol.i_max(dbar) <= pol.i_max0
     assert np.all(out["derated"][0] <= out["undegraded"][0] + 1e-9)

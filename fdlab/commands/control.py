@@ -34,7 +34,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "NAME=VALUE[,NAME=VALUE...] over " + ", ".join(POLICY_KNOBS) + " on top of 'default'",
     )
     p.add_argument("--rate", default="100", metavar="HZ", help="controller rate [Hz] (default 100)")
-    p.add_argument("--crossover", default="4", metavar="RAD_S", help="design crossover [rad/s] (default 4)")
+    p.add_argument(
+        "--crossover", default="4", metavar="RAD_S", help="design crossover [rad/s] (default 4)"
+    )
     p.add_argument("--seed", default="0", metavar="N", help="noise / usage seed (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="save D̄ over life, open vs closed loop (PNG)")
@@ -128,14 +130,20 @@ def run(args: argparse.Namespace) -> int:
         emit_json(out)
     else:
         a, o = out["adaptive"], out["open_loop"]
-        print(f"scenario {args.scenario}, D̄ feedback: {args.feedback}, v_ref = {out['reference_mps']:.4f} m/s")
+        print(
+            f"scenario {args.scenario}, D̄ feedback: {args.feedback}, "
+            f"v_ref = {out['reference_mps']:.4f} m/s"
+        )
         for name, r in (("open loop", o), ("adaptive ", a)):
             print(
                 f"{name}: life {r['life_h']:.2f} h, distance {r['distance_km']:.1f} km "
                 f"({r['distance_per_cycle_km']:.3f} km/cycle), energy {r['energy_kJ']:.0f} kJ, "
                 f"RMS speed error {r['rms_error_mps']:.4f} m/s"
             )
-        print(f"life ratio {out['life_ratio']:.3f}, distance-per-cycle ratio {out['distance_ratio']:.4f}")
+        print(
+            f"life ratio {out['life_ratio']:.3f}, "
+            f"distance-per-cycle ratio {out['distance_ratio']:.4f}"
+        )
         if "gain_fraction_of_true" in out:
             print(
                 f"true-D̄ life ratio {out['true_feedback_life_ratio']:.3f}; the estimate keeps "

@@ -58,7 +58,9 @@ def design_figure(
     axes[1].set_xlabel("ω [rad/s]")
     axes[2].set_xlabel("time [s]")
     axes[2].set_ylabel("v2 / reference step [–]")
-    fig.suptitle(f"PI design: kp = {ctrl.kp:.2f} A/(m/s), ti = {ctrl.ti:.3f} s, {1 / ctrl.dt:.0f} Hz")
+    fig.suptitle(
+        f"PI design: kp = {ctrl.kp:.2f} A/(m/s), ti = {ctrl.ti:.3f} s, {1 / ctrl.dt:.0f} Hz"
+    )
     return fig
 
 
@@ -95,7 +97,9 @@ def pareto_figure(
         ax.plot(x, y, "o-", color=f"C{k}", label=label)
         if knob_labels:
             for xi, yi, v in zip(x, y, f["value"], strict=True):
-                ax.annotate(f"{v:g}", (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7)
+                ax.annotate(
+                    f"{v:g}", (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7
+                )
     ax.plot([1.0], [1.0], "ks", label="open loop (Fig. 10)")
     ax.axhline(3.0, color="k", lw=0.6, ls=":")
     ax.axvline(0.97, color="k", lw=0.6, ls=":")
