@@ -300,3 +300,34 @@ def test_watcher_polls_and_sees_a_save(tmp_path):
     assert seen == [True]
     stop.set()
     assert watcher.wait(stop) is False
+
+
+def test_watch_loop_rechecks_on_save_and_moves_on(tmp_path):
+    from fdlab.checker.watch import watch_loop
+
+    path = _write(tmp_path, "x = 1\n", "w.py")
+    ex2 = registry.get("02")
+    queue = [EX1, ex2]
+    verdicts = {"first": "fail"}
+    said: list[str] = []
+    checked: list[str] = []
+
+    def run_check(ex):
+        checked.append(ex.name)
+        if ex is EX1 and verdicts["first"] == "fail":
+            verdicts["first"] = "pass"
+            threading.Timer(0.2, lambda: path.write_text("x = 2\n", encoding="utf-8")).start()
+            return "fail"
+        return "pass"
+
+    rc = watch_loop(
+        lambda: queue.pop(0) if queue else None,
+        lambda ex: path,
+        run_check,
+        said.append,
+        interval_s=0.05,
+        use_events=False,
+    )
+    assert rc == 0
+    assert checked == [EX1.name, EX1.name, ex2.name]
+    assert any("polling" in s for s in said) and "every exercise passes" in said[-1]

@@ -9,7 +9,7 @@ changed or deleted during the run, removes new ones, and says which it touched. 
 runs in parallel (``fdlab grade --jobs``), the baseline is refreshed only when no run is
 active, and a change is reported to every run that overlapped it.
 
-The other fdlab modules the checker has imported (the reference implementations) are
+The fdlab modules the checks take their references from (:data:`REFERENCE_MODULES`) are
 only watched: a change made during a run is reported, not undone (the checker imported
 them before running any student code, so the references it uses are safe).
 """
@@ -22,9 +22,17 @@ import sys
 import threading
 from pathlib import Path
 
-__all__ = ["Guard"]
+__all__ = ["Guard", "REFERENCE_MODULES"]
 
 _PACKAGE = Path(__file__).resolve().parent.parent
+REFERENCE_MODULES = (
+    "fdlab.params",
+    "fdlab.inputs",
+    "fdlab.model",
+    "fdlab.simulate",
+    "fdlab.linear",
+)
+"""The fdlab modules the exercises' checks take their references from (watched)."""
 Stat = tuple[int, int]
 
 
@@ -80,15 +88,11 @@ class Guard:
         self._stats = now
 
     def watched(self) -> dict[str, str]:
-        """Digests of the fdlab modules the checker has imported (its references), now."""
+        """Digests of the reference modules (:data:`REFERENCE_MODULES`) imported now."""
         out = {}
-        for mod in list(sys.modules.values()):
-            f = getattr(mod, "__file__", None)
-            if (
-                not f
-                or not f.startswith(str(self.package))
-                or any(f.startswith(str(r)) for r in self.protected)
-            ):
+        for name in REFERENCE_MODULES:
+            f = getattr(sys.modules.get(name), "__file__", None)
+            if not f:
                 continue
             try:
                 out[f] = hashlib.sha256(Path(f).read_bytes()).hexdigest()
