@@ -100,3 +100,44 @@ def test_dask_local_cluster():
                         chunk_size=2)
     ref = run_study(paper_study("external"), 4, 9, jobs=1, chunk_size=2)
     np.testing.assert_array_equal(res.failure_time, ref.failure_time)
+
+
+def test_cli_json_has_the_keys_and_no_progress_bar(capsys, tmp_path):
+    import json
+
+    from fdlab.cli import main
+
+    assert main(["mc", "--mode", "external", "--runs", "6", "--seed", "1", "--jobs", "1",
+                 "--json", "--out", str(tmp_path)]) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)
+    assert captured.err == ""  # no tqdm bar in --json mode
+    assert data["runs"] == 6 and data["failed_runs"] == 0 and data["wall_s"] > 0
+    assert set(data["failure_time_h"]) == {"mean", "std", "p5", "p50", "p95", "runs"}
+    assert 60 < data["failure_time_h"]["mean"] < 140
+    back = load(data["saved"])
+    np.testing.assert_allclose(np.sort(back.failure_time_h).mean(), data["failure_time_h"]["mean"])
+    assert (tmp_path / "fan_external_full_s1.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize(
+    ("args", "word"),
+    [(["--mode", "random"], "--mode"), (["--runs", "0"], "--runs"), (["--model", "x"], "--model"),
+     (["--seed", "-2"], "--seed"), (["--jobs", "0"], "--jobs")],
+)
+def test_cli_bad_input_exits_2(args, word, capsys):
+    from fdlab.cli import main
+
+    assert main(["mc", *args, "--json"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert word in err and "\n" not in err and "Traceback" not in err
+
+
+def test_fan_figure_draws_every_run_and_the_reference():
+    from fdlab.mcpaper import paper_fan_study
+    from fdlab.plots.montecarlo import fan_figure
+
+    res = paper_fan_study("internal", 4, 0, progress=False, jobs=1)
+    assert res.reference["failure_time"] / 3600 == pytest.approx(96.5, rel=1e-3)
+    fig = fan_figure(res)
+    assert len(fig.axes[0].lines) >= 4 + 1
