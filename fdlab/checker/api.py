@@ -121,9 +121,10 @@ def close(got: Any, want: Any, *, rtol: float, atol: float = 0.0, what: str = "t
     if np.any(bad):
         scale = np.maximum(np.abs(w), atol if atol > 0 else 1e-300)
         worst = float(np.max(err[bad] / scale[bad]))
+        shown = f"{worst:.2g}" if worst < 1e3 else "> 1000"
         raise Mismatch(
             f"{what}: {int(bad.sum())} of {bad.size} values off "
-            f"(worst relative error {worst:.2g}, tolerance rtol={rtol:g}, atol={atol:g})"
+            f"(worst relative error {shown}, tolerance rtol={rtol:g}, atol={atol:g})"
         )
 
 

@@ -263,18 +263,12 @@ def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
                 print(f"next: fdlab check {nxt.name}" if nxt else "every exercise passes!")
             else:
                 print(
-                    f"edit {workspace.student_path(root, r_ex(r))}; "
+                    f"edit {workspace.student_path(root, registry.get(r.name))}; "
                     f"a hint: fdlab check {r.name} --hint"
                 )
     if interrupted:
         return 130
     return 0 if results and all(r.status == "pass" for r in results) else 1
-
-
-def r_ex(r):  # noqa: ANN001, ANN201
-    from ..checker import registry
-
-    return registry.get(r.name)
 
 
 def _watch(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
