@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.integrate import solve_ivp, trapezoid
+from scipy.integrate import solve_ivp
 
 from . import model
 from .controller import AdaptivePolicy, PIController, nominal_speed, steady_current
@@ -600,7 +600,7 @@ def closed_loop_life(
                 break
             if feedback == "estimated" and rec is not None:
                 dbar_hat = float(estimator(rec, dbar_hat, rng))  # type: ignore[misc]
-            remaining = t_on_end - state.t
+            remaining = min(t_on_end, horizon) - state.t
             if remaining > 1e-9:
                 xs = None if feedback == "true" else dbar_hat
                 state, fail_t, _ = smooth_stage(
@@ -703,19 +703,23 @@ def open_loop_life(
     amplitude, _, period = _cycle_source(usage)
     v0 = nominal_speed(amplitude, params)
     res = simulate(usage, params, threshold=threshold)
-    s = res.signals()
-    on = res.current > 0
-    err2 = np.where(on, (v0 - s["v2"]) ** 2, 0.0)
-    on_time = trapezoid(on.astype(float), res.t)
-    end = res.failure_time if res.failure_time is not None else float(res.t[-1])
+    # The simulator saves every segment end and the current is piecewise constant, so on
+    # each saved interval the current is its value at the midpoint (the value at a switch
+    # instant belongs to the next segment); speeds are integrated by the trapezoid rule.
+    t, w1, v2 = res.t, res.omega_motor, params.r2 * res.omega_wheel
+    h = np.diff(t)
+    i_mid = np.asarray(usage.current(0.5 * (t[1:] + t[:-1])), dtype=float)
+    on = i_mid > 0
+    mid = lambda y: 0.5 * (y[1:] + y[:-1])  # noqa: E731
+    end = res.failure_time if res.failure_time is not None else float(t[-1])
     return LifeResult(
         label="open loop",
         life_h=res.failure_time_h,
         end_time_h=end / 3600.0,
-        distance_km=float(trapezoid(s["v2"], res.t)) / 1e3,
-        energy_kJ=float(trapezoid(s["power_motor"], res.t)) / 1e3,
+        distance_km=float(np.sum(mid(v2) * h)) / 1e3,
+        energy_kJ=float(np.sum(params.Km * i_mid * mid(w1) * h)) / 1e3,
         mean_cycle_s=period,
-        rms_error_mps=float(math.sqrt(trapezoid(err2, res.t) / on_time)),
+        rms_error_mps=float(math.sqrt(np.sum(on * mid((v0 - v2) ** 2) * h) / np.sum(on * h))),
         sharp_wear_fraction=math.nan,
         cycles=int(math.ceil(end / period)),
         wall_s=time.perf_counter() - wall0,

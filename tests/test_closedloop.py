@@ -201,6 +201,17 @@ def test_open_loop_baseline(open_loop):
     assert open_loop.distance_per_cycle_km == pytest.approx(4.71 * 10000 / 1e3, rel=0.01)
 
 
+def test_energy_against_the_steady_power(open_loop, adaptive):
+    """Independent closed form: the open loop converts Km·20 A·ω1* nearly all the time."""
+    w1, _ = model.steady_state(20.0, PAPER.alpha0, PAPER)
+    on_s = open_loop.end_time_h * 3600 * 10000 / 10010
+    assert open_loop.energy_kJ == pytest.approx(PAPER.Km * 20.0 * w1 * on_s / 1e3, rel=0.01)
+    # per km, both loops need about the new drive's steady Km·I·ω1/v2
+    per_km = PAPER.Km * 20.0 * w1 / C.nominal_speed()  # [J/m] = [kJ/km]
+    for r in (open_loop, adaptive):
+        assert r.energy_kJ / r.distance_km == pytest.approx(per_km, rel=0.05)
+
+
 def test_floor_true_feedback(open_loop, adaptive):
     """Issue 6: life ≥ 3× the open loop at ≥ 97 % of its distance per cycle."""
     assert adaptive.life_h / open_loop.life_h >= 3.0
