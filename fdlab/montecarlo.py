@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .params import SETTABLE_FIELDS
+from .params import DRIVE_FIELDS, SETTABLE_FIELDS
 from .sampling import Study
 from .simulate import DEFAULT_MAX_TIME, check_threshold
 
@@ -54,7 +54,7 @@ _DEFAULT_CHUNK = {"full": 100, "ivp": 4, "reduced": 2500}
 
 
 def run_seed(seed: int, run: int) -> np.random.SeedSequence:
-    """The seed of run ``run`` of a study seeded ``seed`` (= ``SeedSequence(seed).spawn(N)[run]``)."""
+    """Seed of run ``run`` of a study seeded ``seed``: ``SeedSequence(seed).spawn(N)[run]``."""
     return np.random.SeedSequence(int(seed), spawn_key=(int(run),))
 
 
@@ -298,6 +298,12 @@ def run_study(
         raise ValueError(f"seed must be an int >= 0, got {seed!r}")
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    varied = sorted(set(study.all_distributions()) & set(DRIVE_FIELDS))
+    if model == "reduced" and varied:
+        raise ValueError(
+            f"model='reduced' tabulates the sharp stage for one set of drive parameters; this "
+            f"study varies {', '.join(varied)}: vary only m and b, or use model='full'"
+        )
     threshold = check_threshold(threshold)
     if not (np.isfinite(horizon) and horizon > 0):
         raise ValueError(f"horizon must be finite and > 0 s, got {horizon!r}")
@@ -334,7 +340,8 @@ def run_study(
                     try:
                         parts.append(fut.result())
                     except Exception as exc:  # noqa: BLE001 - the task died as a whole
-                        parts.append(_dead_chunk(study, c, grid, f"task: {type(exc).__name__}: {exc}"))
+                        reason = f"task: {type(exc).__name__}: {exc}"
+                        parts.append(_dead_chunk(study, c, grid, reason))
                     bar.update(len(c))
             finally:
                 if own:

@@ -89,6 +89,9 @@ def test_bad_input():
         run_study(paper_study("internal"), 2, 1, model="magic")
     with pytest.raises(ValueError, match="seed"):
         run_study(paper_study("internal"), 2, -1)
+    with pytest.raises(ValueError, match="J2"):
+        run_study(Study("fixed", distributions={"J2": stats.norm(0.2, 0.01)}), 2, 1,
+                  model="reduced")
 
 
 def test_dask_local_cluster():
