@@ -11,6 +11,8 @@ Results file: ``{"fatal": reason}`` when the module could not be used at all, el
 """
 
 import importlib
+import importlib.abc
+import importlib.machinery
 import importlib.util
 import json
 import os
@@ -31,19 +33,50 @@ def _write(path: str, obj: dict) -> None:
     os.replace(tmp, path)
 
 
-def _forbid(dotted: str) -> None:
-    module_name, _, attr = dotted.rpartition(".")
-    try:
-        module = importlib.import_module(module_name)
-    except ImportError:
-        return
-
+def _stub(dotted: str):
     def stub(*args, **kwargs):
         raise RuntimeError(
             f"{dotted} is the reference for this exercise: write your own (the checker hides it)"
         )
 
-    setattr(module, attr, stub)
+    return stub
+
+
+class _Hide(importlib.abc.MetaPathFinder):
+    """Stub the hidden functions of a module when (if ever) the student imports it."""
+
+    def __init__(self, pending: dict) -> None:
+        self.pending = pending
+
+    def find_spec(self, name, path, target=None):  # noqa: ANN001, ANN201
+        if name not in self.pending:
+            return None
+        spec = importlib.machinery.PathFinder.find_spec(name, path)
+        if spec is None or spec.loader is None or not hasattr(spec.loader, "exec_module"):
+            return spec
+        attrs, run = self.pending.pop(name), spec.loader.exec_module
+
+        def exec_module(module) -> None:  # noqa: ANN001
+            run(module)
+            for attr in attrs:
+                setattr(module, attr, _stub(f"{name}.{attr}"))
+
+        spec.loader.exec_module = exec_module
+        return spec
+
+
+def _forbid(names: list) -> None:
+    """Hide reference functions: now if their module is loaded, else when it is imported."""
+    pending: dict = {}
+    for dotted in names:
+        module_name, _, attr = dotted.rpartition(".")
+        module = sys.modules.get(module_name)
+        if module is not None:
+            setattr(module, attr, _stub(dotted))
+        else:
+            pending.setdefault(module_name, []).append(attr)
+    if pending:
+        sys.meta_path.insert(0, _Hide(pending))
 
 
 def _import_student(path: str, memory_mb: int):
@@ -82,8 +115,7 @@ def main() -> None:
     sys.path.insert(0, os.path.dirname(student))
     from fdlab.checker import protocol
 
-    for dotted in spec.get("forbidden", []):
-        _forbid(dotted)
+    _forbid(spec.get("forbidden", []))
     module, fatal = _import_student(student, spec.get("memory_mb", 0))
     if fatal:
         _write(out, {"fatal": fatal})
