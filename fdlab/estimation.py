@@ -79,13 +79,21 @@ class FilterConfig:
     q_third : float or None
         Spectral density of the third state's random walk: D [1/s] (known law) or α
         [(N·s/m)²/s] (unknown law). ``None``: 1e-6 for D (the law is exact, a little noise
-        keeps P regular), 2e-3 for α (covers the ≈ 2 % drop of α during a start-up of a
-        half-worn drive, which a random walk must absorb).
+        keeps P regular), 1e-4 for α (the floor of the random walk; the wear-driven part
+        is ``drift_time``'s).
     gate_probability : float or None
         NIS gate: reject a measurement whose NIS exceeds ``chi2.ppf(gate_probability, 2)``;
         ``None`` disables gating. Default 0.9999 (threshold 18.4).
     merwe : (alpha, beta, kappa)
         :class:`MerweScaledSigmaPoints` parameters (UKF only).
+    drift_time : float
+        Unknown law only: let the α random walk's density follow the estimated wear,
+        ``q_α = q_third + drift_time·(m·c·P̂c)²`` with ``P̂c = α̂·Δv̂²`` (eqs. 9, 14, 15 with
+        the nominal m): α moves only while the contact dissipates power, fast in a sharp
+        stage and hardly at all in the smooth stage. ``drift_time`` [s] is the memory over
+        which the drift must be absorbed; 0 disables it (a plain random walk). ``None``:
+        0.2 s for the unknown law (tuned on the start-up: it absorbs the ≈ 2 % drop of α
+        in the first second of a half-worn drive with ANEES inside the χ² interval).
     """
 
     kind: str = "ukf"
@@ -95,6 +103,7 @@ class FilterConfig:
     q_third: float | None = None
     gate_probability: float | None = 0.9999
     merwe: tuple[float, float, float] = (0.1, 2.0, 0.0)
+    drift_time: float | None = None
 
     def __post_init__(self) -> None:
         _check_choice("kind", self.kind, FILTERS)
@@ -105,6 +114,10 @@ class FilterConfig:
                 raise ValueError(f"{name} must be finite and in [0, inf), got {v!r}")
         if self.q_third is not None and not (math.isfinite(self.q_third) and self.q_third >= 0):
             raise ValueError(f"q_third must be finite and in [0, inf), got {self.q_third!r}")
+        if self.drift_time is not None and not (
+            math.isfinite(self.drift_time) and self.drift_time >= 0
+        ):
+            raise ValueError(f"drift_time must be finite and >= 0 s, got {self.drift_time!r}")
         g = self.gate_probability
         if g is not None and not (0.0 < g < 1.0):
             raise ValueError(f"gate_probability must be in (0, 1) or None, got {g!r}")
@@ -113,7 +126,13 @@ class FilterConfig:
     def q_third_value(self) -> float:
         if self.q_third is not None:
             return float(self.q_third)
-        return 1e-6 if self.formulation == "known" else 2e-3
+        return 1e-6 if self.formulation == "known" else 1e-4
+
+    @property
+    def drift_time_value(self) -> float:
+        if self.drift_time is not None:
+            return float(self.drift_time)
+        return 0.2 if self.formulation == "unknown" else 0.0
 
     def Q(self, dt: float) -> Array:
         """Process-noise covariance over ``dt`` [s]: ``diag(q)·dt`` (std ∝ √dt)."""
@@ -353,6 +372,12 @@ class DriveEstimator:
         Q = self.config.Q(dt)
         if q_third is not None:
             Q[2, 2] = float(q_third) * dt
+        if self.config.formulation == "unknown" and self.config.drift_time_value > 0.0:
+            x = self.x
+            p = self.params
+            dv = p.r1 * x[0] - p.r2 * x[1]
+            rate = p.wear.m * p.c * max(x[2], 0.0) * dv * dv
+            Q[2, 2] += self.config.drift_time_value * rate * rate * dt
         f = self.filter
         f.Q = Q
         if self.config.kind == "ekf":
