@@ -158,10 +158,12 @@ class StartupStudy:
         }
 
 
-def _seeds(seed: int, runs: int) -> tuple[np.random.Generator, list[np.random.Generator]]:
-    root = np.random.SeedSequence(seed)
-    truth_ss, noise_ss = root.spawn(2)
-    return np.random.default_rng(truth_ss), [np.random.default_rng(s) for s in noise_ss.spawn(runs)]
+def _seeds(seed: int, runs: int) -> tuple[list[np.random.Generator], list[np.random.Generator]]:
+    """Run i: truth and sensor-noise generators from the i-th child of SeedSequence(seed)."""
+    pairs = [child.spawn(2) for child in np.random.SeedSequence(seed).spawn(runs)]
+    return [np.random.default_rng(a) for a, _ in pairs], [
+        np.random.default_rng(b) for _, b in pairs
+    ]
 
 
 def startup_study(
@@ -182,8 +184,8 @@ def startup_study(
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs!r}")
     cfg = FilterConfig(kind, formulation) if config is None else config
-    truth_rng, noise_rngs = _seeds(seed, runs)
-    ts, states, cur = startup_truth(scenario, params, truth_rng, runs)
+    truth_rngs, noise_rngs = _seeds(seed, runs)
+    ts, states, cur = startup_truth(scenario, params, truth_rngs, runs)
     res = []
     wall = 0.0
     steps = 0
@@ -225,8 +227,8 @@ def baseline_study(
 
     ``window=None``: one estimate from the whole record, compared with α at its end.
     """
-    truth_rng, noise_rngs = _seeds(seed, runs)
-    ts, states, cur = startup_truth(scenario, params, truth_rng, runs)
+    truth_rngs, noise_rngs = _seeds(seed, runs)
+    ts, states, cur = startup_truth(scenario, params, truth_rngs, runs)
     a_hat, a_true = [], []
     wall = 0.0
     for i in range(runs):

@@ -230,7 +230,7 @@ def _derived(x: Array, P: Array, params: DriveParams, formulation: str) -> tuple
 def startup_truth(
     scenario: StartupScenario,
     true_params: DriveParams = PAPER,
-    rng: np.random.Generator | None = None,
+    rng: np.random.Generator | list[np.random.Generator] | None = None,
     runs: int = 1,
 ) -> tuple[Array, Array, Array]:
     """True start-ups: sample times (n,), states (runs, n, 3) ``(ω1, ω2, D)``, current (n,).
@@ -238,6 +238,8 @@ def startup_truth(
     With the scenario's torque disturbances, the truth is integrated by RK4 on
     :func:`fdlab.model.rhs` with ``truth_substeps`` sub-steps per sample and the disturbance
     added on every sub-step (all runs at once); without them, by :func:`fdlab.simulate.simulate`.
+    ``rng``: one generator per run (run i's disturbances come from ``rng[i]`` only, so a
+    run does not depend on how many are made), or a single generator for all.
     """
     sc = scenario
     ts = sample_times(0.0, sc.duration, sc.sensors)
@@ -262,6 +264,13 @@ def startup_truth(
     x[2] = d0
     out = np.empty((runs, ts.size, 3))
     sd = np.sqrt(np.array([sc.q_motor, sc.q_wheel]) * h)[:, None]
+    if isinstance(rng, np.random.Generator):
+        noise = rng.standard_normal((ts.size * n_sub, 2, runs))
+    else:
+        if len(rng) != runs:
+            raise ValueError(f"need one generator per run: got {len(rng)} for {runs} runs")
+        noise = np.stack([g.standard_normal((ts.size * n_sub, 2)) for g in rng], axis=-1)
+    j = 0
     for k in range(ts.size):
         for _ in range(n_sub):
             k1 = model.rhs(x, sc.current, true_params)
@@ -269,7 +278,8 @@ def startup_truth(
             k3 = model.rhs(x + 0.5 * h * k2, sc.current, true_params)
             k4 = model.rhs(x + h * k3, sc.current, true_params)
             x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-            x[:2] += sd * rng.standard_normal((2, runs))
+            x[:2] += sd * noise[j]
+            j += 1
         out[:, k, :] = x.T
     return ts, out, cur
 
