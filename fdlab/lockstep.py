@@ -239,18 +239,20 @@ def lives(
         w1n, w2n = p2.speeds(hh)
         fail = Dn >= d_fail[ia]
         t_new = t_a[acc] + hh_a
-        # D̄ on the grid: linear in time within the step (D is monotone and smooth there)
-        lo, hi = gi[ia], np.searchsorted(grid, t_new, side="right")
+        if np.any(fail):
+            jf = np.nonzero(acc)[0][fail]  # positions in `a`
+            s = _crossing(p2, jf, D_a[jf], d_fail[a[jf]], hh[jf], dd2[jf])
+            failure[a[jf]] = t_a[jf] + s
+        # D̄ on the grid: linear in time within the step (D is monotone and smooth there),
+        # up to the failure time for a unit that fails in this step
+        t_rec = np.where(fail, failure[ia], t_new)
+        lo, hi = gi[ia], np.searchsorted(grid, t_rec, side="right")
         for j in np.nonzero(hi > lo)[0]:
             u = ia[j]
             ts = grid[lo[j] : hi[j]]
             frac = (ts - t[u]) / hh_a[j]
             dbar[u, lo[j] : hi[j]] = (D[u] + frac * dd_a[j]) / d_max[u]
         gi[ia] = hi
-        if np.any(fail):
-            jf = np.nonzero(acc)[0][fail]  # positions in `a`
-            s = _crossing(p2, jf, D_a[jf], d_fail[a[jf]], hh[jf], dd2[jf])
-            failure[a[jf]] = t_a[jf] + s
         t[ia], D[ia], w1[ia], w2[ia] = t_new, Dn, w1n[acc], w2n[acc]
         # phase switches
         at_end = acc & (hh >= left)
