@@ -217,3 +217,19 @@ def test_eq24_direct_estimator_recovers_a_frozen_alpha_from_clean_data():
 def test_check_covariance_accepts_a_covariance():
     A = np.random.default_rng(0).normal(size=(3, 3))
     assert check_covariance(A @ A.T + np.eye(3)).shape == (3, 3)
+
+
+@pytest.mark.parametrize("kind", ["ekf", "ukf"])
+def test_life_tracking_over_five_duty_cycles(kind):
+    from dataclasses import replace
+
+    from fdlab.tracking import LIFE, run_life
+
+    sc = replace(LIFE, t_end=5 * 10010.0 + 5.0)
+    tr = run_life(FilterConfig(kind, "known"), sc, np.random.default_rng(1))
+    assert tr.startup_ends.size == 6  # one full-rate window per switch-on
+    assert tr.dbar_rmse() < 0.01
+    after = slice(int(tr.startup_ends[0]), None)
+    assert np.abs(tr.dbar_hat - tr.dbar_true)[after].max() < 0.005
+    # the design: full-rate samples only in the windows, a handful of decimated ones
+    assert (tr.kind == 2).sum() < 60 and (tr.kind == 1).sum() < 6 * 1100 + 5 * 600

@@ -1,0 +1,145 @@
+import json
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from fdlab import inputs
+from fdlab.cli import main
+from fdlab.estimation import FilterConfig
+from fdlab.params import PAPER
+from fdlab.prognosis import (
+    Usage,
+    WearLawEstimator,
+    alpha_lambda,
+    contact_energy,
+    predict_rul,
+    prognostic_horizon,
+    relative_accuracy,
+    rul_samples,
+)
+from fdlab.simulate import simulate
+from fdlab.tracking import LIFE, run_life
+
+
+def test_rul_from_mid_life_matches_the_full_simulator():
+    # ten Fig. 10 cycles, then 5 s into the 11th: the remaining life by the reduced model
+    t0 = 10 * 10010.0 + 5.0
+    r = simulate(inputs.square(20, 10000, 10), PAPER, t_end=t0)
+    alpha = PAPER.alpha(r.deterioration[-1])
+    full = simulate(inputs.square(20, 10000, 10), PAPER).failure_time
+    pred = rul_samples([alpha], [10.0], [0.01], on_remaining=10000.0 - 5.0)[0]
+    assert t0 + pred == pytest.approx(full, rel=2e-3)
+
+
+def test_steady_usage_rul_scales_as_one_over_m():
+    # the quasi-steady flow is dΦ/dt = m·c·K²: at the same α, twice m is half the time
+    a = np.array([6.0, 3.0])
+    r1 = rul_samples(a, 10.0, 0.01, Usage("step"))
+    r2 = rul_samples(a, 10.0, 0.02, Usage("step"))
+    assert r2 == pytest.approx(r1 / 2, rel=1e-9)
+    # and a drive that is further worn has less life
+    assert r1[1] < r1[0]
+
+
+def test_step_rul_close_to_the_simulated_step_life():
+    res = simulate(inputs.step(20.0), PAPER, t_end=3600.0)
+    alpha = PAPER.alpha(res.deterioration[-1])
+    full = simulate(inputs.step(20.0), PAPER).failure_time
+    pred = rul_samples([alpha], 10.0, 0.01, Usage("step"))[0]
+    assert 3600.0 + pred == pytest.approx(full, rel=0.02)
+
+
+def test_stochastic_usage_is_reproducible_and_plausible():
+    s1 = rul_samples(
+        np.full(200, 10.0), 10.0, 0.01, Usage("stochastic"), rng=np.random.default_rng(4)
+    )
+    s2 = rul_samples(
+        np.full(200, 10.0), 10.0, 0.01, Usage("stochastic"), rng=np.random.default_rng(4)
+    )
+    assert np.array_equal(s1, s2)
+    assert 80 * 3600 < np.median(s1) < 125 * 3600 and np.std(s1) > 3600
+    p = predict_rul(
+        0.0, np.full(200, 10.0), 10.0, 0.01, Usage("stochastic"), rng=np.random.default_rng(4)
+    )
+    assert p.lo < p.median < p.hi
+    with pytest.raises(ValueError, match="usage"):
+        Usage("weekly")
+    with pytest.raises(ValueError, match="rng"):
+        rul_samples([10.0], 10.0, 0.01, Usage("stochastic"))
+
+
+def test_wear_law_estimator_recovers_b_and_m_from_noisy_pairs():
+    rng = np.random.default_rng(0)
+    b, m = 9.3, 0.0115
+    est = WearLawEstimator()
+    energy = np.linspace(5, 700, 25)
+    sig = []
+    for e in energy:
+        est.update(e, b - m * e + rng.normal(0, 0.01), 0.01)
+        sig.append(np.sqrt(est.cov[1, 1]))
+    mean, cov = est.mean, est.cov
+    assert abs(mean[0] - b) < 4 * np.sqrt(cov[0, 0])
+    assert abs(mean[1] - m) < 4 * np.sqrt(cov[1, 1])
+    assert sig[-1] < 0.1 * 0.001  # far below the population spread
+    bs, ms = est.sample(500, np.random.default_rng(1))
+    assert np.all(ms > 0) and np.mean(bs) == pytest.approx(mean[0], abs=0.01)
+
+
+def test_contact_energy_along_a_tracked_life_matches_the_true_deterioration():
+    sc = replace(LIFE, t_end=3 * 10010.0, q_third_coast=1e-6)
+    tr = run_life(FilterConfig("ekf", "unknown"), sc, np.random.default_rng(0))
+    e = contact_energy(tr.t, tr.x, tr.alpha_hat, tr.current, PAPER)
+    d_true = tr.dbar_true * PAPER.d_max  # D = c·Ec with c = 1 (eq. 13)
+    assert e[-1] == pytest.approx(d_true[-1], rel=0.02)
+    assert np.all(np.diff(e) >= 0)
+
+
+def test_metrics_on_synthetic_predictions():
+    eol = 100.0
+    t = np.linspace(0, 90, 10)
+    perfect = eol - t
+    al = alpha_lambda(t, perfect, eol)
+    assert al["pass"] == [True, True, True] and al["lambdas"] == [0.25, 0.5, 0.75]
+    assert prognostic_horizon(t, perfect, eol) == pytest.approx(100.0)
+    assert np.allclose(relative_accuracy(t, perfect, eol), 1.0)
+    biased = 1.3 * perfect
+    assert alpha_lambda(t, biased, eol)["pass"] == [False, False, False]
+    # wrong by 10 until t = 50, exact afterwards: the horizon starts at t = 50
+    late = np.where(t < 50, perfect + 10.0, perfect)
+    assert prognostic_horizon(t, late, eol) == pytest.approx(eol - 50.0)
+    assert prognostic_horizon(t, perfect + 10.0, eol) == 0.0
+
+
+@pytest.mark.slow
+def test_internal_unit_alpha_lambda_floor():
+    from fdlab.rul import run_rul
+
+    st = run_rul("internal", unit_seed=3)
+    m = st.metrics()
+    assert st.unit.wear.m != 0.01 and st.unit.wear.b != 10.0
+    assert m["alpha_lambda"]["pass"][1:] == [True, True], m["alpha_lambda"]
+    assert m["prognostic_horizon_h"] > 0.5 * m["life_h"]
+
+
+@pytest.mark.parametrize(
+    "args, word",
+    [
+        (["--scenario", "fleet"], "--scenario"),
+        (["--unit-seed", "x"], "--unit-seed"),
+        (["--usage", "weekly"], "--usage"),
+        (["--filter", "pf"], "--filter"),
+        (["--samples", "3"], "--samples"),
+    ],
+)
+def test_rul_cli_bad_input_exit_2(args, word, capsys):
+    assert main(["rul", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert word in err and "\n" not in err
+
+
+def test_rul_prediction_hours_view():
+    p = predict_rul(3600.0, np.full(50, 10.0), 10.0, 0.01)
+    h = p.as_hours
+    assert h["t_h"] == 1.0 and h["rul_lo_h"] <= h["rul_h"] <= h["rul_hi_h"]
+    assert json.dumps(h)
