@@ -32,7 +32,7 @@ def fan_figure(result: MonteCarloResult, title: str | None = None, max_lines: in
     filled = np.where(after, thr, np.maximum.accumulate(np.nan_to_num(db, nan=0.0), axis=1))
     lo, mid, hi = np.percentile(filled, [5, 50, 95], axis=0)
     ax.fill_between(t_h, lo, hi, color="C0", alpha=0.25, label="5–95 % of runs")
-    ax.plot(t_h, mid, color="C0", lw=1.2, label="median run")
+    ax.plot(t_h, mid, color="C0", lw=1.2, label="pointwise median")
     ref = result.reference
     if ref is not None:
         ax.plot(ref["t"] / 3600.0, ref["dbar"], color="C3", lw=1.8, label="fixed parameters")
