@@ -100,6 +100,8 @@ def renewal_estimate(
     rests wear *less* on average and lives get longer), and the renewal CLT gives the
     variance ``Σ_k Var(C − (C0/g_k)·W)/g_k`` with ``C = th + tl``, th and tl exponential.
     """
+    from scipy.integrate import trapezoid  # (numpy.trapezoid needs numpy >= 2)
+
     from . import reduced
 
     table = reduced.sharp_stage_table(PAPER, current)
@@ -109,7 +111,7 @@ def renewal_estimate(
     # E over tl ~ Exp(mean_low) by the trapezoid rule on a fine grid (a(tl) is tabulated)
     x = np.linspace(0.0, 40.0 * mean_low, 40001)
     w = np.exp(-x / mean_low) / mean_low
-    w /= np.trapezoid(w, x)
+    w /= trapezoid(w, x)
     mean_s = var_s = 0.0
     first = True
     while alpha > a_fail:
@@ -117,7 +119,7 @@ def renewal_estimate(
         r = float(reduced.quasi_steady_rate(alpha, current, PAPER))
         d = a10 + r * 1e4
         a_tl = table.cycle_increment(alpha, np.maximum(x, 1e-3))
-        e_a = a10 if first else float(np.trapezoid(a_tl * w, x))
+        e_a = a10 if first else float(trapezoid(a_tl * w, x))
         g = (e_a + r * mean_high) / d
         kappa = c0 / (g * d)
         # Var(C − κ·(a(tl) + r·th)) = (1 − κr)² Var(th) + Var(tl − κ a(tl))
@@ -125,8 +127,8 @@ def renewal_estimate(
             var_tl = mean_low**2
         else:
             y = x - kappa * a_tl
-            e1 = float(np.trapezoid(y * w, x))
-            var_tl = float(np.trapezoid(y * y * w, x)) - e1 * e1
+            e1 = float(trapezoid(y * w, x))
+            var_tl = float(trapezoid(y * y * w, x)) - e1 * e1
         var_c = (1.0 - kappa * r) ** 2 * mean_high**2 + var_tl
         mean_s += c0 / g
         var_s += var_c / g

@@ -130,7 +130,7 @@ def normality(result_or_times: object) -> NormalityReport:
     if x.size <= 5000:
         sw = stats.shapiro(x)
         sw_w, sw_p = float(sw.statistic), float(sw.pvalue)
-    ad = stats.anderson(x, dist="norm", method="interpolate")
+    ad_stat, ad_p = _anderson(x)
     dp = float(stats.normaltest(x).pvalue)
     return NormalityReport(
         mean_h=float(mu),
@@ -140,8 +140,22 @@ def normality(result_or_times: object) -> NormalityReport:
         excess_kurtosis=float(stats.kurtosis(x)),
         shapiro_w=sw_w,
         shapiro_p=sw_p,
-        anderson_stat=float(ad.statistic),
-        anderson_p=float(ad.pvalue),
+        anderson_stat=ad_stat,
+        anderson_p=ad_p,
         dagostino_p=dp,
-        normal_at_5pct=bool(not sw_p <= 0.05 and ad.pvalue > 0.05 and dp > 0.05),
+        normal_at_5pct=bool(not sw_p <= 0.05 and ad_p > 0.05 and dp > 0.05),
     )
+
+
+def _anderson(x: Array) -> tuple[float, float]:
+    """Anderson–Darling statistic and p-value (tabulated, saturating at 0.15 and 0.01)."""
+    from scipy import stats
+
+    try:  # scipy >= 1.17
+        ad = stats.anderson(x, dist="norm", method="interpolate")
+        return float(ad.statistic), float(ad.pvalue)
+    except TypeError:  # older scipy: interpolate its table of critical values
+        ad = stats.anderson(x, dist="norm")
+        crit, sig = np.asarray(ad.critical_values), np.asarray(ad.significance_level) / 100.0
+        p = float(np.interp(ad.statistic, crit, sig, left=sig[0], right=sig[-1]))
+        return float(ad.statistic), p
