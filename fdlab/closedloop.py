@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
+from scipy.linalg import solve_discrete_lyapunov
 
 from . import model
 from .controller import AdaptivePolicy, PIController, nominal_speed, steady_current
@@ -49,6 +50,7 @@ __all__ = [
     "closed_loop_life",
     "open_loop_life",
     "averaged_sensors",
+    "noise_wear_rate",
     "ukf_feedback",
     "DEFAULT_POLICY",
     "SOFT_ONLY",
@@ -326,6 +328,35 @@ def _saturated_integral(
     return xi0 + ctrl.ki * e * t_sat  # no anti-windup: the integral ramps without bound
 
 
+def noise_wear_rate(
+    ctrl: PIController, params: DriveParams, alpha: float, sigma_speed: float
+) -> float:
+    """Mean extra wear rate from measurement noise in the settled, unsaturated loop [1/s].
+
+    White noise of σ ``sigma_speed`` [m/s] on the measured v2 passes through the PI into the
+    current and makes the slip fluctuate; since ``Ḋ = c·α·Δv²`` is quadratic, the mean
+    wear grows by ``c·α·E[δΔv²]``. The sampled closed loop ``s = (ω1, ω2, x_I)`` is linear
+    around the operating point, ``s⁺ = A·s + G·n``; its stationary covariance comes from
+    :func:`scipy.linalg.solve_discrete_lyapunov`, and the intra-sample slip from the
+    exact quadratic form ``W`` of the zero-order hold.
+    """
+    if sigma_speed <= 0.0:
+        return 0.0
+    p, dt, kp, ki = params, ctrl.dt, ctrl.kp, ctrl.ki
+    phi0, phi1, W, _, _ = _Discretiser(p, dt).get(alpha)
+    Phi = np.array([phi0, phi1])  # (2, 3): [Φ | Γ] acting on (ω1, ω2, I)
+    # u = −kp·(r2·ω2 + n) + x_I (β·r is constant), x_I⁺ = x_I − dt·ki·(r2·ω2 + n)
+    T = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -kp * p.r2, 1.0]])  # s → z
+    e = np.array([0.0, 0.0, -kp])  # n → z
+    A = np.zeros((3, 3))
+    A[:2] = Phi @ T
+    A[2] = [0.0, -dt * ki * p.r2, 1.0]
+    G = np.append(Phi @ e, -dt * ki)
+    Sigma = solve_discrete_lyapunov(A, np.outer(G, G) * sigma_speed**2)
+    Z = T @ Sigma @ T.T + np.outer(e, e) * sigma_speed**2
+    return float(p.c * alpha * np.trace(np.reshape(W, (3, 3)) @ Z) / dt)
+
+
 def smooth_stage(
     state: LoopState,
     ctrl: PIController,
@@ -336,14 +367,16 @@ def smooth_stage(
     v_nominal: float,
     dbar_feedback: float | None,
     d_fail: float = math.inf,
+    sigma_speed: float = 0.0,
     _totals: _Totals | None = None,
     rtol: float = 1e-9,
 ) -> tuple[LoopState, float | None, float]:
     """Quasi-steady closed loop for ``duration`` [s]: v2 on its reference, D integrated.
 
     ``dbar_feedback=None`` means the loop sees the true D̄(t) (state feedback); a number is
-    a frozen estimate for the whole stage. Returns ``(state, failure time or None,
-    mean current [A])``.
+    a frozen estimate for the whole stage. ``sigma_speed`` [m/s]: noise on the measured
+    speed, whose extra wear (:func:`noise_wear_rate`) is added while the loop is not
+    saturated. Returns ``(state, failure time or None, mean current [A])``.
     """
     p = params
     tot = _totals if _totals is not None else _Totals()
@@ -358,9 +391,12 @@ def smooth_stage(
         return float(w1), float(w2), i, alpha, v_ref
 
     def f(t: float, y: Array) -> list[float]:
-        w1, w2, i, alpha, _ = operating(y[0])
+        w1, w2, i, alpha, v_ref = operating(y[0])
         dv = p.r1 * w1 - p.r2 * w2
-        return [c * alpha * dv * dv, p.r2 * w2, p.Km * i * w1, (v_nominal - p.r2 * w2) ** 2, i]
+        dd = c * alpha * dv * dv
+        if sigma_speed > 0.0 and p.r2 * w2 > v_ref - 1e-9:  # in the loop, not saturated
+            dd += noise_wear_rate(ctrl, p, alpha, sigma_speed)
+        return [dd, p.r2 * w2, p.Km * i * w1, (v_nominal - p.r2 * w2) ** 2, i]
 
     def event(t: float, y: Array) -> float:
         return y[0] - d_fail
@@ -535,8 +571,6 @@ def closed_loop_life(
     label : str, optional
         Name of the result (plots, tables).
     """
-    from .estimation import DriveEstimator  # noqa: F401  (fail early if missing)
-
     if feedback not in FEEDBACKS:
         raise ValueError(f"feedback must be one of {FEEDBACKS}, got {feedback!r}")
     wall0 = time.perf_counter()
@@ -612,6 +646,7 @@ def closed_loop_life(
                     v_nominal=v0,
                     dbar_feedback=xs,
                     d_fail=d_fail,
+                    sigma_speed=0.0 if sensors is None else params.r2 * sensors.sigma_wheel,
                     _totals=tot,
                 )
                 if fail_t is not None:

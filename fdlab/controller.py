@@ -46,6 +46,7 @@ __all__ = [
     "ANTI_WINDUP",
     "PIController",
     "AdaptivePolicy",
+    "OPEN_LOOP_LIKE",
     "slew",
     "nominal_speed",
     "coast_deceleration",
@@ -365,7 +366,7 @@ def loop_margins(
 def design_pi(
     params: DriveParams = PAPER,
     *,
-    crossover: float = 4.0,
+    crossover: float = 2.0,
     dt: float = DEFAULT_DT,
     ti: float | None = None,
     **controller_options: object,
@@ -376,7 +377,14 @@ def design_pi(
     (``ti = 1/|p_slow|``), leaving an integrator and the fast roller pole (≈ 51 rad/s); the
     gain is chosen so that ``|C·P(jω)| = 1`` at ``crossover`` [rad/s], solved with brentq
     on python-control's frequency response. Check the result with :func:`loop_margins`
-    (≥ 60° new, ≥ 45° over D̄ ∈ [0, 0.9] at the default 4 rad/s).
+    (≥ 60° new, ≥ 45° over D̄ ∈ [0, 0.9] at the default 2 rad/s: PM 87° new, 49° at
+    D̄ = 0.9).
+
+    Why 2 rad/s and not faster: encoder noise on the measured speed reaches the current
+    through ``kp`` and makes the slip fluctuate, and the wear is quadratic in the slip
+    (:func:`fdlab.closedloop.noise_wear_rate`): the extra wear grows ≈ as ``kp²`` — 0.4 %,
+    1.5 %, 6 % and 26 % of the new drive's steady wear at 1, 2, 4 and 8 rad/s with the
+    default 1-kHz encoder averaged to 100 Hz.
     """
     crossover = check_positive("crossover", crossover)
     g = plant(0.0, params)

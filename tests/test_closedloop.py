@@ -111,9 +111,10 @@ def test_soft_start_and_coast_stop_cut_the_sharp_wear(ctrl):
             rate_down=pol.decel_limit(v0),
         )
         wear[name] = (d1, st2.deterioration - d1)
-    # the PI with reference steps (25 A limit) starts and stops nearly as hard as the open
+    # the PI with reference steps (25 A limit) starts and stops almost as hard as the open
     # loop's 20 A step (≈ 6.4 and ≈ 6.3)
-    assert wear["hard"][0] > 4.0 and wear["hard"][1] > 4.0
+    assert wear["hard"][0] > 3.0 and wear["hard"][1] > 3.0
+    assert wear["hard"][0] > 10 * wear["soft"][0] and wear["hard"][1] > 300 * wear["soft"][1]
     assert wear["soft"][0] < 0.25 and wear["soft"][1] < 0.01
 
 
@@ -284,3 +285,49 @@ def test_figures_build(ctrl, open_loop, adaptive):
         figs.estimator_figure(adaptive),
     ):
         assert isinstance(fig, Figure) and fig.axes
+
+
+@pytest.mark.parametrize("dbar", [0.0, 0.8])
+def test_noise_wear_rate_matches_sampled_loop(ctrl, dbar):
+    """Lyapunov prediction of the measurement-noise wear against a noisy sampled loop."""
+    from fdlab.sensors import DEFAULT_SENSORS
+
+    sens = L.averaged_sensors(DEFAULT_SENSORS, ctrl.dt)
+    v0 = C.nominal_speed()
+    d = PAPER.deterioration_at(dbar)
+    alpha = float(PAPER.alpha(d))
+    i = float(C.steady_current(v0, alpha, PAPER))
+    w1, w2 = model.steady_state(i, alpha, PAPER)
+    st = L.LoopState(float(w1), float(w2), d, ctrl.bumpless_integral(i, v0, v0), v0, i)
+    wear = []
+    for s in (None, sens):
+        end, _, _ = L.sharp_stage(
+            st,
+            ctrl,
+            PAPER,
+            target=v0,
+            duration=400.0,
+            i_max=25.0,
+            rate_up=0.1,
+            rate_down=1.0,
+            sensors=s,
+            rng=np.random.default_rng(0),
+        )
+        wear.append(end.deterioration - d)
+    measured = (wear[1] - wear[0]) / 400.0
+    predicted = L.noise_wear_rate(ctrl, PAPER, alpha, PAPER.r2 * sens.sigma_wheel)
+    assert measured == pytest.approx(predicted, rel=0.05)
+
+
+def test_noise_wear_grows_with_the_gain():
+    """The reason for the 2 rad/s crossover: noise wear ∝ kp² (a fast loop wears the contact)."""
+    from fdlab.sensors import DEFAULT_SENSORS
+
+    sigma = PAPER.r2 * L.averaged_sensors(DEFAULT_SENSORS, 0.01).sigma_wheel
+    rates = [L.noise_wear_rate(C.design_pi(crossover=w), PAPER, 10.0, sigma) for w in (1, 2, 4, 8)]
+    assert np.all(np.diff(rates) > 0)
+    assert rates[2] / rates[1] == pytest.approx(4.0, rel=0.25)
+    v0 = C.nominal_speed()
+    w1, w2 = model.steady_state(float(C.steady_current(v0, 10.0)), 10.0, PAPER)
+    steady = PAPER.c * 10.0 * (PAPER.r1 * w1 - PAPER.r2 * w2) ** 2
+    assert rates[1] < 0.02 * steady  # the default design: < 2 % extra wear

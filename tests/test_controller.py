@@ -115,7 +115,7 @@ def test_integrator_bounded_in_saturation(ctrl, mode):
 
 def test_windup_recovery_overshoot(ctrl):
     """Derating event 25 → 15 → 25 A: overshoot after recovery < 1 % with back-calculation
-    (stated bound), < 3 % conditional; without anti-windup > 20 % and an integral > 500 A."""
+    (stated bound), < 5 % conditional; without anti-windup > 20 % and an integral > 300 A."""
     demo = L.windup_demo(ctrl)
     v0 = C.nominal_speed()
     over = {}
@@ -123,9 +123,9 @@ def test_windup_recovery_overshoot(ctrl):
         after = r.t >= 35.0
         over[mode] = (PAPER.r2 * r.omega_wheel[after].max() - v0) / v0
     assert over["back-calculation"] < 0.01
-    assert over["conditional"] < 0.03
+    assert over["conditional"] < 0.05
     assert over["none"] > 0.2
-    assert demo["back-calculation"].integral.max() < 100.0 < 500.0 < demo["none"].integral.max()
+    assert demo["back-calculation"].integral.max() < 100.0 < 300.0 < demo["none"].integral.max()
     # the current never leaves [0, I_max] in any mode
     for r in demo.values():
         assert r.current.min() >= 0.0 and r.current.max() <= 25.0

@@ -35,7 +35,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--rate", default="100", metavar="HZ", help="controller rate [Hz] (default 100)")
     p.add_argument(
-        "--crossover", default="4", metavar="RAD_S", help="design crossover [rad/s] (default 4)"
+        "--crossover", default="2", metavar="RAD_S", help="design crossover [rad/s] (default 2)"
     )
     p.add_argument("--seed", default="0", metavar="N", help="noise / usage seed (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")

@@ -88,12 +88,12 @@ the adaptation.
 The plant $I \to v_2$ at frozen $D$ is `fdlab.linear.linearize_at(20, D̄, mechanical_only=True)`: two
 real poles, ≈ −51 and −2.2 rad/s when new; the slow one moves to −0.54 at $\bar D = 0.9$. The
 PI zero cancels the slow pole of the new drive ($t_i = 1/2.216$ s) and the gain puts the
-crossover at 4 rad/s. Sampled at 100 Hz (zero-order hold).
+crossover at 2 rad/s (why not faster: section 6). Sampled at 100 Hz (zero-order hold).
 """
     ),
     code(
         """
-pi = ctl.design_pi(crossover=4.0, dt=0.01)
+pi = ctl.design_pi(crossover=2.0, dt=0.01)
 print(pi)
 for m in ctl.loop_margins(pi, [0.0, 0.3, 0.6, 0.9, 0.95]):
     print(f"D̄ = {m['dbar']:.2f}: PM = {m['phase_margin_deg']:5.1f}°, GM = {m['gain_margin']:6.1f}, ωc = {m['crossover_rad_s']:.2f} rad/s")
@@ -103,11 +103,11 @@ figs.design_figure(pi)
     ),
     md(
         r"""
-**Reading it.** Phase margin 84° new (spec ≥ 60°), 49° at $\bar D = 0.9$ (spec ≥ 45°): the
-worn plant is slower (its slow pole leaves the PI zero behind), the crossover falls from 4.0 to
-1.6 rad/s and the margin erodes; past $\bar D \approx 0.92$ it drops below 45°. With setpoint
+**Reading it.** Phase margin 87° new (spec ≥ 60°), 49° at $\bar D = 0.9$ (spec ≥ 45°): the
+worn plant is slower (its slow pole leaves the PI zero behind), the crossover falls from 2.0 to
+1.0 rad/s and the margin erodes; past $\bar D \approx 0.92$ it drops below 45°. With setpoint
 weight $\beta = 0$ the reference enters only through the integral, so a reference step never
-kicks the current (bumpless); the step settles in ≈ 2 s without overshoot.
+kicks the current (bumpless); the step settles in ≈ 2.7 s without overshoot.
 
 ## 2 · Windup, and what back-calculation prevents
 
@@ -128,10 +128,10 @@ figs.windup_figure(demo)
     ),
     md(
         r"""
-**Reading it.** Without anti-windup the integral reaches ≈ 650 A and, when the limit returns,
+**Reading it.** Without anti-windup the integral reaches ≈ 335 A and, when the limit returns,
 the current stays pinned at 25 A until it unwinds: the speed overshoots by 25 % for tens of
-seconds. Conditional integration overshoots 1.7 %; back-calculation (tracking time $t_i/2$)
-not at all, its integral never exceeds ≈ 56 A. The tests state the bound: < 1 % overshoot.
+seconds. Conditional integration overshoots 3.8 %; back-calculation (tracking time $t_i/2$)
+not at all, its integral never exceeds ≈ 38 A. The tests state the bound: < 1 % overshoot.
 
 ## 3 · Verification on the nonlinear model
 
@@ -154,9 +154,9 @@ for accel in (0.1, np.inf):
     ),
     md(
         r"""
-**Reading it.** The two agree to ~1e-4 relative: the hard start costs ≈ 6.5 in D at this α, the
-soft one ≈ 0.27 — 24 times less, for a start that takes 47 s instead of 1 s (0.1 % of a cycle's
-distance).
+**Reading it.** The two agree to ~1e-4 relative: the hard start (a reference step, current
+limited to 25 A) costs ≈ 4.7 in D at this α, the soft one ≈ 0.27 — 18 times less, for a start
+that takes 47 s instead of 2 s (0.1 % of a cycle's distance).
 
 ## 4 · Whole lives: open loop against the adaptive loop
 
@@ -215,12 +215,41 @@ a given mean speed the best *smooth-stage* schedule is a constant speed, and mil
 of any shape are first-order equivalent. Derating buys little compared with the soft stages, which
 are free.
 
-## 6 · The estimator in the loop
+## 6 · The estimator in the loop — and the sensor noise
 
-A real drive measures only the two speeds. The loop now gets $\hat{\bar D}$ from the filterpy UKF of
-`fdlab.estimation` (unknown wear law, state $\alpha$): after each start it runs over the first 2 s of
-1-kHz encoder readings (averaged to the 100-Hz loop), keeps its belief about α between starts, and the
-derating uses $\hat{\bar D}$. The controller's speed measurement is noisy too.
+A real drive measures only the two speeds, with noise. First the noise: white noise on the
+measured $v_2$ passes through $k_p$ into the current and makes the slip fluctuate, and since
+$\dot D = c\alpha\Delta v^2$ is quadratic, a fluctuation $\delta$ adds $c\alpha\,E[\delta^2]$ to the mean wear.
+`closedloop.noise_wear_rate` computes it from the sampled closed loop's stationary covariance
+(discrete Lyapunov equation); a test checks it against a noisy sampled loop. It sets the crossover:
+
+"""
+    ),
+    code(
+        """
+from fdlab import model
+from fdlab.sensors import DEFAULT_SENSORS
+sens = cl.averaged_sensors(DEFAULT_SENSORS, 0.01)       # 1-kHz encoder averaged over a 100-Hz sample
+w1, w2 = model.steady_state(ctl.steady_current(V_REF, 10.0), 10.0, PAPER)
+steady = PAPER.c * 10.0 * (PAPER.r1 * w1 - PAPER.r2 * w2) ** 2
+for wc in (1.0, 2.0, 4.0, 8.0):
+    k = ctl.design_pi(crossover=wc)
+    extra = cl.noise_wear_rate(k, PAPER, 10.0, PAPER.r2 * sens.sigma_wheel)
+    print(f"crossover {wc:3.0f} rad/s: kp = {k.kp:5.2f} A/(m/s), noise wear = {100 * extra / steady:5.1f} % of the steady wear (new drive)")
+
+"""
+    ),
+    md(
+        r"""
+**Reading it.** The extra wear grows as $k_p^2$: ≈ 0.4 % of the steady wear at 1 rad/s, 1.5 % at
+2 rad/s, 6 % at 4 rad/s, 26 % at 8 rad/s. A fast speed loop is a wear source in itself; 2 rad/s
+keeps it at ≈ 1.5 % and still settles in under 3 s.
+
+Now the estimator: the loop gets $\hat{\bar D}$ from the filterpy UKF of `fdlab.estimation` (unknown
+wear law, state $\alpha$). After each start it runs over the first 2 s of encoder readings (the soft
+start's acceleration makes the slip, hence α, visible, eq. 24), keeps its belief about α between
+starts, and the derating uses $\hat{\bar D}$. The controller's speed measurement is noisy too, and
+the smooth stages include the noise wear above.
 """
     ),
     code(
@@ -236,11 +265,12 @@ figs.estimator_figure(est)
     ),
     md(
         r"""
-**Reading it.** The estimate trails the truth by a few hundredths (it is one cycle old and the
-steady slip carries little information early in life), which derates slightly less: the life is
-within 0.5 % of the true-feedback life — about 99 % of its gain — at 98.4 % of the distance. The
-adaptation is robust to the estimator because most of the gain comes from the soft stages, which
-need no $\bar D$ at all.
+**Reading it.** The estimate trails the truth by ≈ 0.05 (it is one cycle old, and the steady
+slip carries little information early in life), which derates slightly less. The life is 310 h,
+1.5 % below the true-feedback loop (which also has exact speeds) — 98 % of its gain — at 98.5 % of
+the distance. Of the 4.6 h lost, ≈ 2.9 h are the sensor-noise wear (true $\bar D$ with the same
+noisy encoders lives 312.1 h) and the rest the estimate's lag. The adaptation is robust to the
+estimator because most of the gain comes from the soft stages, which need no $\bar D$ at all.
 
 ## 7 · The same study under random usage
 
@@ -264,7 +294,7 @@ loop is the stronger baseline, and the 3× floor is met only on average.
 
 ## Recap
 
-* Design on the linear plant: PI zero on the slow pole, 4 rad/s crossover, 84° → 49° phase margin
+* Design on the linear plant: PI zero on the slow pole, 2 rad/s crossover, 87° → 49° phase margin
   over $\bar D \in [0, 0.9]$; back-calculation anti-windup; $\beta = 0$ for bumpless reference changes.
 * The physics: wear $= c F_c^2/\alpha$; a manoeuvre's wear $\ge c(J_2\Delta\omega/r_2)^2/(\alpha T)$.
   Soft starts and coast-rate stops remove > 99 % of the sharp-stage wear: 3.1× the life for free.
@@ -272,7 +302,8 @@ loop is the stronger baseline, and the 3× floor is met only on average.
   about equal.
 * The two-time-scale simulator (sampled sharp stages + quasi-steady smooth stages) makes a 300-h
   closed-loop life a 1-s computation; it is checked against solve_ivp replays and full sampling.
-* With the UKF's $\hat{\bar D}$ the loop keeps ≈ 99 % of the life gain.
+* Sensor noise through $k_p$ is a wear source (∝ $k_p^2$), which sets the crossover at 2 rad/s.
+* With the UKF's $\hat{\bar D}$ and noisy encoders the loop keeps ≈ 98 % of the life gain.
 
 Exercises: [`../exercises/07-pi-design/`](../exercises/07-pi-design/) and
 [`../exercises/07-derating-for-life/`](../exercises/07-derating-for-life/); CLI:
