@@ -159,13 +159,15 @@ class PiecewiseSchedule:
         return np.unique(bp[(bp > t_start) & (bp < t_stop)])
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
-        i_start = float(self.current(t_start))
-        if self.interpolation == "previous" or t_stop <= t_start:
-            return i_start, 0.0
-        mid = 0.5 * (t_start + t_stop)
-        # slope from the interior of the piece (knots are its ends, so this is exact)
-        slope = (float(self.current(mid)) - i_start) / (mid - t_start)
-        return i_start, slope
+        # Evaluate strictly inside the piece: at the breakpoint itself, round-off in
+        # ``t mod period`` can put t_start on the wrong side of a switch.
+        width = t_stop - t_start
+        if self.interpolation == "previous" or width <= 0:
+            return float(self.current(t_start + 0.5 * width)), 0.0
+        i_q1 = float(self.current(t_start + 0.25 * width))
+        i_q3 = float(self.current(t_start + 0.75 * width))
+        slope = (i_q3 - i_q1) / (0.5 * width)
+        return i_q1 - 0.25 * width * slope, slope
 
     @property
     def max_current(self) -> float:

@@ -60,3 +60,20 @@ def test_from_arrays_linear_periodic_wraps_to_first_value():
 def test_bad_schedules_are_clear_errors(make, match):
     with pytest.raises(ValueError, match=match):
         make()
+
+
+def test_piece_is_robust_to_round_off_at_switches():
+    """Far down a periodic schedule, ``t mod period`` at a breakpoint can land a hair before it."""
+    sq = inputs.square(20.0, 0.1, 0.7)
+    edges = sq.breakpoints(0.0, 1e6)
+    for ta, tb in zip(edges[-200:-1], edges[-199:], strict=True):
+        i_mid = sq.current(0.5 * (ta + tb))
+        assert sq.piece(ta, tb) == (i_mid, 0.0)
+    ramped = inputs.square(20.0, 3.3, 1.1, ramp_time=0.7)
+    edges = ramped.breakpoints(0.0, 1e5)
+    for ta, tb in zip(edges[-50:-1], edges[-49:], strict=True):
+        i0, slope = ramped.piece(ta, tb)
+        assert i0 + slope * (tb - ta) == pytest.approx(
+            ramped.current(0.5 * (ta + tb)) + slope * 0.5 * (tb - ta), abs=1e-9
+        )
+        assert abs(slope) in (0.0, pytest.approx(20.0 / 0.7))
