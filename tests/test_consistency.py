@@ -108,3 +108,17 @@ def test_estimate_cli_bad_input_exit_2(args, word, capsys):
     assert main(["estimate", *args]) == 2
     err = capsys.readouterr().err.strip()
     assert word in err and "\n" not in err
+
+
+def test_estimation_figures_build_and_show_the_bounds():
+    from matplotlib.figure import Figure
+
+    from fdlab.plots.estimation import nees_figure, startup_figure
+
+    st = startup_study("ekf", "unknown", runs=2, seed=0, scenario=_short())
+    fig = startup_figure(st)
+    assert isinstance(fig, Figure) and len(fig.axes) == 3
+    lo, hi = chi2_interval(3, 2)
+    f2 = nees_figure(st.nees, st.t, 3)
+    ys = sorted(line.get_ydata()[0] for line in f2.axes[0].lines[1:])
+    assert ys == pytest.approx([lo, hi])

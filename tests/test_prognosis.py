@@ -143,3 +143,21 @@ def test_rul_prediction_hours_view():
     h = p.as_hours
     assert h["t_h"] == 1.0 and h["rul_lo_h"] <= h["rul_h"] <= h["rul_hi_h"]
     assert json.dumps(h)
+
+
+def test_rul_figure_draws_truth_cone_and_predictions():
+    from matplotlib.figure import Figure
+
+    from fdlab.plots.prognosis import rul_figure, wear_law_figure
+    from fdlab.rul import RULStudy
+
+    eol = 100 * 3600.0
+    preds = [predict_rul(t, np.full(50, 10.0 - t / 40000), 10.0, 0.01) for t in (0.0, 36000.0)]
+    st = RULStudy("paper-square", PAPER, None, preds, eol, [], 0.0)  # type: ignore[arg-type]
+    fig = rul_figure(st)
+    assert isinstance(fig, Figure)
+    ax = fig.axes[0]
+    (line,) = [ln for ln in ax.lines if ln.get_label() == "predicted RUL (median)"]
+    xs = line.get_xdata()
+    assert np.allclose(xs, [0.0, 10.0])  # predictions at 0 h and 10 h
+    assert isinstance(wear_law_figure(st), Figure)
