@@ -47,7 +47,7 @@ def main() -> None:
     rate = n / t
     print(
         f"  → {rate:,.0f} samples/s; a fully sampled 300-h life at 100 Hz would take "
-        f"{300 * 3600 * 100 / rate / 3600:.1f} h"
+        f"{300 * 3600 * 100 / rate / 60:.0f} min"
     )
     ol, _ = timed(
         "open-loop life (fdlab.simulate), paper-square", lambda: cl.open_loop_life(usage), 3

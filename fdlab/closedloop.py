@@ -1,7 +1,8 @@
 """The PI speed loop against the nonlinear drive over whole lives, on two time scales.
 
-A sampled loop at 100 Hz over a 300-h life is 10⁸ controller steps: impossible in Python.
-The drive has two time scales (MODEL.md), and so does this simulator:
+A sampled loop at 100 Hz over a 300-h life is 10⁸ controller steps: ≈ 8 min even with the
+closed-form per-sample update below, days with a solve_ivp call per sample. The drive has
+two time scales (MODEL.md), and so does this simulator (≈ 1 s per life):
 
 * **Sharp stages** (every start and every off phase, seconds): the discrete controller
   runs sample by sample against the drive. Over one sample the current is held (zero-

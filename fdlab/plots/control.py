@@ -77,10 +77,9 @@ def windup_figure(demo: Mapping[str, StageRecord], params: DriveParams | None = 
     first = next(iter(demo.values()))
     axes[0].plot(first.t, first.reference, "k--", lw=0.8, label="reference")
     axes[0].set_ylabel("v2 [m/s]")
-    axes[0].legend(loc="upper right")
+    axes[0].legend(loc="upper left")
     axes[1].set_ylabel("current [A]")
     axes[2].set_ylabel("PI integral [A]")
-    axes[2].set_yscale("symlog", linthresh=100.0)
     axes[2].set_xlabel("time [s]")
     fig.suptitle("Windup: current limit 25 → 15 → 25 A")
     return fig

@@ -283,6 +283,11 @@ $t_l \sim \mathrm{Exp}(10\ \mathrm{s})$ (`fdlab.sampling.random_square`); open a
 study = cl.random_usage_study(pi, n_units=3, seed=2016)
 for k, v in study.items():
     print(f"{k:16s}", np.round(v, 3))
+
+from fdlab.sampling import random_square
+unit = random_square(np.random.SeedSequence(2016).spawn(1)[0])   # the first unit above
+front = cl.pareto(unit, pi, knob="k_speed", values=(0.0, 0.1, 0.2))
+figs.pareto_figure({"speed derating k_speed, random usage": front}, cl.open_loop_life(unit))
 """
     ),
     md(
@@ -290,7 +295,10 @@ for k, v in study.items():
 **Reading it.** Under random usage the open loop lives a little longer (≈ 102–106 h for these three units)
 while the adaptive loop's life barely depends on the usage (≈ 315 h): its wear is almost all
 smooth-stage wear. The ratio is 2.98–3.09×, at 98.2 % of the distance: the random usage's open
-loop is the stronger baseline, and the 3× floor is met only on average.
+loop is the stronger baseline (an off phase shorter than the ≈ 1-s stop leaves the wheel rolling,
+so the next start is softer), and the 3× floor is met on average, not by every unit (over 10 units
+the ratio runs from 2.8 to 4.2, mean 3.3). The Pareto front under random usage has the same shape
+as under the paper's square wave.
 
 ## Recap
 
