@@ -35,38 +35,38 @@ SERIES = [
     (
         "02-life-and-duty-cycle",
         "A whole life and the duty cycle",
-        "Figs. 8–11: failure at ≈ 300 h under a step and ≈ 96.5 h under the square duty cycle; η near failure; why α never goes negative; the slow-manifold quadrature; two time scales and segment-wise implicit integration",
+        "Figs. 8–11: failure at ≈ 300 h under a step and ≈ 96.5 h under the square duty cycle; η near failure; why α never goes negative; the slow-manifold quadrature and a reduced duty-cycle model; two time scales and segment-wise implicit integration",
         "01",
     ),
     (
         "03-monte-carlo",
         "Monte Carlo",
-        "Figs. 12–13: random m, b (internal) and random on/off times (external); the spread of D̄(t) and of the failure time, reproducible seeds, serial or parallel",
+        "Figs. 12–13: random m, b (internal) and random on/off times (external); reproducible seeds (serial, parallel or dask); fan plots, reliability R(t) with confidence bands, normality tests; delta-method and renewal–reward estimates; the reduced two-time-scale model for fleets",
         "02; basic probability",
     ),
     (
         "04-linear-analysis",
         "Linear analysis",
-        "operating points and linearisation with python-control along the wear path; poles, stability, observability from speed sensors",
+        "the drive as a python-control `nlsys`; operating points and linearisation along the wear path; two stable mechanical poles and one unstable wear pole; Bode plots; linear against nonlinear steps; observability Gramian and Cramér–Rao bound",
         "01, 02; state space and transfer functions",
     ),
     (
         "05-estimation",
         "State estimation",
-        "EKF and UKF (filterpy) for α and D from noisy speeds; the Jacobian; consistency (NEES/NIS) and tuning",
-        "04; Kalman filtering basics",
+        "filterpy EKF and UKF for α and D̄ from noisy 1 kHz encoders, with known and unknown wear law; the transition and its Jacobian; NEES/NIS consistency; beating the paper's eq. 24 estimator; where the information is in a 96-h life",
+        "01, 02, 04; Kalman filtering basics",
     ),
     (
         "06-prognosis",
         "Prognosis",
-        "remaining useful life from the estimates: RUL distributions and prognostic metrics (α-λ, prognostic horizon)",
-        "03, 05",
+        "the remaining useful life as a distribution (median, 90 % interval) under step, square or random usage; learning an unknown wear law on line; α-λ accuracy, prognostic horizon, relative accuracy",
+        "02, 03, 05",
     ),
     (
         "07-reliability-adaptive-control",
         "Reliability-adaptive control",
-        "a PI speed loop with anti-windup that derates the current as D̄ rises: margins, step response, life against performance",
-        "04, 06; PI control",
+        "a PI loop on the wheel's speed designed with python-control (margins, `step_info`); anti-windup; soft starts and coast-rate stops that multiply the life; closed-loop lives; a life-versus-distance Pareto front; the UKF's D̄ in the loop",
+        "02, 04, 05; PI control",
     ),
 ]
 
