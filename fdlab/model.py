@@ -271,8 +271,8 @@ def make_rhs(
         else:
             d_c, inside = d, True
         if linear:
-            return b - m * d_c, (-m if inside else 0.0)
-        return float(wear.alpha(d_c)), (float(wear.dalpha_dD(d_c)) if inside else 0.0)
+            return max(b - m * d_c, 0.0), (-m if inside else 0.0)
+        return max(float(wear.alpha(d_c)), 0.0), (float(wear.dalpha_dD(d_c)) if inside else 0.0)
 
     def f(t: float, x: Array) -> list[float]:
         w1, w2, d = x

@@ -233,8 +233,11 @@ class DriveParams:
         return float(self.wear.d_max)
 
     def alpha(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
-        """Contact coefficient α(D) [N·s/m] (eq. 15), D clipped to [0, Dmax]."""
-        return self.wear.alpha(np.clip(deterioration, 0.0, self.d_max))
+        """Contact coefficient α(D) [N·s/m] (eq. 15), D clipped to [0, Dmax], α ≥ 0.
+
+        The floor at 0 only removes round-off (``b − m·(b/m)`` can be −4e-15).
+        """
+        return _out(np.maximum(self.wear.alpha(np.clip(deterioration, 0.0, self.d_max)), 0.0))
 
     def deterioration(self, alpha: ArrayLike) -> NDArray[np.float64] | float:
         """D(α) (eq. 23)."""

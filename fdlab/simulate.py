@@ -86,6 +86,8 @@ class SimulationResult:
     threshold: float
     failure_time: float | None
     stats: SolverStats
+    currents: Array | None = field(default=None, repr=False)
+    """I at each saved point, from the piece that point belongs to (left limit at a switch)."""
     _cache: dict[str, dict[str, Array]] = field(default_factory=dict, repr=False)
 
     @property
@@ -107,7 +109,14 @@ class SimulationResult:
 
     @property
     def current(self) -> Array:
-        """I(t) [A] at the saved times (right-continuous at switches)."""
+        """I(t) [A] at the saved times.
+
+        A point saved at the end of a piece carries that piece's current (its left limit),
+        so a trapezoid over ``signals()["power_motor"]`` integrates the energy of each piece
+        with the current that drove it, even across a switch.
+        """
+        if self.currents is not None:
+            return self.currents
         return np.asarray(self.schedule.current(self.t), dtype=float)
 
     @property
@@ -244,6 +253,7 @@ def simulate(
     wall0 = time.perf_counter()
     ts: list[Array] = [np.array([t_start])]
     xs: list[Array] = [x0[None, :]]
+    cs: list[Array] = [np.array([schedule.piece(t_start, t_start + 1e-9)[0]])]
     failure_time = t_start if x0[2] >= d_fail else None
     n_steps = nfev = njev = nlu = n_segments = 0
 
@@ -302,6 +312,7 @@ def simulate(
                 seg_x = np.vstack([seg_x[before], x_fail, seg_x[after]])
             ts.append(seg_t)
             xs.append(seg_x)
+            cs.append(i_start + slope * (seg_t - ta))
             if hit and stop_at_failure:
                 break
             x = sol.y[:, -1]
@@ -320,4 +331,6 @@ def simulate(
         nlu=nlu,
         wall_s=time.perf_counter() - wall0,
     )
-    return SimulationResult(t, states, params, schedule, threshold, failure_time, stats)
+    return SimulationResult(
+        t, states, params, schedule, threshold, failure_time, stats, np.concatenate(cs)
+    )

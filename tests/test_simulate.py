@@ -207,3 +207,27 @@ def test_running_past_failure_keeps_the_grid_and_the_failure_instant():
     assert res.failure_time_h == pytest.approx(300.0, rel=0.01)
     assert res.t.size == grid.size + 1 and np.all(np.diff(res.t) > 0)
     assert res.final_dbar > 0.99
+
+
+def test_electrical_energy_from_saved_points_across_switches():
+    """A trapezoid over the saved Pmotor must not smear a switch over a long smooth step."""
+    sq = inputs.square(20.0, 10000.0, 10.0)
+    res = simulate(sq, t_end=5 * 10010.0, stop_at_failure=False)
+    s = res.signals()
+    e_trap = np.trapezoid(s["power_motor"], res.t)
+    # independent: augmented ODE per piece, the energy integrated as a state
+    e_ref, x = 0.0, np.zeros(5)
+    edges = np.concatenate(([0.0], sq.breakpoints(0.0, 5 * 10010.0), [5 * 10010.0]))
+    for ta, tb in zip(edges[:-1], edges[1:], strict=True):
+        cur = sq.piece(ta, tb)[0]
+        sol = solve_ivp(
+            _augmented(PAPER, cur),
+            (ta, tb),
+            x,
+            method="LSODA",
+            rtol=1e-9,
+            atol=[1e-8, 1e-9, 1e-8, 1e-6, 1e-6],
+        )
+        x = sol.y[:, -1]
+    e_ref = x[3]
+    assert abs(e_trap - e_ref) / e_ref < 2e-3
