@@ -410,8 +410,6 @@ def run_life(
         kind = np.r_[np.full(raw.size, RAW), np.full(coarse.size, BLOCK), NONE]
         grid, idx = np.unique(grid, return_index=True)
         kind = kind[idx]
-        if abs(grid[-1] - t_next) < 1e-9:
-            kind[-1] = NONE if kind[-1] == NONE else kind[-1]
         res = simulate(
             sched,
             true_params,
