@@ -93,7 +93,7 @@ the 6.8 mm/s of a new contact.
 ## Fig. 9 — efficiency at the sharp stage and near failure
 
 $\eta = P_L^*/P_L = v_2/v_1$ (eqs. 10, 11). Left: the start-up of notebook 01 (α = 10); right:
-the last hours of the life of Fig. 8 (the paper's panel spans 290–310 h).
+290–310 h of the life of Fig. 8, continued past failure (as in the paper's panel).
 """
     ),
     code(
@@ -107,7 +107,10 @@ figs.fig09_efficiency(paper.sharp_stage(10.0), near)
 **Reading it.** At the sharp stage $\eta$ starts near 0 (the roller spins, the wheel is still),
 is 0.95 after one second and settles at 0.9986 — a new friction drive transmits 99.86 % of
 the contact power. Near failure the picture is the opposite: $\eta$ is still 0.992 at 290 h and
-0.989 at 295 h, then falls ever faster, to 0.88 at failure. The change is slow (hours)
+0.989 at 295 h, then falls ever faster, to 0.88 at failure (300.0 h). Past failure the
+contact collapses: with $\dot\alpha = -mc\,\alpha\,\Delta v^2$ (eq. 28) and a slip of several m/s,
+α e-folds in seconds, and the wheel, no longer driven, coasts to rest ($J_2/B_2 \approx 113$ s):
+η is below $10^{-3}$ some 20 minutes after failure. The change is slow (hours)
 and begins well before failure — which is what makes $\eta$, computable from two speed sensors, a
 useful health indicator (notebooks 05 and 06).
 
