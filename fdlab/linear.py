@@ -50,6 +50,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import model
 from .inputs import check_current
+from .model import quasi_steady_wear_rate
 from .params import PAPER, DriveParams, check_positive
 
 __all__ = [
@@ -366,16 +367,6 @@ def linearize_at(
 def jacobian_at(current: float, dbar: float, params: DriveParams = PAPER) -> Array:
     """Analytic ``∂f/∂x`` (:func:`fdlab.model.jacobian`) at the quasi-steady point, (3, 3)."""
     return model.jacobian(operating_point(current, dbar, params).states, params)
-
-
-def quasi_steady_wear_rate(current: ArrayLike, alpha: ArrayLike, params: DriveParams = PAPER):
-    """Ḋ on the slow manifold, ``c·α·Δv*(α)²`` [1/s], from the closed-form steady state.
-
-    Independent of python-control: uses :func:`fdlab.model.steady_state`.
-    """
-    w1, w2 = model.steady_state(current, alpha, params)
-    dv = model.slip_speed(w1, w2, params)
-    return params.c * np.asarray(alpha) * dv * dv
 
 
 def wear_pole_slow_manifold(

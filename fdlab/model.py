@@ -35,6 +35,7 @@ __all__ = [
     "rhs",
     "jacobian",
     "steady_state",
+    "quasi_steady_wear_rate",
     "signals",
     "make_rhs",
 ]
@@ -197,6 +198,18 @@ def steady_state(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> t
     w1 = (p.B2 + a * p.r2**2) * p.Km * i / det
     w2 = a * p.r1 * p.r2 * p.Km * i / det
     return w1, w2
+
+
+def quasi_steady_wear_rate(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> Array:
+    """Wear rate on the slow manifold ``Ḋ* = c·α·Δv*(α)²`` [1/s] (eq. 14 at :func:`steady_state`).
+
+    In the smooth stage the mechanics settle in < 1 s while α changes over hours, so Ḋ
+    depends on I and α alone; this is the rate that the reduced model integrates.
+    """
+    a = np.asarray(alpha, dtype=float)
+    w1, w2 = steady_state(current, a, params)
+    dv = slip_speed(w1, w2, params)
+    return params.c * a * dv * dv
 
 
 def signals(

@@ -64,11 +64,11 @@ second order: α changes by m·ΔD ≈ 0.6 % during a start)."""
 
 
 def quasi_steady_rate(alpha: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
-    """Smooth-stage wear rate ``Ḋ = c·α·Δv*²`` [1/s] on the slow manifold (eq. 14)."""
-    a = np.asarray(alpha, dtype=float)
-    w1, w2 = model.steady_state(current, a, params)
-    dv = model.slip_speed(w1, w2, params)
-    return params.c * a * dv * dv
+    """Smooth-stage wear rate ``Ḋ = c·α·Δv*²`` [1/s] on the slow manifold (eq. 14).
+
+    :func:`fdlab.model.quasi_steady_wear_rate` with the reduced model's argument order.
+    """
+    return model.quasi_steady_wear_rate(current, alpha, params)
 
 
 def _coeffs(p: dict[str, Array] | DriveParams, current: ArrayLike) -> tuple[Array, Array, Array]:
