@@ -113,13 +113,10 @@ def quasi_steady_rate(
     """Deterioration rate on the slow manifold ``Ḋ = c·α·Δv*(α)²`` [1/s] (eq. 14).
 
     The mechanics are frozen at their steady state for the current α(D)
-    (:func:`fdlab.model.steady_state`), so the rate depends on D alone.
+    (:func:`fdlab.model.quasi_steady_wear_rate` at α(D)), so the rate depends on D alone.
     """
     i = check_current("current", current)
-    a = np.asarray(params.alpha(deterioration), dtype=float)
-    w1, w2 = model.steady_state(i, a, params)
-    dv = params.r1 * w1 - params.r2 * w2
-    out = params.c * a * dv * dv
+    out = np.asarray(model.quasi_steady_wear_rate(i, params.alpha(deterioration), params))
     return float(out) if out.ndim == 0 else out
 
 
