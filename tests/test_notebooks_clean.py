@@ -1,6 +1,6 @@
 """Committed notebooks carry no outputs, and the nbstripout set-up is harmless without it.
 
-Notebooks are committed stripped (docs/HELPERS.md): no outputs, no execution counts, and the
+Notebooks are committed stripped (docs/CONVENTIONS.md): no outputs, no execution counts, and the
 first code cell is the standard install cell that works both in a checkout and on a fresh
 Colab-like kernel. ``.gitattributes`` names the nbstripout filter; git ignores it where the
 filter is not installed (as in CI's fresh clone), which is tested here on a scratch repository.
@@ -22,15 +22,17 @@ ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 ALL = sorted(p for p in NOTEBOOKS.glob("*.ipynb"))
 
-INSTALL_CELL = (
-    "# Works locally (repo checkout) and on a fresh Colab-like kernel.\n"
-    "try:\n"
-    "    import fdlab\n"
-    "except ImportError:\n"
-    "    import subprocess, sys\n"
-    '    subprocess.check_call([sys.executable, "-m", "pip", "install", "-q", "-e", ".."])\n'
-    "    import fdlab"
-)
+INSTALL_CELL = """\
+# Works in a checkout of fdlab and on a fresh Colab-like kernel (installs fdlab if missing).
+try:
+    import fdlab
+except ImportError:
+    import os, site, subprocess, sys
+    # from the checkout this notebook lives in, else from $FDLAB_SOURCE (a path, wheel or URL)
+    src = ["-e", ".."] if os.path.exists("../pyproject.toml") else [os.environ.get("FDLAB_SOURCE", "fdlab")]
+    subprocess.check_call([sys.executable, "-m", "pip", "install", "-q", *src])
+    site.main()  # make the fresh install importable in this running kernel
+    import fdlab"""
 
 # metadata keys Jupyter adds while running a cell; nbstripout removes them
 RUNTIME_CELL_METADATA = ("execution", "collapsed", "scrolled", "ExecuteTime")
@@ -72,7 +74,7 @@ def test_first_code_cell_is_the_install_cell(path: Path) -> None:
     assert code, f"{path.name} has no code cell"
     assert code[0].source.strip() == INSTALL_CELL, (
         f"the first code cell of {path.name} must be the standard install cell "
-        "(docs/HELPERS.md), verbatim"
+        "(docs/CONVENTIONS.md), verbatim"
     )
 
 

@@ -18,14 +18,17 @@ from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 NOTEBOOKS = Path(__file__).resolve().parent.parent
 
 INSTALL_CELL = """\
-# Works locally (repo checkout) and on a fresh Colab-like kernel.
+# Works in a checkout of fdlab and on a fresh Colab-like kernel (installs fdlab if missing).
 try:
     import fdlab
 except ImportError:
-    import subprocess, sys
-    subprocess.check_call([sys.executable, "-m", "pip", "install", "-q", "-e", ".."])
+    import os, site, subprocess, sys
+    # from the checkout this notebook lives in, else from $FDLAB_SOURCE (a path, wheel or URL)
+    src = ["-e", ".."] if os.path.exists("../pyproject.toml") else [os.environ.get("FDLAB_SOURCE", "fdlab")]
+    subprocess.check_call([sys.executable, "-m", "pip", "install", "-q", *src])
+    site.main()  # make the fresh install importable in this running kernel
     import fdlab"""
-"""The first code cell of every notebook of the series (docs/HELPERS.md), verbatim."""
+"""The first code cell of every notebook of the series (docs/CONVENTIONS.md), verbatim."""
 
 KERNELSPEC = {"display_name": "Python 3", "language": "python", "name": "python3"}
 

@@ -190,11 +190,10 @@ MPLBACKEND=Agg python -m pytest --nbmake notebooks/02-life-and-duty-cycle.ipynb
 Each notebook runs in well under 90 s on a 2-core machine.
 
 **On a fresh Colab-like kernel** the first code cell of every notebook installs `fdlab` when
-it is missing (`pip install -e ..`, i.e. the checkout the notebook sits in). So clone the
-repository first and open the notebook from its `notebooks/` folder. A running Python does not
-see a package installed in editable mode during its own run, so the first time the cell installs
-fdlab it ends with `ModuleNotFoundError`: restart the kernel and run the notebook again (from
-then on `import fdlab` simply succeeds).
+it is missing: from the checkout the notebook sits in (`pip install -e ..`), else from
+`$FDLAB_SOURCE` (a path, a wheel or a git URL). So clone the repository (or set
+`FDLAB_SOURCE`) and open the notebook from its `notebooks/` folder; the cell then re-reads the
+site-packages (`site.main()`) so the fresh install imports in the same running kernel.
 
 **Outputs are not stored in git.** Notebooks are committed with no outputs and no execution
 counts. Install the git filter once per clone, and git strips outputs as you commit:
