@@ -67,7 +67,8 @@ def main() -> None:
         ok = "ok" if r["wall_s"] <= r["budget_s"] else "OVER BUDGET"
         extra = ""
         if "failure_time_h" in r:
-            extra = f"  failure {r['failure_time_h']:.3f} h ({100 * r['rel_error_vs_paper']:+.2f}% vs paper)"
+            err = 100 * r["rel_error_vs_paper"]
+            extra = f"  failure {r['failure_time_h']:.3f} h ({err:+.2f}% vs paper)"
         print(f"{r['life']:<60} {r['wall_s']:.3f} s (budget {r['budget_s']} s, {ok}){extra}")
     if "--json" in sys.argv:
         print(json.dumps(rows, indent=2))

@@ -305,7 +305,8 @@ def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
         f"- Fig. 9: in the smooth stage of a new drive η = "
         f"{_fmt(_lookup(numbers, 'fig09.eta_steady_new'))}; near failure η falls to "
         f"{_fmt(_lookup(numbers, 'fig09.eta_at_310h'))} at 310 h.",
-        f"- Fig. 11: fdlab's α stays ≥ 0 (minimum {_fmt(f11.get('alpha_min'))} N·s/m over 0–140 h). "
+        f"- Fig. 11: fdlab's α stays ≥ 0 (minimum {_fmt(f11.get('alpha_min'))} N·s/m over "
+        "0–140 h). "
         "The paper's axis dips below zero: in the exact model α → 0⁺ (Ḋ = c·α·Δv² vanishes "
         "with α), so a negative α is a numerical artifact of the paper's solver overshooting "
         "Dmax; fdlab clips D to [0, Dmax] before evaluating α, which keeps α ≥ 0 and Ḋ ≥ 0 by "
@@ -320,7 +321,8 @@ def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
             ref = numbers[fig]["reference_failure_time_h"]
             inside = "inside" if numbers[fig]["reference_inside_5_95"] else "OUTSIDE"
             lines.append(
-                f"- {fig.capitalize()}: {stats['runs']} runs, failure time mean {stats['mean']:.2f} h, "
+                f"- {fig.capitalize()}: {stats['runs']} runs, failure time mean "
+                f"{stats['mean']:.2f} h, "
                 f"std {stats['std']:.2f} h, 5–95% [{stats['p5']:.2f}, {stats['p95']:.2f}] h; the "
                 f"fixed-parameter run ({ref:.2f} h) is {inside} the 5–95% band."
             )

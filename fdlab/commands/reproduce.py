@@ -48,8 +48,7 @@ def run(args: argparse.Namespace) -> int:
         print("  " + ", ".join(numbers["meta"]["files"]))
         print(f"  Fig. 8 failure: {numbers['fig08']['failure_time_h']:.2f} h (paper: about 300 h)")
         print(f"  Fig. 10 failure: {numbers['fig10']['failure_time_h']:.2f} h (paper: 96.7 h)")
-        print(
-            f"  Fig. 6 peak loss at alpha = {numbers['fig06']['alpha_at_peak_loss']:.3f} (paper: 5.25)"
-        )
+        a_star = numbers["fig06"]["alpha_at_peak_loss"]
+        print(f"  Fig. 6 peak loss at alpha = {a_star:.3f} (paper: 5.25)")
         print(f"  see {args.out}/report.md")
     return 0

@@ -24,7 +24,8 @@ try:
 except ImportError:
     import os, site, subprocess, sys
     # from the checkout this notebook lives in, else from $FDLAB_SOURCE (a path, wheel or URL)
-    src = ["-e", ".."] if os.path.exists("../pyproject.toml") else [os.environ.get("FDLAB_SOURCE", "fdlab")]
+    checkout = os.path.exists("../pyproject.toml")
+    src = ["-e", ".."] if checkout else [os.environ.get("FDLAB_SOURCE", "fdlab")]
     subprocess.check_call([sys.executable, "-m", "pip", "install", "-q", *src])
     site.main()  # make the fresh install importable in this running kernel
     import fdlab"""
