@@ -7,7 +7,7 @@ import math
 import sys
 from typing import Any
 
-__all__ = ["to_jsonable", "emit_json", "parse_set", "finite_float"]
+__all__ = ["to_jsonable", "emit_json", "parse_set", "finite_float", "bounded_int"]
 
 
 def to_jsonable(obj: Any) -> Any:
@@ -37,6 +37,18 @@ def finite_float(text: str, name: str) -> float:
         raise ValueError(f"{name} must be a number, got {text!r}") from None
     if not math.isfinite(value):
         raise ValueError(f"{name} must be finite, got {text!r}")
+    return value
+
+
+def bounded_int(text: str, name: str, lo: int, hi: int | None = None) -> int:
+    """Parse an integer in ``[lo, hi]`` (``hi=None``: no upper bound) or raise ValueError."""
+    allowed = f"[{lo}, {hi}]" if hi is not None else f">= {lo}"
+    try:
+        value = int(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be an integer {allowed}, got {text!r}") from None
+    if value < lo or (hi is not None and value > hi):
+        raise ValueError(f"{name} must be an integer {allowed}, got {value}")
     return value
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import emit_json
+from ._common import bounded_int, emit_json
 
 HELP = "estimate α and D̄ with a filterpy EKF or UKF (start-up or whole-life scenario)"
 
@@ -30,16 +30,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="FILE", help="save a figure (PNG)")
 
 
-def _int(text: str, name: str, lo: int, hi: int) -> int:
-    try:
-        v = int(text)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {text!r}") from None
-    if not lo <= v <= hi:
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {v}")
-    return v
-
-
 def _choice(value: str, name: str, allowed: tuple[str, ...]) -> str:
     if value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
@@ -51,12 +41,12 @@ def run(args: argparse.Namespace) -> int:
     scenario = _choice(args.scenario, "--scenario", SCENARIOS)
     form = args.formulation or ("unknown" if scenario == "startup" else "known")
     form = _choice(form, "--formulation", FORMULATIONS)
-    seed = _int(args.seed, "--seed", 0, 2**63 - 1)
+    seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
     if scenario == "startup":
-        runs = _int(args.runs or "50", "--runs", 1, 10000)
+        runs = bounded_int(args.runs or "50", "--runs", 1, 10000)
         out = _startup(kind, form, runs, seed, args.plot)
     else:
-        runs = _int(args.runs or "1", "--runs", 1, 100)
+        runs = bounded_int(args.runs or "1", "--runs", 1, 100)
         out = _life(kind, form, runs, seed, args.plot)
     if args.plot:
         out["plot"] = args.plot

@@ -25,16 +25,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def _int(text: str, name: str, low: int) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise ValueError(f"{name} must be an integer >= {low}, got {text!r}") from None
-    if v < low:
-        raise ValueError(f"{name} must be an integer >= {low}, got {text!r}")
-    return v
-
-
 def run(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
@@ -42,15 +32,15 @@ def run(args: argparse.Namespace) -> int:
     from ..mcstats import normality, summary
     from ..sampling import paper_study
     from ..simulate import check_threshold
-    from ._common import emit_json, finite_float
+    from ._common import bounded_int, emit_json, finite_float
 
     if args.mode not in _MODES:
         raise ValueError(f"--mode must be one of {', '.join(_MODES)}, got {args.mode!r}")
     if args.model not in _MODELS:
         raise ValueError(f"--model must be one of {', '.join(_MODELS)}, got {args.model!r}")
-    runs = _int(args.runs, "--runs", 1)
-    seed = _int(args.seed, "--seed", 0)
-    jobs = None if args.jobs is None else _int(args.jobs, "--jobs", 1)
+    runs = bounded_int(args.runs, "--runs", 1)
+    seed = bounded_int(args.seed, "--seed", 0)
+    jobs = None if args.jobs is None else bounded_int(args.jobs, "--jobs", 1)
     threshold = check_threshold(finite_float(args.threshold, "--threshold"))
     horizon_h = finite_float(args.horizon_h, "--horizon-h")
     if horizon_h <= 0:
@@ -60,8 +50,14 @@ def run(args: argparse.Namespace) -> int:
 
     wall0 = time.perf_counter()
     res = run_study(
-        paper_study(args.mode), runs, seed, model=args.model, jobs=jobs,
-        progress=not (args.json or args.quiet), threshold=threshold, horizon=horizon_h * 3600.0,
+        paper_study(args.mode),
+        runs,
+        seed,
+        model=args.model,
+        jobs=jobs,
+        progress=not (args.json or args.quiet),
+        threshold=threshold,
+        horizon=horizon_h * 3600.0,
     )
     wall = time.perf_counter() - wall0
     ok = int(sum(res.status == "failed"))
@@ -91,19 +87,25 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(out)
         return 0
-    print(f"{runs} lives, mode {args.mode}, model {args.model}, seed {seed}: "
-          f"{res.failed_runs} in error, {out['censored_runs']} censored, {wall:.2f} s")
+    print(
+        f"{runs} lives, mode {args.mode}, model {args.model}, seed {seed}: "
+        f"{res.failed_runs} in error, {out['censored_runs']} censored, {wall:.2f} s"
+    )
     s = out["failure_time_h"]
     if s:
-        print(f"failure time [h]: mean {s['mean']:.2f}, std {s['std']:.2f}, p5 {s['p5']:.2f}, "
-              f"p50 {s['p50']:.2f}, p95 {s['p95']:.2f}")
+        print(
+            f"failure time [h]: mean {s['mean']:.2f}, std {s['std']:.2f}, p5 {s['p5']:.2f}, "
+            f"p50 {s['p50']:.2f}, p95 {s['p95']:.2f}"
+        )
     if out["normality"]:
         nr = out["normality"]
-        print(f"normality: skewness {nr['skewness']:.2f}, Shapiro-Wilk p = "
-              f"{nr['shapiro_p']:.3g}, D'Agostino p = {nr['dagostino_p']:.3g}, "
-              f"Anderson-Darling p = "
-              f"{nr['anderson_p']:.3g} -> "
-              f"{'not rejected' if nr['normal_at_5pct'] else 'rejected'} at 5 %")
+        print(
+            f"normality: skewness {nr['skewness']:.2f}, Shapiro-Wilk p = "
+            f"{nr['shapiro_p']:.3g}, D'Agostino p = {nr['dagostino_p']:.3g}, "
+            f"Anderson-Darling p = "
+            f"{nr['anderson_p']:.3g} -> "
+            f"{'not rejected' if nr['normal_at_5pct'] else 'rejected'} at 5 %"
+        )
     for e in res.errors[:5]:
         print(f"run {e['run']} (seed {e['seed']}, spawn_key {e['spawn_key']}): {e['reason']}")
     if "saved" in out:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import emit_json
+from ._common import bounded_int, emit_json
 
 HELP = "predict the remaining useful life along a tracked life (α-λ, prognostic horizon)"
 
@@ -31,16 +31,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="FILE", help="save the RUL-vs-time figure (PNG)")
 
 
-def _int(text: str, name: str, lo: int, hi: int) -> int:
-    try:
-        v = int(text)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {text!r}") from None
-    if not lo <= v <= hi:
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {v}")
-    return v
-
-
 def run(args: argparse.Namespace) -> int:
     if args.scenario not in SCENARIOS:
         raise ValueError(f"--scenario must be one of {', '.join(SCENARIOS)}, got {args.scenario!r}")
@@ -48,8 +38,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--filter must be ekf or ukf, got {args.filter!r}")
     if args.usage not in USAGES:
         raise ValueError(f"--usage must be one of {', '.join(USAGES)}, got {args.usage!r}")
-    unit_seed = _int(args.unit_seed, "--unit-seed", 0, 2**63 - 1)
-    n = _int(args.samples, "--samples", 10, 100000)
+    unit_seed = bounded_int(args.unit_seed, "--unit-seed", 0, 2**63 - 1)
+    n = bounded_int(args.samples, "--samples", 10, 100000)
 
     from ..prognosis import Usage
     from ..rul import run_rul
