@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 from scipy.linalg import block_diag
 
+from . import model
 from .params import DriveParams, LinearWear
 
 __all__ = [
@@ -98,14 +99,10 @@ def rhs(
     ndarray, same shape as ``states``
     """
     x = np.asarray(states, dtype=float)
-    p = params
-    w1, w2, third = x[..., 0], x[..., 1], x[..., 2]
-    alpha, _ = _alpha_and_slope(third, p, formulation)
-    dv = p.r1 * w1 - p.r2 * w2
-    out = np.empty(np.broadcast_shapes(x.shape[:-1], np.shape(current)) + (3,))
-    out[..., 0] = (p.Km * np.asarray(current) - p.r1 * alpha * dv - p.B1 * w1) / p.J1
-    out[..., 1] = (p.r2 * alpha * dv - p.B2 * w2) / p.J2
-    out[..., 2] = p.c * alpha * dv * dv if formulation == "known" else 0.0
+    alpha, _ = _alpha_and_slope(x[..., 2], params, formulation)
+    out = model.rhs_at_alpha(x[..., 0], x[..., 1], alpha, current, params)
+    if formulation != "known":
+        out[..., 2] = 0.0
     return out
 
 
@@ -115,21 +112,10 @@ def jacobian(states: ArrayLike, params: DriveParams, formulation: str = "known")
     The current enters linearly (``∂f/∂I = (Km/J1, 0, 0)``) and does not appear.
     """
     x = np.asarray(states, dtype=float)
-    p = params
-    w1, w2, third = x[..., 0], x[..., 1], x[..., 2]
-    alpha, da = _alpha_and_slope(third, p, formulation)
-    dv = p.r1 * w1 - p.r2 * w2
-    jac = np.zeros(x.shape[:-1] + (3, 3))
-    jac[..., 0, 0] = -(p.B1 + alpha * p.r1**2) / p.J1
-    jac[..., 0, 1] = alpha * p.r1 * p.r2 / p.J1
-    jac[..., 0, 2] = -p.r1 * da * dv / p.J1
-    jac[..., 1, 0] = alpha * p.r1 * p.r2 / p.J2
-    jac[..., 1, 1] = -(p.B2 + alpha * p.r2**2) / p.J2
-    jac[..., 1, 2] = p.r2 * da * dv / p.J2
-    if formulation == "known":
-        jac[..., 2, 0] = 2 * p.c * alpha * dv * p.r1
-        jac[..., 2, 1] = -2 * p.c * alpha * dv * p.r2
-        jac[..., 2, 2] = p.c * da * dv * dv
+    alpha, da = _alpha_and_slope(x[..., 2], params, formulation)
+    jac = model.jacobian_at_alpha(x[..., 0], x[..., 1], alpha, da, params)
+    if formulation != "known":
+        jac[..., 2, :] = 0.0
     return jac
 
 

@@ -32,6 +32,8 @@ __all__ = [
     "power_contact",
     "efficiency",
     "kinetic_energy",
+    "rhs_at_alpha",
+    "jacobian_at_alpha",
     "rhs",
     "jacobian",
     "steady_state",
@@ -131,6 +133,68 @@ def kinetic_energy(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: Drive
     return 0.5 * params.J1 * w1 * w1 + 0.5 * params.J2 * w2 * w2
 
 
+def rhs_at_alpha(
+    omega_motor: ArrayLike,
+    omega_wheel: ArrayLike,
+    alpha: ArrayLike,
+    current: ArrayLike,
+    params: DriveParams,
+) -> Array:
+    """Eqs. 4, 5 and 14 for a given contact coefficient α, stacked on the last axis.
+
+    The one place the drive's equations are written (vectorised): :func:`rhs` supplies
+    α = α(D) clipped to the physical range, the filters (:mod:`fdlab.discrete`) supply the
+    unclipped law or α as a state.
+
+    Returns
+    -------
+    ndarray, shape ``broadcast(...) + (3,)``
+        ``(ω̇1 [rad/s²], ω̇2 [rad/s²], Ḋ [1/s])``.
+    """
+    p = params
+    w1 = np.asarray(omega_motor, dtype=float)
+    w2 = np.asarray(omega_wheel, dtype=float)
+    a = np.asarray(alpha, dtype=float)
+    i = np.asarray(current, dtype=float)
+    dv = p.r1 * w1 - p.r2 * w2
+    out = np.empty(np.broadcast_shapes(w1.shape, w2.shape, a.shape, i.shape) + (3,))
+    out[..., 0] = (p.Km * i - p.r1 * a * dv - p.B1 * w1) / p.J1
+    out[..., 1] = (p.r2 * a * dv - p.B2 * w2) / p.J2
+    out[..., 2] = p.c * a * dv * dv
+    return out
+
+
+def jacobian_at_alpha(
+    omega_motor: ArrayLike,
+    omega_wheel: ArrayLike,
+    alpha: ArrayLike,
+    dalpha: ArrayLike,
+    params: DriveParams,
+) -> Array:
+    """``∂f/∂x`` of :func:`rhs_at_alpha` given α and ``dalpha = ∂α/∂x3``, shape ``(..., 3, 3)``.
+
+    ``x3`` is the third state: D with ``dalpha = dα/dD``, or α itself with ``dalpha = 1``.
+    The current enters linearly (``∂f/∂I = (Km/J1, 0, 0)``, the B of eq. 32).
+    """
+    p = params
+    w1 = np.asarray(omega_motor, dtype=float)
+    w2 = np.asarray(omega_wheel, dtype=float)
+    a = np.asarray(alpha, dtype=float)
+    da = np.asarray(dalpha, dtype=float)
+    dv = p.r1 * w1 - p.r2 * w2
+    jac = np.empty(np.broadcast_shapes(w1.shape, w2.shape, a.shape, da.shape) + (3, 3))
+    jac[..., 0, 0] = -(p.B1 + a * p.r1**2) / p.J1
+    jac[..., 0, 1] = a * p.r1 * p.r2 / p.J1
+    jac[..., 0, 2] = -p.r1 * da * dv / p.J1
+    jac[..., 1, 0] = a * p.r1 * p.r2 / p.J2
+    jac[..., 1, 1] = -(p.B2 + a * p.r2**2) / p.J2
+    jac[..., 1, 2] = p.r2 * da * dv / p.J2
+    jac[..., 2, 0] = 2 * p.c * a * dv * p.r1
+    jac[..., 2, 1] = -2 * p.c * a * dv * p.r2
+    jac[..., 2, 2] = p.c * da * dv * dv
+    return jac
+
+
 def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
     """Time derivative of ``(ω1, ω2, D)`` (eqs. 4, 5, 14; the state form 32–33).
 
@@ -148,12 +212,8 @@ def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
         ``(ω̇1 [rad/s²], ω̇2 [rad/s²], Ḋ [1/s])``.
     """
     w1, w2, d = np.asarray(state, dtype=float)
-    alpha = contact_alpha(d, params)
-    dv = slip_speed(w1, w2, params)
-    dw1 = (params.Km * np.asarray(current) - params.r1 * alpha * dv - params.B1 * w1) / params.J1
-    dw2 = (params.r2 * alpha * dv - params.B2 * w2) / params.J2
-    dd = params.c * alpha * dv * dv
-    return np.array([dw1, dw2, dd])
+    out = rhs_at_alpha(w1, w2, contact_alpha(d, params), current, params)
+    return np.moveaxis(out, -1, 0)
 
 
 def jacobian(state: ArrayLike, params: DriveParams) -> Array:
@@ -164,25 +224,9 @@ def jacobian(state: ArrayLike, params: DriveParams) -> Array:
     """
     w1, w2, d = (float(v) for v in np.asarray(state, dtype=float))
     p = params
-    dmax = p.d_max
-    alpha = float(p.alpha(d))
-    dalpha = float(p.wear.dalpha_dD(min(max(d, 0.0), dmax))) if 0.0 <= d <= dmax else 0.0
-    dv = p.r1 * w1 - p.r2 * w2
-    return np.array(
-        [
-            [
-                -(p.B1 + alpha * p.r1**2) / p.J1,
-                alpha * p.r1 * p.r2 / p.J1,
-                -p.r1 * dalpha * dv / p.J1,
-            ],
-            [
-                alpha * p.r1 * p.r2 / p.J2,
-                -(p.B2 + alpha * p.r2**2) / p.J2,
-                p.r2 * dalpha * dv / p.J2,
-            ],
-            [2 * p.c * alpha * dv * p.r1, -2 * p.c * alpha * dv * p.r2, p.c * dalpha * dv * dv],
-        ]
-    )
+    inside = 0.0 <= d <= p.d_max
+    dalpha = float(p.wear.dalpha_dD(d)) if inside else 0.0
+    return jacobian_at_alpha(w1, w2, float(p.alpha(d)), dalpha, p)
 
 
 def steady_state(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> tuple[Array, Array]:
