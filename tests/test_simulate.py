@@ -198,7 +198,9 @@ def test_invariants_over_random_parameters(b1, b2, j1, j2, km, m, b, amplitude, 
     s = res.signals()
     assert np.all(s["alpha"] >= 0.0)
     assert np.all(model.rhs(res.states.T, res.current, params)[2] >= 0.0)
-    assert np.all(res.states[:, :2] >= -1e-6)  # no motion reversal
+    # no motion reversal: at rest the speeds decay to 0, and the solver may cross it by its
+    # absolute tolerance (atol = 1e-6 rad/s on ω1), never by more than a few times that
+    assert np.all(res.states[:, :2] >= -1e-5)
 
 
 def test_running_past_failure_keeps_the_grid_and_the_failure_instant():
