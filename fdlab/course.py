@@ -22,7 +22,7 @@ from scipy.integrate import quad, solve_ivp, trapezoid
 from . import model
 from .inputs import Schedule, check_current
 from .params import PAPER, DriveParams, check_positive
-from .simulate import SimulationResult, check_threshold, simulate
+from .simulate import SimulationResult, check_threshold
 
 __all__ = [
     "EnergyBalance",
@@ -33,8 +33,6 @@ __all__ = [
     "quasi_steady_life",
     "quasi_steady_trajectory",
     "single_call_failure_time",
-    "ReducedLife",
-    "reduced_duty_cycle_life",
     "WearBudget",
     "wear_budget",
     "TimeScales",
@@ -303,118 +301,3 @@ def time_scales(
     rate = quasi_steady_rate(deterioration, i, params)
     slip = float(params.r1 * w1 - params.r2 * w2)
     return TimeScales((taus[0], taus[1]), float(params.d_max / rate), slip)
-
-
-@dataclass(frozen=True)
-class ReducedLife:
-    """A duty-cycle life from the two-time-scale reduced model (:func:`reduced_duty_cycle_life`).
-
-    ``cycle_start`` [s] and ``cycle_deterioration`` [–] are the time and D at the start of
-    each on phase; ``sharp`` is the D deposited by all stops and restarts together.
-    """
-
-    failure_time: float | None
-    cycle_start: Array
-    cycle_deterioration: Array
-    sharp: float
-    smooth: float
-
-    @property
-    def failure_time_h(self) -> float | None:
-        return None if self.failure_time is None else self.failure_time / 3600.0
-
-    @property
-    def n_cycles(self) -> int:
-        return int(self.cycle_start.size)
-
-
-def _frozen_deposit(
-    alpha: float, params: DriveParams, current: float, x0: Array, dt: float
-) -> float:
-    """D deposited in ``dt`` [s] at frozen α from state ``x0`` under a constant current."""
-    from .inputs import step
-    from .paper import fixed_alpha_params
-
-    p = fixed_alpha_params(max(alpha, 1e-12), params)
-    r = simulate(
-        step(current), p, t_end=dt, initial_state=(x0[0], x0[1], 0.0), stop_at_failure=False
-    )
-    return float(r.deterioration[-1])
-
-
-def reduced_duty_cycle_life(
-    current: float = 20.0,
-    t_high: float = 10_000.0,
-    t_low: float = 10.0,
-    params: DriveParams = PAPER,
-    *,
-    window: float = 5.0,
-    threshold: float = 0.99,
-    max_cycles: int = 100_000,
-) -> ReducedLife:
-    """Failure time of a square duty cycle from sharp-stage increments plus the slow manifold.
-
-    Each cycle, at the present α = α(D): a restart from rest deposits ``δ_on(α)`` in its first
-    ``window`` seconds (a short simulation at frozen α); the rest of the on phase follows the
-    quasi-steady rate ``dD/dt = Ḋ(D)`` (:func:`quasi_steady_rate`, integrated with solve_ivp);
-    the stop deposits ``δ_off(α)`` while the wheel coasts down through the contact (a
-    ``t_low``-second simulation at zero current from the quasi-steady speeds). The mechanics
-    are assumed at rest at the end of each off phase (τ ≈ 0.3 s ≪ t_low for the paper's drive).
-
-    Returns
-    -------
-    ReducedLife
-    """
-    i = check_current("current", current)
-    t_high = check_positive("t_high", t_high)
-    t_low = check_positive("t_low", t_low)
-    window = check_positive("window", window)
-    if window >= t_high:
-        raise ValueError(f"window must be in (0, t_high) = (0, {t_high}) s, got {window!r}")
-    d_fail = check_threshold(threshold) * params.d_max
-    rest = np.zeros(3)
-    t, d = 0.0, 0.0
-    starts, ds = [], []
-    sharp = smooth = 0.0
-
-    def hit(_t: float, y: Array) -> float:
-        return y[0] - d_fail
-
-    hit.terminal = True  # type: ignore[attr-defined]
-    for _ in range(int(max_cycles)):
-        starts.append(t)
-        ds.append(d)
-        # restart from rest
-        dd = _frozen_deposit(float(params.alpha(d)), params, i, rest, window)
-        if d + dd >= d_fail:  # fails during the restart: interpolate linearly in the window
-            return ReducedLife(
-                t + window * (d_fail - d) / dd, np.array(starts), np.array(ds), sharp, smooth
-            )
-        d, t, sharp = d + dd, t + window, sharp + dd
-        # smooth stage on the slow manifold
-        sol = solve_ivp(
-            lambda _t, y: [quasi_steady_rate(y[0], i, params)],
-            (0.0, t_high - window),
-            [d],
-            method="LSODA",
-            rtol=1e-8,
-            atol=1e-8,
-            events=hit,
-        )
-        if sol.t_events[0].size:
-            smooth += d_fail - d
-            return ReducedLife(
-                t + float(sol.t_events[0][0]), np.array(starts), np.array(ds), sharp, smooth
-            )
-        smooth += float(sol.y[0, -1]) - d
-        d, t = float(sol.y[0, -1]), t + t_high - window
-        # stop: the wheel coasts down through the contact
-        a = float(params.alpha(d))
-        w1, w2 = model.steady_state(i, a, params)
-        dd = _frozen_deposit(a, params, 0.0, np.array([float(w1), float(w2), 0.0]), t_low)
-        if d + dd >= d_fail:
-            return ReducedLife(
-                t + t_low * (d_fail - d) / dd, np.array(starts), np.array(ds), sharp, smooth
-            )
-        d, t, sharp = d + dd, t + t_low, sharp + dd
-    return ReducedLife(None, np.array(starts), np.array(ds), sharp, smooth)

@@ -134,26 +134,3 @@ def test_one_solver_call_steps_over_the_off_phases() -> None:
     seg = simulate(sched).failure_time
     assert one is not None and seg is not None
     assert one > 1.5 * seg
-
-
-@pytest.mark.parametrize(
-    ("current", "t_high", "t_low"), [(20.0, 10_000.0, 10.0), (20.0, 2_000.0, 20.0)]
-)
-def test_reduced_duty_cycle_life_matches_the_full_model(
-    current: float, t_high: float, t_low: float
-) -> None:
-    """Sharp-stage increments + slow manifold reproduce a square-wave life within 1 %."""
-    full = simulate(square(current, t_high, t_low))
-    red = course.reduced_duty_cycle_life(current, t_high, t_low)
-    assert red.failure_time == pytest.approx(full.failure_time, rel=0.01)
-    budget = course.wear_budget(full)
-    assert red.sharp == pytest.approx(budget.sharp, rel=0.02)
-    assert abs(red.n_cycles - math.ceil(full.failure_time / (t_high + t_low))) <= 1
-    assert np.all(np.diff(red.cycle_deterioration) > 0)
-
-
-def test_reduced_duty_cycle_life_rejects_bad_input() -> None:
-    with pytest.raises(ValueError, match="window"):
-        course.reduced_duty_cycle_life(t_high=4.0, window=5.0)
-    with pytest.raises(ValueError, match="t_low"):
-        course.reduced_duty_cycle_life(t_low=0.0)

@@ -212,31 +212,12 @@ too long: it ignores the start-up, which deposits $D_0 = 6.34$ units in a second
 smooth-stage wear at the initial rate. Started from $D_0 = 6.34$ it gives 300.002 h, within
 $10^{-5}$ of the full simulation: for a step, the slow manifold *is* the life. For the duty cycle
 the same quadrature would miss the 61 % of the wear deposited at the 34 stops and 35 starts, so
-a reduced model must add a **sharp-stage increment per cycle**: at the present $\alpha$, a short
-simulation of the restart (5 s) and of the stop (10 s, the wheel coasting down through the
-contact), and the slow manifold in between.
-"""
-    ),
-    code(
-        """
-two_scale = course.reduced_duty_cycle_life(20.0, t_high=10_000.0, t_low=10.0)
-print(f"reduced model: failure at {two_scale.failure_time_h:.3f} h after {two_scale.n_cycles} "
-      f"cycles ({100 * (two_scale.failure_time / duty.failure_time - 1):+.2f} % vs the full "
-      f"model); sharp stages deposit {two_scale.sharp:.0f} of "
-      f"{two_scale.sharp + two_scale.smooth:.0f} units")
-"""
-    ),
-    md(
-        r"""
-**Reading it.** The reduced model fails at 96.83 h in its 35th cycle, 0.34 % after the full
-simulation's 96.505 h, and attributes 602 of the 990 units to the sharp stages (the full model's
-budget above: 605). The two-time-scale picture is quantitatively right: **a duty-cycle life is
-a sum of sharp-stage increments that grow as α falls, plus the slow manifold.** The residual
-0.3 % comes from freezing α during each 5-s restart and 10-s stop.
-
-`fdlab.reduced`, the reduced model behind the Monte Carlo of notebook 03, refines the same idea:
-it tabulates the sharp-stage increments once over α (a few seconds) and integrates the slow
-manifold in closed form, so that each further life costs milliseconds:
+a reduced model must add a **sharp-stage increment per cycle**: at the present $\alpha$, the D
+deposited by a restart and by a stop (the wheel coasting down through the contact), and the
+slow manifold in between. `fdlab.reduced`, the reduced model behind the Monte Carlo of
+notebook 03, does exactly that: it tabulates the sharp-stage increments once over α from the
+full model (a few seconds) and integrates the slow manifold in closed form, so that each
+further life costs milliseconds:
 """
     ),
     code(
