@@ -22,18 +22,8 @@ ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 ALL = sorted(p for p in NOTEBOOKS.glob("*.ipynb"))
 
-INSTALL_CELL = """\
-# Works in a checkout of fdlab and on a fresh Colab-like kernel (installs fdlab if missing).
-try:
-    import fdlab
-except ImportError:
-    import os, site, subprocess, sys
-    # from the checkout this notebook lives in, else from $FDLAB_SOURCE (a path, wheel or URL)
-    checkout = os.path.exists("../pyproject.toml")
-    src = ["-e", ".."] if checkout else [os.environ.get("FDLAB_SOURCE", "fdlab")]
-    subprocess.check_call([sys.executable, "-m", "pip", "install", "-q", *src])
-    site.main()  # make the fresh install importable in this running kernel
-    import fdlab"""
+sys.path.insert(0, str(NOTEBOOKS / "_build"))
+from _common import INSTALL_CELL  # noqa: E402  (the generators' cell: one definition)
 
 # metadata keys Jupyter adds while running a cell; nbstripout removes them
 RUNTIME_CELL_METADATA = ("execution", "collapsed", "scrolled", "ExecuteTime")
