@@ -1,0 +1,150 @@
+"""RUL of a logged unit: the fitted law's uncertainty through the reduced model.
+
+The identified ``(b, m·c)`` and their Laplace covariance (:func:`fdlab.data.identify.fit_log`)
+are sampled; each sample's α now follows by the fit's own linearisation
+(``α_now + ∂α_now/∂θ·(θ − θ̂)``, so the correlation of α now with b and m·c is kept),
+and each sample's time to failure under the stated future usage comes from the reduced
+(two-time-scale) model, :func:`fdlab.prognosis.rul_samples`: the quasi-steady flow in
+closed form between switches, the tabulated sharp-stage increments at them. Only m·c
+enters (the reduced model's wear time scales with it), so the unidentifiable split of m
+and c does not matter.
+
+The future starts at the log's last row. If the log ends with the current off, the
+first future start-up's sharp stage (the tabulated increment of a start from rest) is
+booked first; if it ends on, the on phase is taken as starting afresh with its sharp
+stage already passed.
+
+Point estimate: the median; interval: the 5–95 % quantiles of the samples (usage
+randomness included for the stochastic usage).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import reduced
+from ..prognosis import Usage, rul_samples
+from ..simulate import check_threshold
+from .identify import WearLawFit
+
+__all__ = ["LogRUL", "log_rul"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class LogRUL:
+    """RUL distribution of a logged unit.
+
+    Attributes
+    ----------
+    t_end : float
+        The log's last row, where the prediction is made [s].
+    samples : ndarray
+        RUL samples [s] (inf: no failure within the horizon).
+    median, lo, hi : float
+        Median and 5 % / 95 % quantiles of the RUL [s].
+    usage : Usage
+        The future usage assumed.
+    ends_on : bool
+        The log ended with the current on.
+    wall_s : float
+    """
+
+    t_end: float
+    samples: Array = field(repr=False)
+    median: float
+    lo: float
+    hi: float
+    usage: Usage
+    ends_on: bool
+    fit: WearLawFit = field(repr=False)
+    wall_s: float = 0.0
+
+    def to_dict(self) -> dict[str, object]:
+        h = 3600.0
+        u = self.usage
+        return {
+            "rul_h": self.median / h,
+            "rul_lo_h": self.lo / h,
+            "rul_hi_h": self.hi / h,
+            "interval": "5-95 % quantiles (90 %)",
+            "failure_time_h": (self.t_end + self.median) / h,
+            "failure_time_lo_h": (self.t_end + self.lo) / h,
+            "failure_time_hi_h": (self.t_end + self.hi) / h,
+            "t_end_h": self.t_end / h,
+            "usage": {"kind": u.kind, "amplitude_A": u.amplitude, "t_high_s": u.t_high,
+                      "t_low_s": u.t_low},
+            "log_ends": "on" if self.ends_on else "off",
+            "samples": int(self.samples.size),
+            "method": (
+                "(b, mc) ~ N(fit, Laplace covariance), alpha now by the fit's linearisation, "
+                "each sample's life from the reduced model under the stated usage"
+            ),
+            "fit": {k: v for k, v in self.fit.to_dict().items()
+                    if k in ("b", "b_sigma", "mc", "mc_sigma", "dbar_now", "dbar_now_sigma",
+                             "alpha_now", "alpha_now_sigma")},
+            "wall_s": self.wall_s,
+        }
+
+
+def log_rul(
+    fit: WearLawFit,
+    usage: Usage,
+    *,
+    ends_on: bool,
+    samples: int = 2000,
+    rng: int | np.random.Generator | np.random.SeedSequence | None = None,
+    threshold: float = 0.99,
+) -> LogRUL:
+    """RUL distribution of the unit ``fit`` describes, under ``usage`` from the log's end.
+
+    Parameters
+    ----------
+    fit : WearLawFit
+    usage : Usage
+        Future current: amplitude [A], on/off durations (or their means) [s].
+    ends_on : bool
+        Whether the log's last row has the current on (see the module docstring).
+    samples : int
+        Number of parameter (and usage) samples, >= 10.
+    rng : int, Generator, SeedSequence or None
+        Seed of the parameter samples and of a stochastic usage.
+    threshold : float
+        Failure at D̄ = threshold.
+
+    Returns
+    -------
+    LogRUL
+    """
+    wall0 = time.perf_counter()
+    if int(samples) < 10:
+        raise ValueError(f"samples must be an integer >= 10, got {samples!r}")
+    threshold = check_threshold(threshold)
+    rng = np.random.default_rng(rng)
+    theta = np.array([fit.b, fit.mc])
+    draws = rng.multivariate_normal(theta, fit.cov, size=int(samples), method="cholesky")
+    b = np.maximum(draws[:, 0], 1e-6)
+    mc = np.maximum(draws[:, 1], 1e-12)
+    alpha = fit.alpha_now + (draws - theta) @ fit.grad_now
+    alpha = np.clip(alpha, 1e-9, b)
+    drive = fit.params.with_values(c=1.0)
+    if not ends_on:
+        table = reduced.sharp_stage_table(drive, usage.amplitude)
+        alpha = np.maximum(alpha - mc * table.start_increment(alpha), 1e-9)
+    s = rul_samples(alpha, b, mc, usage, drive, rng=rng, threshold=threshold)
+    finite = np.where(np.isfinite(s), s, 1e30)
+    q = np.quantile(finite, [0.5, 0.05, 0.95])
+    q = np.where(q >= 1e30, math.inf, q)
+    return LogRUL(fit.t_end, s, float(q[0]), float(q[1]), float(q[2]), usage, bool(ends_on),
+                  fit, time.perf_counter() - wall0)
