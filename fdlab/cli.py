@@ -25,6 +25,7 @@ COMMANDS = {
     "linearize": "fdlab.commands.linearize",
     "estimate": "fdlab.commands.estimate",
     "rul": "fdlab.commands.rul",
+    "fit": "fdlab.commands.fit",
     "control": "fdlab.commands.control",
     "check": "fdlab.commands.check",
     "grade": "fdlab.commands.grade",

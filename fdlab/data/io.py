@@ -26,11 +26,21 @@ import numpy as np
 
 from .schema import COLUMNS, DriveLog, LogError, check_columns, fail, from_columns
 
-__all__ = ["FORMATS", "read_log", "write_log", "parquet_available", "log_format"]
+__all__ = [
+    "FORMATS",
+    "EXAMPLE_LOG",
+    "example_log",
+    "read_log",
+    "write_log",
+    "parquet_available",
+    "log_format",
+]
 
 FORMATS = ("csv", "parquet")
 _PARQUET_MAGIC = b"PAR1"
 _MAX_HEADER_BYTES = 4096
+EXAMPLE_LOG = Path(__file__).with_name("example") / "drive_log.csv"
+"""A small shipped log (1.1 MB, 12 h of a square duty cycle; see example/README.md)."""
 
 
 def parquet_available() -> bool:
@@ -203,6 +213,11 @@ def read_log(path: str | os.PathLike[str]) -> DriveLog:
     """
     p = Path(path)
     return _read_parquet(p) if log_format(p) == "parquet" else _read_csv(p)
+
+
+def example_log() -> DriveLog:
+    """The shipped example log, read and validated (:data:`EXAMPLE_LOG`)."""
+    return read_log(EXAMPLE_LOG)
 
 
 def write_log(log: DriveLog, path: str | os.PathLike[str], *, comment: str | None = None) -> Path:
