@@ -34,3 +34,11 @@ def short_log(seed: int = 0, cycles: int = 8, t_high: float = 300.0,
                            motor=motor, wheel=wheel)
     return synthesize_log(inputs.square(20.0, t_high, 10.0), t_end=cycles * (t_high + 10.0) - 5.0,
                           params=unit, sampling=sampling, rng=rng)
+
+
+@lru_cache(maxsize=8)
+def short_fit(seed: int = 0, motor: bool = True, wheel: bool = True):  # noqa: ANN201
+    """:func:`fdlab.data.identify.fit_log` of :func:`short_log` (cached)."""
+    from fdlab.data.identify import fit_log
+
+    return fit_log(short_log(seed, motor=motor, wheel=wheel).log)

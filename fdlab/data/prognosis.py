@@ -1,13 +1,22 @@
-"""RUL of a logged unit: the fitted law's uncertainty through the reduced model.
+"""RUL of a logged unit: the fitted law's uncertainty propagated under the future usage.
 
 The identified ``(b, m·c)`` and their Laplace covariance (:func:`fdlab.data.identify.fit_log`)
 are sampled; each sample's α now follows by the fit's own linearisation
 (``α_now + ∂α_now/∂θ·(θ − θ̂)``, so the correlation of α now with b and m·c is kept),
-and each sample's time to failure under the stated future usage comes from the reduced
-(two-time-scale) model, :func:`fdlab.prognosis.rul_samples`: the quasi-steady flow in
-closed form between switches, the tabulated sharp-stage increments at them. Only m·c
-enters (the reduced model's wear time scales with it), so the unidentifiable split of m
-and c does not matter.
+and each sample's time to failure under the stated future usage comes from one of two
+models of the remaining life (only m·c enters either, so the unidentifiable split of m
+and c does not matter):
+
+``"full"`` (default)
+    The full model (eqs. 4, 5, 14, 15), all samples at once with the exact frozen-α
+    exponential integrator :func:`fdlab.lockstep.lives`; a stochastic usage gives every
+    sample its own random square (``SeedSequence`` children of ``rng``).
+``"reduced"``
+    The two-time-scale model, :func:`fdlab.prognosis.rul_samples`: the quasi-steady flow
+    in closed form between switches, the tabulated sharp-stage increments at them. It is
+    faster but its sharp stage is tabulated at the paper's slope m = 0.01: for a unit
+    with m·c = 0.03 at D̄ = 0.6 on a 5000-s/10-s square its RUL is 3.5 % long (up to 9 %
+    elsewhere), against 0.03 % at m·c = 0.01 (the tests measure both).
 
 The future starts at the log's last row. If the log ends with the current off, the
 first future start-up's sharp stage (the tabulated increment of a start from rest) is
@@ -32,12 +41,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import reduced
+from .. import lockstep, model, reduced
 from ..prognosis import Usage, rul_samples
 from ..simulate import check_threshold
 from .identify import WearLawFit
 
-__all__ = ["LogRUL", "log_rul"]
+__all__ = ["MODELS", "LogRUL", "log_rul"]
+
+MODELS = ("full", "reduced")
 
 Array = NDArray[np.float64]
 
@@ -56,6 +67,7 @@ class LogRUL:
         Median and 5 % / 95 % quantiles of the RUL [s].
     usage : Usage
         The future usage assumed.
+    model : {"full", "reduced"}
     ends_on : bool
         The log ended with the current on.
     wall_s : float
@@ -67,6 +79,7 @@ class LogRUL:
     lo: float
     hi: float
     usage: Usage
+    model: str
     ends_on: bool
     fit: WearLawFit = field(repr=False)
     wall_s: float = 0.0
@@ -87,9 +100,10 @@ class LogRUL:
                       "t_low_s": u.t_low},
             "log_ends": "on" if self.ends_on else "off",
             "samples": int(self.samples.size),
+            "model": self.model,
             "method": (
                 "(b, mc) ~ N(fit, Laplace covariance), alpha now by the fit's linearisation, "
-                "each sample's life from the reduced model under the stated usage"
+                f"each sample's life from the {self.model} model under the stated usage"
             ),
             "fit": {k: v for k, v in self.fit.to_dict().items()
                     if k in ("b", "b_sigma", "mc", "mc_sigma", "dbar_now", "dbar_now_sigma",
@@ -103,7 +117,8 @@ def log_rul(
     usage: Usage,
     *,
     ends_on: bool,
-    samples: int = 2000,
+    model: str = "full",
+    samples: int = 1000,
     rng: int | np.random.Generator | np.random.SeedSequence | None = None,
     threshold: float = 0.99,
 ) -> LogRUL:
@@ -116,6 +131,8 @@ def log_rul(
         Future current: amplitude [A], on/off durations (or their means) [s].
     ends_on : bool
         Whether the log's last row has the current on (see the module docstring).
+    model : {"full", "reduced"}
+        Model of the remaining life (module docstring).
     samples : int
         Number of parameter (and usage) samples, >= 10.
     rng : int, Generator, SeedSequence or None
@@ -138,13 +155,49 @@ def log_rul(
     mc = np.maximum(draws[:, 1], 1e-12)
     alpha = fit.alpha_now + (draws - theta) @ fit.grad_now
     alpha = np.clip(alpha, 1e-9, b)
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
     drive = fit.params.with_values(c=1.0)
-    if not ends_on:
-        table = reduced.sharp_stage_table(drive, usage.amplitude)
-        alpha = np.maximum(alpha - mc * table.start_increment(alpha), 1e-9)
-    s = rul_samples(alpha, b, mc, usage, drive, rng=rng, threshold=threshold)
+    if model == "reduced":
+        if not ends_on:
+            table = reduced.sharp_stage_table(drive, usage.amplitude)
+            alpha = np.maximum(alpha - mc * table.start_increment(alpha), 1e-9)
+        s = rul_samples(alpha, b, mc, usage, drive, rng=rng, threshold=threshold)
+    else:
+        s = _full_model_lives(alpha, b, mc, usage, drive, ends_on, rng, threshold)
     finite = np.where(np.isfinite(s), s, 1e30)
     q = np.quantile(finite, [0.5, 0.05, 0.95])
     q = np.where(q >= 1e30, math.inf, q)
-    return LogRUL(fit.t_end, s, float(q[0]), float(q[1]), float(q[2]), usage, bool(ends_on),
-                  fit, time.perf_counter() - wall0)
+    return LogRUL(fit.t_end, s, float(q[0]), float(q[1]), float(q[2]), usage, model,
+                  bool(ends_on), fit, time.perf_counter() - wall0)
+
+
+def _full_model_lives(
+    alpha: Array, b: Array, mc: Array, usage: Usage, drive, ends_on: bool,  # noqa: ANN001
+    rng: np.random.Generator, threshold: float,
+) -> Array:
+    """Times to failure [s] of the samples with the full model (inf if beyond 10,000 h)."""
+    from ..sampling import random_square
+
+    n = alpha.size
+    units = [drive.with_values(b=float(bi), m=float(mi)) for bi, mi in zip(b, mc, strict=True)]
+    d0 = (b - alpha) / mc
+    if ends_on:
+        w1, w2 = model.steady_state(usage.amplitude, alpha, drive)
+        x0 = np.column_stack([w1, w2, d0])
+    else:
+        x0 = np.column_stack([np.zeros(n), np.zeros(n), d0])
+    if usage.kind == "stochastic":
+        seeds = np.random.SeedSequence(int(rng.integers(2**63))).spawn(n)
+        schedules = [random_square(ss, usage.amplitude, usage.t_high, usage.t_low)
+                     for ss in seeds]
+    elif usage.kind == "step":
+        from .. import inputs
+
+        schedules = [inputs.step(usage.amplitude)] * n
+    else:
+        from .. import inputs
+
+        schedules = [inputs.square(usage.amplitude, usage.t_high, usage.t_low)] * n
+    ft, _ = lockstep.lives(units, schedules, threshold=threshold, initial_state=x0, eps=2e-3)
+    return np.where(np.isnan(ft), np.inf, ft)

@@ -246,9 +246,14 @@ class SmoothedHistory:
         }
 
 
+Q_BURST = 0.05
+"""α random-walk density at the sample rate [(N·s/m)²/s]: lets α̂ follow the drop of a
+start-up (0.1–0.5 N·s/m in a fraction of a second for m·c = 0.01–0.05) without a law."""
+
+
 def _config(kind: str) -> FilterConfig:
     # a plain random walk for α (no nominal-law drift: the law is what the history shows)
-    return FilterConfig(kind, "unknown", q_third=1e-3, drift_time=0.0)
+    return FilterConfig(kind, "unknown", q_third=Q_BURST, drift_time=0.0)
 
 
 Q_COAST = 1e-6
