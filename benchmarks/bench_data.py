@@ -41,25 +41,33 @@ FUTURE = ("20", "10000", "10")
 
 
 def _hidden_unit(rng: np.random.Generator):  # noqa: ANN202
-    return PAPER.with_values(b=rng.uniform(8, 12), m=rng.uniform(0.008, 0.012),
-                             c=rng.uniform(0.5, 2.0))
+    return PAPER.with_values(
+        b=rng.uniform(8, 12), m=rng.uniform(0.008, 0.012), c=rng.uniform(0.5, 2.0)
+    )
 
 
 def _run(cmd: list[str]) -> tuple[dict, float]:
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "fdlab", *cmd], capture_output=True, text=True,
-                          check=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "fdlab", *cmd], capture_output=True, text=True, check=True
+    )
     return json.loads(proc.stdout), time.perf_counter() - t0
 
 
 def big_log(seed: int, path: Path) -> dict:
     rng = np.random.default_rng(seed)
     unit = _hidden_unit(rng)
-    sampling = LogSampling(burst_s=4.0, base_rate=2.0, dropout=0.01, outliers=1e-4,
-                           gaps_per_hour=0.2)
+    sampling = LogSampling(
+        burst_s=4.0, base_rate=2.0, dropout=0.01, outliers=1e-4, gaps_per_hour=0.2
+    )
     t0 = time.perf_counter()
-    s = synthesize_log(inputs.square(20.0, 10000.0, 10.0), t_end=60 * 3600.0, params=unit,
-                       sampling=sampling, rng=rng)
+    s = synthesize_log(
+        inputs.square(20.0, 10000.0, 10.0),
+        t_end=60 * 3600.0,
+        params=unit,
+        sampling=sampling,
+        rng=rng,
+    )
     write_log(s.log, path)
     truth = simulate(inputs.square(*map(float, FUTURE)), unit, initial_state=s.states[-1])
     return {
@@ -81,8 +89,13 @@ def coverage(replicates: int) -> dict:
     for seed in range(replicates):
         rng = np.random.default_rng(10_000 + seed)
         unit = _hidden_unit(rng)
-        s = synthesize_log(inputs.square(20.0, 300.0, 10.0), t_end=8 * 310.0 - 5.0, params=unit,
-                           sampling=LogSampling(dropout=0.01, outliers=1e-3), rng=rng)
+        s = synthesize_log(
+            inputs.square(20.0, 300.0, 10.0),
+            t_end=8 * 310.0 - 5.0,
+            params=unit,
+            sampling=LogSampling(dropout=0.01, outliers=1e-3),
+            rng=rng,
+        )
         f = fit_log(s.log)
         z["b"].append((f.b - unit.wear.b) / f.b_sigma)
         z["mc"].append((f.mc - unit.wear.m * unit.c) / f.mc_sigma)
@@ -90,8 +103,12 @@ def coverage(replicates: int) -> dict:
     out = {"replicates": replicates}
     for k, v in z.items():
         a = np.abs(np.array(v))
-        out[k] = {"cover_90": float(np.mean(a < 1.6448536)), "cover_50": float(np.mean(a < 0.6744898)),
-                  "mean_z": float(np.mean(v)), "sd_z": float(np.std(v, ddof=1))}
+        out[k] = {
+            "cover_90": float(np.mean(a < 1.6448536)),
+            "cover_50": float(np.mean(a < 0.6744898)),
+            "mean_z": float(np.mean(v)),
+            "sd_z": float(np.std(v, ddof=1)),
+        }
     return out
 
 
@@ -103,48 +120,89 @@ def main() -> int:
     args = ap.parse_args()
     result: dict = {
         "command": " ".join(["python", "benchmarks/bench_data.py", *sys.argv[1:]]),
-        "machine": {"cpus": os.cpu_count(), "load_avg_at_start": os.getloadavg(),
-                    "python": platform.python_version()},
+        "machine": {
+            "cpus": os.cpu_count(),
+            "load_avg_at_start": os.getloadavg(),
+            "python": platform.python_version(),
+        },
         "goal_s": GOAL_S,
     }
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "unit.csv"
         truth = big_log(args.seed, path)
         result["log"] = truth
-        print(f"log: {truth['rows']} rows, {truth['file_mb']:.1f} MB (made in {truth['make_s']:.0f} s)")
+        print(
+            f"log: {truth['rows']} rows, {truth['file_mb']:.1f} MB "
+            f"(made in {truth['make_s']:.0f} s)"
+        )
         fit, wall = _run(["fit", "--data", str(path), "--json", "--quiet"])
         ok = {
             "b_within_2pct": abs(fit["b"] / truth["b"] - 1) <= 0.02,
             "mc_within_5pct": abs(fit["mc"] / truth["mc"] - 1) <= 0.05,
             "dbar_within_0.02": abs(fit["dbar_now"] - truth["dbar_now"]) <= 0.02,
         }
-        result["fit"] = {"wall_s": wall, "ratio_to_goal": wall / GOAL_S, "accuracy": ok,
-                         **{k: fit[k] for k in ("b", "b_sigma", "mc", "mc_sigma", "dbar_now",
-                                                "dbar_now_sigma", "alpha_now", "startup_windows",
-                                                "filter_rows")},
-                         "library_wall_s": fit["wall_s"]}
+        result["fit"] = {
+            "wall_s": wall,
+            "ratio_to_goal": wall / GOAL_S,
+            "accuracy": ok,
+            **{
+                k: fit[k]
+                for k in (
+                    "b",
+                    "b_sigma",
+                    "mc",
+                    "mc_sigma",
+                    "dbar_now",
+                    "dbar_now_sigma",
+                    "alpha_now",
+                    "startup_windows",
+                    "filter_rows",
+                )
+            },
+            "library_wall_s": fit["wall_s"],
+        }
         print(f"fdlab fit: {wall:.1f} s ({wall / GOAL_S:.2f} x the {GOAL_S:.0f}-s goal), {ok}")
-        rul, wall = _run(["rul", "--data", str(path), "--current", FUTURE[0], "--square",
-                          *FUTURE[1:], "--json", "--quiet"])
+        rul, wall = _run(
+            [
+                "rul",
+                "--data",
+                str(path),
+                "--current",
+                FUTURE[0],
+                "--square",
+                *FUTURE[1:],
+                "--json",
+                "--quiet",
+            ]
+        )
         ok_r = {
             "median_within_10pct": abs(rul["rul_h"] / truth["rul_h"] - 1) <= 0.10,
             "interval_covers_truth": rul["rul_lo_h"] <= truth["rul_h"] <= rul["rul_hi_h"],
         }
-        result["rul_data"] = {"wall_s": wall, "ratio_to_goal": wall / GOAL_S, "accuracy": ok_r,
-                              **{k: rul[k] for k in ("rul_h", "rul_lo_h", "rul_hi_h",
-                                                     "failure_time_h")}}
+        result["rul_data"] = {
+            "wall_s": wall,
+            "ratio_to_goal": wall / GOAL_S,
+            "accuracy": ok_r,
+            **{k: rul[k] for k in ("rul_h", "rul_lo_h", "rul_hi_h", "failure_time_h")},
+        }
         print(f"fdlab rul --data: {wall:.1f} s ({wall / GOAL_S:.2f} x the goal), {ok_r}")
     if args.replicates:
         t0 = time.perf_counter()
         result["coverage"] = cov = coverage(args.replicates)
         cov["wall_s"] = time.perf_counter() - t0
-        print(f"coverage over {args.replicates} replicates: " + ", ".join(
-            f"{k} 90 % {cov[k]['cover_90']:.2f} / 50 % {cov[k]['cover_50']:.2f}"
-            for k in ("b", "mc", "dbar_now")))
+        print(
+            f"coverage over {args.replicates} replicates: "
+            + ", ".join(
+                f"{k} 90 % {cov[k]['cover_90']:.2f} / 50 % {cov[k]['cover_50']:.2f}"
+                for k in ("b", "mc", "dbar_now")
+            )
+        )
     result["machine"]["load_avg_at_end"] = os.getloadavg()
     Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
     print(f"wrote {args.out}")
-    all_ok = all(result["fit"]["accuracy"].values()) and all(result["rul_data"]["accuracy"].values())
+    all_ok = all(result["fit"]["accuracy"].values()) and all(
+        result["rul_data"]["accuracy"].values()
+    )
     return 0 if all_ok else 1
 
 

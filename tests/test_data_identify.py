@@ -39,8 +39,13 @@ def test_hold_out_unit(seed):
     th = float(rng.uniform(1500.0, 3000.0))
     life = simulate(inputs.square(20.0, th, 10.0), unit).failure_time
     t_end = float(rng.uniform(0.3, 0.7)) * life  # the log stops mid-life, anywhere in a cycle
-    s = synthesize_log(inputs.square(20.0, th, 10.0), t_end=t_end, params=unit, rng=rng,
-                       sampling=LogSampling(dropout=0.01, outliers=1e-3, gaps_per_hour=0.2))
+    s = synthesize_log(
+        inputs.square(20.0, th, 10.0),
+        t_end=t_end,
+        params=unit,
+        rng=rng,
+        sampling=LogSampling(dropout=0.01, outliers=1e-3, gaps_per_hour=0.2),
+    )
     fit = fit_log(s.log)
     b, mc = unit.wear.b, unit.wear.m * unit.c
     assert abs(fit.b / b - 1.0) <= 0.02
@@ -67,8 +72,10 @@ def test_uncertainty_coverage_over_replicates():
     for seed in range(8):
         s = short_log(seed)
         f = short_fit(seed)
-        z += [(f.b - s.params.wear.b) / f.b_sigma,
-              (f.mc - s.params.wear.m * s.params.c) / f.mc_sigma]
+        z += [
+            (f.b - s.params.wear.b) / f.b_sigma,
+            (f.mc - s.params.wear.m * s.params.c) / f.mc_sigma,
+        ]
     z = np.abs(np.array(z))
     assert np.sum(z < 1.6448536) >= 12
     assert 4 <= np.sum(z < 0.6744898) <= 12

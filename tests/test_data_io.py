@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from data_logs import short_log
 
 from fdlab import inputs
 from fdlab.data import segments
@@ -14,8 +15,6 @@ from fdlab.data.schema import COLUMNS, DriveLog, LogError
 from fdlab.data.synth import LogSampling, sample_instants, synthesize_log
 from fdlab.params import PAPER
 from fdlab.sensors import EncoderSpec
-
-from data_logs import short_log
 
 QUIET = EncoderSpec(sigma_motor=0.0, sigma_wheel=0.0)
 
@@ -44,8 +43,13 @@ def test_parquet_round_trip_is_exact(tmp_path):
 @pytest.mark.parametrize("drop", ["omega_motor", "omega_wheel"])
 def test_either_speed_column_may_be_absent(tmp_path, drop):
     log = short_log(0).log
-    kwargs = {"t": log.t, "current": log.current, "omega_motor": log.omega_motor,
-              "omega_wheel": log.omega_wheel, drop: None}
+    kwargs = {
+        "t": log.t,
+        "current": log.current,
+        "omega_motor": log.omega_motor,
+        "omega_wheel": log.omega_wheel,
+        drop: None,
+    }
     back = read_log(write_log(DriveLog(**kwargs), tmp_path / "one.csv"))
     assert getattr(back, drop) is None
     assert np.isnan(back.speeds()[:, 0 if drop == "omega_motor" else 1]).all()
@@ -81,8 +85,13 @@ def test_noise_free_log_is_the_simulated_truth():
 
 def test_sensor_model_spikes_and_losses():
     sched = inputs.square(20.0, 50.0, 10.0)
-    s = synthesize_log(sched, t_end=130.0, sensors=QUIET, rng=3,
-                       sampling=LogSampling(outliers=0.05, outlier_sigmas=20.0, dropout=0.2))
+    s = synthesize_log(
+        sched,
+        t_end=130.0,
+        sensors=QUIET,
+        rng=3,
+        sampling=LogSampling(outliers=0.05, outlier_sigmas=20.0, dropout=0.2),
+    )
     spike = np.abs(s.log.speeds() - s.states[:, :2])
     # a reading is exact or off by exactly one spike (20 × the 1e-3 rad/s floor of σ)
     assert set(np.round(spike[spike > 0], 12)) == {0.02}
@@ -102,10 +111,18 @@ def test_quantised_readings():
 
 
 def test_same_seed_same_log():
-    a = synthesize_log(inputs.square(20.0, 50.0, 10.0), t_end=70.0, rng=11,
-                       sampling=LogSampling(dropout=0.1, outliers=0.01))
-    b = synthesize_log(inputs.square(20.0, 50.0, 10.0), t_end=70.0, rng=11,
-                       sampling=LogSampling(dropout=0.1, outliers=0.01))
+    a = synthesize_log(
+        inputs.square(20.0, 50.0, 10.0),
+        t_end=70.0,
+        rng=11,
+        sampling=LogSampling(dropout=0.1, outliers=0.01),
+    )
+    b = synthesize_log(
+        inputs.square(20.0, 50.0, 10.0),
+        t_end=70.0,
+        rng=11,
+        sampling=LogSampling(dropout=0.1, outliers=0.01),
+    )
     for name, col in a.log.table().items():
         np.testing.assert_array_equal(b.log.table()[name], col)
 

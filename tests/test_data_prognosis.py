@@ -15,8 +15,22 @@ from fdlab.prognosis import Usage
 
 def test_rul_cli_json(tmp_path, capsys):
     path = write_log(short_log(0).log, tmp_path / "unit.csv")
-    rc = main(["rul", "--data", str(path), "--current", "20", "--square", "3000", "10",
-               "--json", "--quiet", "--samples", "200"])
+    rc = main(
+        [
+            "rul",
+            "--data",
+            str(path),
+            "--current",
+            "20",
+            "--square",
+            "3000",
+            "10",
+            "--json",
+            "--quiet",
+            "--samples",
+            "200",
+        ]
+    )
     out = json.loads(capsys.readouterr().out)
     assert rc == 0
     for key in ("rul_h", "rul_lo_h", "rul_hi_h", "failure_time_h"):
@@ -40,8 +54,7 @@ def test_same_seed_same_rul_and_random_usage_widens_it():
     a = log_rul(fit, square, ends_on=ends_on, samples=300, rng=5)
     b = log_rul(fit, square, ends_on=ends_on, samples=300, rng=5)
     assert (a.median, a.lo, a.hi) == (b.median, b.lo, b.hi)
-    sto = log_rul(fit, Usage("stochastic", 20.0, 3000.0, 10.0), ends_on=ends_on, samples=300,
-                  rng=5)
+    sto = log_rul(fit, Usage("stochastic", 20.0, 3000.0, 10.0), ends_on=ends_on, samples=300, rng=5)
     assert sto.hi - sto.lo > 5 * (a.hi - a.lo)
     with pytest.raises(ValueError, match="samples must be an integer >= 10"):
         log_rul(fit, square, ends_on=ends_on, samples=3)
@@ -59,8 +72,10 @@ def test_reduced_model_error_grows_with_m_times_c(c, expected, tol):
     d = 0.6 * unit.d_max
     a = float(unit.alpha(d))
     w1, w2 = model.steady_state(20.0, a, unit)
-    full = simulate(inputs.square(20.0, 5000.0, 10.0), unit,
-                    initial_state=(float(w1), float(w2), d)).failure_time
-    red = rul_samples([a], [10.0], [0.01 * c], Usage("square", 20.0, 5000.0, 10.0),
-                      unit.with_values(c=1.0))[0]
+    full = simulate(
+        inputs.square(20.0, 5000.0, 10.0), unit, initial_state=(float(w1), float(w2), d)
+    ).failure_time
+    red = rul_samples(
+        [a], [10.0], [0.01 * c], Usage("square", 20.0, 5000.0, 10.0), unit.with_values(c=1.0)
+    )[0]
     assert red / full - 1.0 == pytest.approx(expected, abs=tol)

@@ -74,13 +74,32 @@ def test_estimate_cli_writes_history(tmp_path, capsys):
     log = short_log(0).log.window(0.0, 320.0)
     path = write_log(log, tmp_path / "unit.csv")
     out_dir = tmp_path / "out"
-    rc = main(["estimate", "--data", str(path), "--out", str(out_dir), "--filter", "ekf",
-               "--json", "--quiet"])
+    rc = main(
+        [
+            "estimate",
+            "--data",
+            str(path),
+            "--out",
+            str(out_dir),
+            "--filter",
+            "ekf",
+            "--json",
+            "--quiet",
+        ]
+    )
     out = json.loads(capsys.readouterr().out)
     assert rc == 0
     header = (out_dir / "unit_history.csv").read_text().splitlines()[0].split(",")
-    assert header[:8] == ["t_s", "alpha", "alpha_sigma", "alpha_lo", "alpha_hi", "dbar",
-                          "dbar_lo", "dbar_hi"]
+    assert header[:8] == [
+        "t_s",
+        "alpha",
+        "alpha_sigma",
+        "alpha_lo",
+        "alpha_hi",
+        "dbar",
+        "dbar_lo",
+        "dbar_hi",
+    ]
     assert (out_dir / "unit_history.png").stat().st_size > 10_000
     for key in ("alpha_now", "dbar_now", "dbar_now_sigma", "updates", "csv", "plot"):
         assert key in out

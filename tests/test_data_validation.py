@@ -14,7 +14,10 @@ GOOD = "0,20,0.1,0.0\n0.001,20,2.9,0.01\n0.002,20,5.1,0.02\n"
 
 # kind -> (file content, text the one-line message must contain)
 BAD_CSV = {
-    "non-finite value": (HEAD + GOOD + "0.003,20,nan,0.03\n", "row 4 (line 5), column omega_motor_rad_s"),
+    "non-finite value": (
+        HEAD + GOOD + "0.003,20,nan,0.03\n",
+        "row 4 (line 5), column omega_motor_rad_s",
+    ),
     "infinite value": (HEAD + GOOD + "0.003,inf,7,0.03\n", "row 4 (line 5), column current_A"),
     "time not increasing": (HEAD + GOOD + "0.002,20,7,0.03\n", "row 4 (line 5), column t_s"),
     "time going back": (HEAD + "5,20,1,0\n4,20,1,0\n", "row 2 (line 3), column t_s"),
@@ -49,11 +52,21 @@ def test_bad_csv_is_one_line_error(tmp_path, kind):
     assert str(path) in msg
 
 
-@pytest.mark.parametrize("kind", ["non-finite value", "truncated file", "not a log (no header)",
-                                  "negative current", "empty file", "unknown column",
-                                  "time not increasing"])
-@pytest.mark.parametrize("command", [["fit"], ["estimate"], ["rul", "--current", "20",
-                                                              "--square", "100", "10"]])
+@pytest.mark.parametrize(
+    "kind",
+    [
+        "non-finite value",
+        "truncated file",
+        "not a log (no header)",
+        "negative current",
+        "empty file",
+        "unknown column",
+        "time not increasing",
+    ],
+)
+@pytest.mark.parametrize(
+    "command", [["fit"], ["estimate"], ["rul", "--current", "20", "--square", "100", "10"]]
+)
 def test_cli_rejects_bad_log_with_exit_2(tmp_path, capsys, kind, command):
     path = tmp_path / "log.csv"
     path.write_text(BAD_CSV[kind][0])

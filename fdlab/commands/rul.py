@@ -140,8 +140,10 @@ def _data(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(out)
     else:
-        print(f"RUL {out['rul_h']:.3f} h (90 %: {out['rul_lo_h']:.3f} - {out['rul_hi_h']:.3f} h) "
-              f"under {usage.kind} usage; failure at {out['failure_time_h']:.3f} h of the log's clock")
+        print(
+            f"RUL {out['rul_h']:.3f} h (90 %: {out['rul_lo_h']:.3f} - {out['rul_hi_h']:.3f} h) "
+            f"under {usage.kind} usage; failure at {out['failure_time_h']:.3f} h of the log's clock"
+        )
         print(f"from b = {fit.b:.4g} ± {fit.b_sigma:.2g}, m*c = {fit.mc:.4g} ± {fit.mc_sigma:.2g}, "
               f"Dbar now = {fit.dbar_now:.4f} ± {fit.dbar_now_sigma:.2g}")
     return 0

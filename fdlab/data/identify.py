@@ -271,7 +271,9 @@ def model_alpha(
         raise ValueError("b and m*c must be > 0")
     ph = log_phases
     src = _LoggedCycles(ph.amplitude, tuple(ph.t_high), tuple(ph.t_low))
-    units = [params.with_values(b=float(bi), m=float(mi), c=1.0) for bi, mi in zip(b, mc, strict=True)]
+    units = [
+        params.with_values(b=float(bi), m=float(mi), c=1.0) for bi, mi in zip(b, mc, strict=True)
+    ]
     rel = np.asarray(times, dtype=float) - t0
     n = b.size
     _, dbar = lockstep.lives(
@@ -377,8 +379,13 @@ class WearLawFit:
 
 
 def _fit_track(
-    tr: AlphaTrack, ph: segments.Phases, t0: float, t_end: float, params: DriveParams,
-    guess: tuple[float, float], eps: float,
+    tr: AlphaTrack,
+    ph: segments.Phases,
+    t0: float,
+    t_end: float,
+    params: DriveParams,
+    guess: tuple[float, float],
+    eps: float,
 ) -> tuple[Array, Array, Array, Array, float]:
     """Weighted least squares of the track against the model: θ, cov, α_fit, ∂α_now/∂θ, χ²."""
     times = np.append(tr.t, t_end)
@@ -404,8 +411,14 @@ def _fit_track(
 
     x0 = np.asarray(guess, dtype=float)
     sol = least_squares(
-        residuals, x0, jac=jacobian, bounds=([1e-6, 1e-9], [np.inf, np.inf]), x_scale=x0,
-        method="trf", xtol=1e-8, ftol=1e-10,
+        residuals,
+        x0,
+        jac=jacobian,
+        bounds=([1e-6, 1e-9], [np.inf, np.inf]),
+        x_scale=x0,
+        method="trf",
+        xtol=1e-8,
+        ftol=1e-10,
     )
     a_fit, jac = evaluate(sol.x)
     J = -jac[:-1] / sig[:, None]
@@ -457,16 +470,22 @@ def fit_log(
     t0, t_end = float(log.t[0]), float(log.t[-1])
     n_on = int(ph.starts.size)
     mc_nominal = params.wear.m * params.c
-    steps = [(max(1, math.ceil(n_on / 8)), mc_nominal), (max(1, math.ceil(n_on / max_windows)), None)]
+    steps = [
+        (max(1, math.ceil(n_on / 8)), mc_nominal),
+        (max(1, math.ceil(n_on / max_windows)), None),
+    ]
     theta = None
     bar = _progress(progress, len(steps))
     for every, mc in steps:
         mc_used = float(theta[1]) if mc is None else mc
-        tr = alpha_track(log, params=params, mc=mc_used, kind=kind, max_window=max_window,
-                         every=every)
+        tr = alpha_track(
+            log, params=params, mc=mc_used, kind=kind, max_window=max_window, every=every
+        )
         alive = tr.alpha > 0.02 * tr.alpha[0]  # beyond D̄ ≈ 0.98 the unit has failed
         tr = _subset(tr, alive)
-        guess = (float(tr.alpha[0]), mc_used) if theta is None else (float(theta[0]), float(theta[1]))
+        guess = (
+            (float(tr.alpha[0]), mc_used) if theta is None else (float(theta[0]), float(theta[1]))
+        )
         theta, cov, a_fit, g_alpha, chi2 = _fit_track(tr, ph, t0, t_end, params, guess, eps)
         bar.update(1)
     bar.close()
@@ -501,8 +520,9 @@ def fit_log(
 def _subset(tr: AlphaTrack, keep: NDArray[np.bool_]) -> AlphaTrack:
     if keep.sum() < 3:
         raise ValueError("fewer than 3 start-ups before failure: nothing to fit")
-    return AlphaTrack(tr.t[keep], tr.alpha[keep], tr.sigma[keep], tr.t_switch[keep], tr.rows,
-                      tr.noise, tr.gated)
+    return AlphaTrack(
+        tr.t[keep], tr.alpha[keep], tr.sigma[keep], tr.t_switch[keep], tr.rows, tr.noise, tr.gated
+    )
 
 
 class _NoBar:

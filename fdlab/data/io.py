@@ -173,7 +173,9 @@ def _read_parquet(path: Path) -> DriveLog:
         table = pq.read_table(path)
     except (pa.ArrowInvalid, OSError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise LogError(f"{path}: not a readable Parquet log (truncated or corrupt: {first})") from None
+        raise LogError(
+            f"{path}: not a readable Parquet log (truncated or corrupt: {first})"
+        ) from None
     names = list(table.column_names)
     if not set(names).intersection(COLUMNS):
         raise _not_a_log(path, names)

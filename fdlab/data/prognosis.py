@@ -96,8 +96,12 @@ class LogRUL:
             "failure_time_lo_h": (self.t_end + self.lo) / h,
             "failure_time_hi_h": (self.t_end + self.hi) / h,
             "t_end_h": self.t_end / h,
-            "usage": {"kind": u.kind, "amplitude_A": u.amplitude, "t_high_s": u.t_high,
-                      "t_low_s": u.t_low},
+            "usage": {
+                "kind": u.kind,
+                "amplitude_A": u.amplitude,
+                "t_high_s": u.t_high,
+                "t_low_s": u.t_low,
+            },
             "log_ends": "on" if self.ends_on else "off",
             "samples": int(self.samples.size),
             "model": self.model,
@@ -105,9 +109,21 @@ class LogRUL:
                 "(b, mc) ~ N(fit, Laplace covariance), alpha now by the fit's linearisation, "
                 f"each sample's life from the {self.model} model under the stated usage"
             ),
-            "fit": {k: v for k, v in self.fit.to_dict().items()
-                    if k in ("b", "b_sigma", "mc", "mc_sigma", "dbar_now", "dbar_now_sigma",
-                             "alpha_now", "alpha_now_sigma")},
+            "fit": {
+                k: v
+                for k, v in self.fit.to_dict().items()
+                if k
+                in (
+                    "b",
+                    "b_sigma",
+                    "mc",
+                    "mc_sigma",
+                    "dbar_now",
+                    "dbar_now_sigma",
+                    "alpha_now",
+                    "alpha_now_sigma",
+                )
+            },
             "wall_s": self.wall_s,
         }
 
@@ -168,13 +184,29 @@ def log_rul(
     finite = np.where(np.isfinite(s), s, 1e30)
     q = np.quantile(finite, [0.5, 0.05, 0.95])
     q = np.where(q >= 1e30, math.inf, q)
-    return LogRUL(fit.t_end, s, float(q[0]), float(q[1]), float(q[2]), usage, model,
-                  bool(ends_on), fit, time.perf_counter() - wall0)
+    return LogRUL(
+        fit.t_end,
+        s,
+        float(q[0]),
+        float(q[1]),
+        float(q[2]),
+        usage,
+        model,
+        bool(ends_on),
+        fit,
+        time.perf_counter() - wall0,
+    )
 
 
 def _full_model_lives(
-    alpha: Array, b: Array, mc: Array, usage: Usage, drive, ends_on: bool,  # noqa: ANN001
-    rng: np.random.Generator, threshold: float,
+    alpha: Array,
+    b: Array,
+    mc: Array,
+    usage: Usage,
+    drive,
+    ends_on: bool,  # noqa: ANN001
+    rng: np.random.Generator,
+    threshold: float,
 ) -> Array:
     """Times to failure [s] of the samples with the full model (inf if beyond 10,000 h)."""
     from ..sampling import random_square
@@ -189,8 +221,7 @@ def _full_model_lives(
         x0 = np.column_stack([np.zeros(n), np.zeros(n), d0])
     if usage.kind == "stochastic":
         seeds = np.random.SeedSequence(int(rng.integers(2**63))).spawn(n)
-        schedules = [random_square(ss, usage.amplitude, usage.t_high, usage.t_low)
-                     for ss in seeds]
+        schedules = [random_square(ss, usage.amplitude, usage.t_high, usage.t_low) for ss in seeds]
     elif usage.kind == "step":
         from .. import inputs
 

@@ -173,12 +173,22 @@ class DriveLog:
             bad = _first_bad(~np.isfinite(a))
             if bad is not None:
                 raise fail(
-                    f"{float(a[bad])!r} is not a finite number", row=bad + 1, column=name, line_offset=lo
+                    f"{float(a[bad])!r} is not a finite number",
+                    row=bad + 1,
+                    column=name,
+                    line_offset=lo,
                 )
             a.setflags(write=False)
-            object.__setattr__(self, {TIME: "t", CURRENT: "current",
-                                      OMEGA_MOTOR: "omega_motor",
-                                      OMEGA_WHEEL: "omega_wheel"}[name], a)
+            object.__setattr__(
+                self,
+                {
+                    TIME: "t",
+                    CURRENT: "current",
+                    OMEGA_MOTOR: "omega_motor",
+                    OMEGA_WHEEL: "omega_wheel",
+                }[name],
+                a,
+            )
         bad = _first_bad(np.diff(self.t) <= 0.0)
         if bad is not None:
             raise fail(

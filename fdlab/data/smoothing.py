@@ -52,7 +52,13 @@ from ..params import PAPER, DriveParams
 from . import segments
 from .schema import DriveLog
 
-__all__ = ["OUTLIER_SIGMAS", "MeasurementPlan", "plan_measurements", "SmoothedHistory", "smooth_log"]
+__all__ = [
+    "OUTLIER_SIGMAS",
+    "MeasurementPlan",
+    "plan_measurements",
+    "SmoothedHistory",
+    "smooth_log",
+]
 
 Array = NDArray[np.float64]
 OUTLIER_SIGMAS = 8.0
@@ -230,7 +236,8 @@ class SmoothedHistory:
     def to_dict(self) -> dict[str, object]:
         return {
             "filter": self.filter_kind,
-            "smoother": "filterpy rts_smoother" if self.filter_kind == "ekf"
+            "smoother": "filterpy rts_smoother"
+            if self.filter_kind == "ekf"
             else "filterpy UKF batch_filter + rts_smoother",
             "b": self.b,
             "alpha_now": float(self.alpha[-1]),
@@ -343,8 +350,14 @@ def _ukf(plan, params, R, x0, P0, bar):  # noqa: ANN001, ANN202
     def fx(x: Array, dt: _Interval) -> Array:
         return discrete.propagate(x, dt.current, float(dt), params, "unknown")[0]
 
-    f = _BatchUKF(dim_x=3, dim_z=2, dt=1e-3, hx=lambda x: x[:2], fx=fx,
-                  points=MerweScaledSigmaPoints(3, alpha=a, beta=beta, kappa=kappa))
+    f = _BatchUKF(
+        dim_x=3,
+        dim_z=2,
+        dt=1e-3,
+        hx=lambda x: x[:2],
+        fx=fx,
+        points=MerweScaledSigmaPoints(3, alpha=a, beta=beta, kappa=kappa),
+    )
     f.cfg = cfg
     f.x, f.P, f.R = x0.copy(), P0.copy(), R.copy()
     f.update(np.where(plan.count[0] > 0, plan.z[0], x0[:2]), _R(R, plan.count[0]))
@@ -405,8 +418,18 @@ def smooth_log(
     if not (math.isfinite(b_ref) and b_ref > 0):
         raise ValueError(f"b must be finite and > 0, got {b_ref!r}")
     return SmoothedHistory(
-        plan.t, xsm[:, 2], s_s, xs[:, 2], s_f, b_ref, kind, plan.rows, int(plan.t.size),
-        int(gated), time.perf_counter() - wall0, xsm[:, :2],
+        plan.t,
+        xsm[:, 2],
+        s_s,
+        xs[:, 2],
+        s_f,
+        b_ref,
+        kind,
+        plan.rows,
+        int(plan.t.size),
+        int(gated),
+        time.perf_counter() - wall0,
+        xsm[:, :2],
     )
 
 

@@ -21,17 +21,31 @@ __all__ = ["fit_figure", "history_figure", "rul_histogram"]
 def fit_figure(fit: WearLawFit) -> Figure:
     """α̂ per start-up (±1.645σ) against the fitted law, and the whitened residuals."""
     tr = fit.track
-    fig, (ax, ax_r) = new_figure(2, 1, sharex=True, figsize=(7.0, 5.6),
-                                 gridspec_kw={"height_ratios": [3, 1]})
+    fig, (ax, ax_r) = new_figure(
+        2, 1, sharex=True, figsize=(7.0, 5.6), gridspec_kw={"height_ratios": [3, 1]}
+    )
     t_h = tr.t / 3600.0
-    ax.errorbar(t_h, tr.alpha, yerr=1.645 * tr.sigma, fmt="o", ms=3, color="C0",
-                label="filter α̂ after each start-up (90 %)")
-    ax.plot(t_h, fit.alpha_fit, color="C3",
-            label=f"fitted law: b = {fit.b:.3f} ± {fit.b_sigma:.3f}, "
-                  f"m·c = {fit.mc:.4g} ± {fit.mc_sigma:.2g}")
+    ax.errorbar(
+        t_h,
+        tr.alpha,
+        yerr=1.645 * tr.sigma,
+        fmt="o",
+        ms=3,
+        color="C0",
+        label="filter α̂ after each start-up (90 %)",
+    )
+    ax.plot(
+        t_h,
+        fit.alpha_fit,
+        color="C3",
+        label=f"fitted law: b = {fit.b:.3f} ± {fit.b_sigma:.3f}, "
+        f"m·c = {fit.mc:.4g} ± {fit.mc_sigma:.2g}",
+    )
     ax.set_ylabel("α [N·s/m]")
-    ax.set_title(f"D̄ now = {fit.dbar_now:.3f} ± {fit.dbar_now_sigma:.3f} "
-                 "(m and c separately are not identifiable: only m·c)")
+    ax.set_title(
+        f"D̄ now = {fit.dbar_now:.3f} ± {fit.dbar_now_sigma:.3f} "
+        "(m and c separately are not identifiable: only m·c)"
+    )
     ax.legend(loc="upper right", fontsize=8)
     ax_r.axhspan(-1.645, 1.645, color="C2", alpha=0.15)
     ax_r.plot(t_h, (tr.alpha - fit.alpha_fit) / tr.sigma, "o", ms=3, color="C0")
@@ -46,13 +60,20 @@ def history_figure(hist: SmoothedHistory) -> Figure:
     t_h = hist.t / 3600.0
     w = 1.645 * hist.alpha_sigma
     ax_a.plot(t_h, hist.alpha_filtered, color="0.6", lw=0.6, label="filtered")
-    ax_a.fill_between(t_h, hist.alpha - w, hist.alpha + w, color="C0", alpha=0.3,
-                      label="smoothed, 90 % band")
+    ax_a.fill_between(
+        t_h, hist.alpha - w, hist.alpha + w, color="C0", alpha=0.3, label="smoothed, 90 % band"
+    )
     ax_a.plot(t_h, hist.alpha, color="C0", lw=1.0)
     ax_a.set_ylabel("α [N·s/m]")
     ax_a.legend(loc="upper right", fontsize=8)
-    ax_d.fill_between(t_h, hist.dbar - w / hist.b, hist.dbar + w / hist.b, color="C3",
-                      alpha=0.3, label="90 % band")
+    ax_d.fill_between(
+        t_h,
+        hist.dbar - w / hist.b,
+        hist.dbar + w / hist.b,
+        color="C3",
+        alpha=0.3,
+        label="90 % band",
+    )
     ax_d.plot(t_h, hist.dbar, color="C3", label=f"D̄ = (b − α̂)/b, b = {hist.b:.3f}")
     ax_d.set_ylabel("D̄ [–]")
     ax_d.set_xlabel("time [h]")
@@ -69,6 +90,8 @@ def rul_histogram(rul: LogRUL) -> Figure:
         ax.axvline(q / 3600.0, color="C3", ls=style)
     ax.set_xlabel("RUL [h]")
     ax.set_ylabel("samples")
-    ax.set_title(f"RUL {rul.median / 3600:.2f} h, 90 % [{rul.lo / 3600:.2f}, {rul.hi / 3600:.2f}] h "
-                 f"({rul.usage.kind} usage)")
+    ax.set_title(
+        f"RUL {rul.median / 3600:.2f} h, 90 % [{rul.lo / 3600:.2f}, {rul.hi / 3600:.2f}] h "
+        f"({rul.usage.kind} usage)"
+    )
     return fig
