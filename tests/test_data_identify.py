@@ -105,3 +105,14 @@ def test_fit_cli_json(tmp_path, capsys):
     f = short_fit(0)  # the same log, in memory: the file keeps the readings to 9 digits
     assert out["b"] == pytest.approx(f.b, rel=1e-6)
     assert out["mc"] == pytest.approx(f.mc, rel=1e-6)
+
+
+@pytest.mark.slow
+def test_coast_downs_give_the_wheel_inertia():
+    from fdlab.data.mechanics import coast_down
+
+    s = short_log(0)
+    cd = coast_down(s.log, short_fit(0))
+    assert cd.coast_downs == 8  # one per switch-off
+    assert cd.J2_sigma < 1e-3 * cd.J2
+    assert abs(cd.J2 - s.params.J2) <= 3.0 * cd.J2_sigma

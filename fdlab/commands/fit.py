@@ -32,6 +32,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="N",
         help="most start-ups filtered (evenly spread; default 40)",
     )
+    p.add_argument(
+        "--mechanics",
+        action="store_true",
+        help="also fit the wheel inertia J2 to the coast-downs (slower)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="save α̂ per start-up and the fitted law (PNG)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -53,6 +58,11 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.quiet and sys.stderr.isatty(),
     )
     out = {"data": str(args.data), "rows": log.n, **fit.to_dict()}
+    if args.mechanics:
+        from ..data.mechanics import coast_down
+
+        cd = coast_down(log, fit)
+        out["mechanics"] = None if cd is None else cd.to_dict()
     if args.plot:
         from ..plots.data import fit_figure
 
@@ -73,4 +83,10 @@ def run(args: argparse.Namespace) -> int:
         f"Laplace uncertainties, {fit.wall_s:.1f} s)"
     )
     print(out["identifiability"])
+    mech = out.get("mechanics")
+    if mech:
+        print(
+            f"J2    = {mech['J2']:.5g} ± {mech['J2_sigma']:.2g} kg·m² from "
+            f"{mech['coast_downs']} coast-downs (model: {mech['J2_model']:.5g}; B2 not excited)"
+        )
     return 0

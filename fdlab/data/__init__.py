@@ -5,7 +5,8 @@ Modules: :mod:`~fdlab.data.schema` (columns, :class:`DriveLog`, validation),
 from any scenario through the sensor model), :mod:`~fdlab.data.segments` (switches,
 start-up windows, noise level), :mod:`~fdlab.data.identify` (the wear law the speeds can
 identify), :mod:`~fdlab.data.smoothing` (filter + RTS smoother over a whole log),
-:mod:`~fdlab.data.prognosis` (RUL of the logged unit).
+:mod:`~fdlab.data.prognosis` (RUL of the logged unit), :mod:`~fdlab.data.mechanics`
+(the wheel inertia from the coast-downs).
 
 Submodules load on first attribute access, so ``import fdlab.data`` is cheap.
 """
@@ -30,8 +31,19 @@ _EXPORTS = {
     "SmoothedHistory": "smoothing",
     "log_rul": "prognosis",
     "LogRUL": "prognosis",
+    "coast_down": "mechanics",
+    "CoastDown": "mechanics",
 }
-_SUBMODULES = ("schema", "io", "synth", "segments", "identify", "smoothing", "prognosis")
+_SUBMODULES = (
+    "schema",
+    "io",
+    "synth",
+    "segments",
+    "identify",
+    "smoothing",
+    "prognosis",
+    "mechanics",
+)
 
 __all__ = sorted(_EXPORTS) + list(_SUBMODULES)
 
