@@ -6,7 +6,7 @@ Run (from the repository root)::
     .venv/bin/python benchmarks/bench_data.py [--replicates N] [--out benchmarks/results/data.json]
 
 The log is a hidden unit (b, m, c drawn from a seeded generator, never passed to the
-commands) on Fig. 10's duty cycle (20 A, on 10000 s, off 10 s), logged for 60 h with
+commands) on Fig. 10's duty cycle (20 A, on 10000 s, off 10 s), logged for 61 h with
 4-s 1-kHz bursts after every switch and 2 Hz in between, 1 % of rows lost, spikes and
 outages: about 600,000 rows. Each command runs as a subprocess (`python -m fdlab ...`),
 timed from start to exit (reading the file and importing included), and its answer is
@@ -63,7 +63,7 @@ def big_log(seed: int, path: Path) -> dict:
     t0 = time.perf_counter()
     s = synthesize_log(
         inputs.square(20.0, 10000.0, 10.0),
-        t_end=60 * 3600.0,
+        t_end=61 * 3600.0,
         params=unit,
         sampling=sampling,
         rng=rng,
@@ -130,6 +130,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "unit.csv"
         truth = big_log(args.seed, path)
+        assert truth["rows"] >= 600_000, truth["rows"]
         result["log"] = truth
         print(
             f"log: {truth['rows']} rows, {truth['file_mb']:.1f} MB "
