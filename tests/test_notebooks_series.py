@@ -30,6 +30,7 @@ SERIES = (
     "05-estimation",
     "06-prognosis",
     "07-reliability-adaptive-control",
+    "08-your-own-data",
 )
 PRESENT = [n for n in SERIES if (NOTEBOOKS / f"{n}.ipynb").is_file()]
 NUMBERED = re.compile(r"^(\d\d)-([a-z0-9]+(?:-[a-z0-9]+)*)\.ipynb$")

@@ -68,6 +68,12 @@ SERIES = [
         "a PI loop on the wheel's speed designed with python-control (margins, `step_info`); anti-windup; soft starts and coast-rate stops that multiply the life; closed-loop lives; a life-versus-distance Pareto front; the UKF's D̄ in the loop",
         "02, 04, 05; PI control",
     ),
+    (
+        "08-your-own-data",
+        "Your own data",
+        "a drive log in (validated row by row) and out (`fdlab simulate --log`); why speeds identify b and m·c but not m and c; fitting the wear law with Laplace uncertainties; an RTS-smoothed α/D̄ history; the RUL of that unit",
+        "05, 06",
+    ),
 ]
 
 def exercises_by_notebook() -> dict[str, list[str]]:
