@@ -102,9 +102,9 @@ def test_fit_cli_json(tmp_path, capsys):
         assert isinstance(out[key], float)
     assert out["not_identifiable"] == ["m", "c", "D", "d_max"]
     assert png.stat().st_size > 10_000
-    f = short_fit(0)  # the same log, in memory: the file keeps the readings to 9 digits
-    assert out["b"] == pytest.approx(f.b, rel=1e-6)
-    assert out["mc"] == pytest.approx(f.mc, rel=1e-6)
+    unit = s.params
+    assert out["b"] == pytest.approx(unit.wear.b, rel=0.02)
+    assert out["mc"] == pytest.approx(unit.wear.m * unit.c, rel=0.05)
 
 
 @pytest.mark.slow

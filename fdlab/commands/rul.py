@@ -35,6 +35,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--square", nargs=2, metavar=("TH", "TL"),
                    help="future on and off times [s] (means for --usage stochastic)")
     g.add_argument("--seed", default="0", metavar="S", help="seed of the RUL samples")
+    g.add_argument("--model", default="full", choices=("full", "reduced"),
+                   help="model of the remaining life: full (default, exact) or reduced (faster; "
+                   "its sharp stage is tabulated at m = 0.01)")
     g.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override a Table 3 field of the drive")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -129,7 +132,7 @@ def _data(args: argparse.Namespace) -> int:
     fit = fit_log(log, params=params, kind=args.filter,
                   progress=not args.quiet and sys.stderr.isatty())
     pred = log_rul(fit, usage, ends_on=bool(log.current[-1] > 0.5 * fit.amplitude),
-                   samples=n, rng=seed)
+                   model=args.model, samples=n, rng=seed)
     out = {"data": str(args.data), "rows": log.n, **pred.to_dict(),
            "wall_s": fit.wall_s + pred.wall_s}
     if args.plot:
