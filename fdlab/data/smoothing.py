@@ -329,16 +329,29 @@ class _Interval(float):
 
 
 class _BatchUKF(UnscentedKalmanFilter):
-    """filterpy UKF: vectorised sigma-point propagation, Q from each step's length."""
+    """filterpy UKF: vectorised sigma-point propagation, Q from each step's length.
+
+    ``Q`` is a property of the length of the step last propagated: filterpy's
+    ``rts_smoother`` applies ``self.Q`` at every step (its ``Qs`` argument is not used),
+    so a per-step Q has to come from the step itself.
+    """
 
     cfg: FilterConfig
+    _dt_last: float = 1e-3
+
+    @property  # type: ignore[override]
+    def Q(self) -> Array:  # noqa: N802
+        return _Q(self.cfg, self._dt_last)
+
+    @Q.setter
+    def Q(self, value: Array) -> None:  # noqa: N802 - filterpy's __init__ assigns eye(3)
+        pass
 
     def compute_process_sigmas(self, dt, fx=None, **fx_args):  # noqa: ANN001, ANN201
         sigmas = self.points_fn.sigma_points(self.x, self.P)
         self.sigmas_f = (fx or self.fx)(sigmas, dt, **fx_args)
 
     def predict(self, dt=None, UT=None, fx=None, **fx_args):  # noqa: ANN001, ANN201
-        self.Q = _Q(self.cfg, float(dt))
         super().predict(dt=dt, UT=UT, fx=fx, **fx_args)
         self.P = 0.5 * (self.P + self.P.T)
 
@@ -348,6 +361,7 @@ def _ukf(plan, params, R, x0, P0, bar):  # noqa: ANN001, ANN202
     a, beta, kappa = cfg.merwe
 
     def fx(x: Array, dt: _Interval) -> Array:
+        f._dt_last = float(dt)
         return discrete.propagate(x, dt.current, float(dt), params, "unknown")[0]
 
     f = _BatchUKF(
@@ -369,10 +383,9 @@ def _ukf(plan, params, R, x0, P0, bar):  # noqa: ANN001, ANN202
     bar.update(len(zs))
     xs = np.vstack([x_first, xs])
     Ps = np.concatenate([P_first[None], Ps])
-    # filterpy's smoother propagates step k → k+1 with dts[k], Qs[k]
-    step = dts + [_Interval(1e-3, 0.0)]
-    Qs = [_Q(cfg, float(d)) for d in step]
-    xsm, Psm, _ = f.rts_smoother(xs, Ps, Qs=Qs, dts=step)
+    # filterpy's smoother propagates step k → k+1 with dts[k] (and Q of that step, above)
+    step = [*dts, _Interval(1e-3, 0.0)]
+    xsm, Psm, _ = f.rts_smoother(xs, Ps, dts=step)
     return xs, Ps, xsm, Psm, 0
 
 
