@@ -92,7 +92,7 @@ def test_one_encoder_is_enough(motor, wheel):
 
 
 def test_fit_cli_json(tmp_path, capsys):
-    s = short_log(0)
+    s = short_log(0, cycles=4)
     path = write_log(s.log, tmp_path / "unit.csv")
     png = tmp_path / "fit.png"
     rc = main(["fit", "--data", str(path), "--json", "--plot", str(png), "--quiet"])

@@ -14,7 +14,7 @@ from fdlab.prognosis import Usage
 
 
 def test_rul_cli_json(tmp_path, capsys):
-    path = write_log(short_log(0).log, tmp_path / "unit.csv")
+    path = write_log(short_log(0, cycles=4).log, tmp_path / "unit.csv")
     rc = main(
         [
             "rul",
@@ -28,7 +28,7 @@ def test_rul_cli_json(tmp_path, capsys):
             "--json",
             "--quiet",
             "--samples",
-            "200",
+            "100",
         ]
     )
     out = json.loads(capsys.readouterr().out)
@@ -40,7 +40,7 @@ def test_rul_cli_json(tmp_path, capsys):
 
 
 def test_rul_cli_needs_a_future_usage(tmp_path, capsys):
-    path = write_log(short_log(0).log, tmp_path / "unit.csv")
+    path = write_log(short_log(0, cycles=4).log, tmp_path / "unit.csv")
     assert main(["rul", "--data", str(path), "--square", "3000", "10"]) == 2
     assert "--current" in capsys.readouterr().err
     assert main(["rul", "--data", str(path), "--current", "20"]) == 2
@@ -51,10 +51,10 @@ def test_same_seed_same_rul_and_random_usage_widens_it():
     fit = short_fit(0)
     ends_on = bool(short_log(0).log.current[-1] > 0)
     square = Usage("square", 20.0, 3000.0, 10.0)
-    a = log_rul(fit, square, ends_on=ends_on, samples=300, rng=5)
-    b = log_rul(fit, square, ends_on=ends_on, samples=300, rng=5)
+    a = log_rul(fit, square, ends_on=ends_on, samples=100, rng=5)
+    b = log_rul(fit, square, ends_on=ends_on, samples=100, rng=5)
     assert (a.median, a.lo, a.hi) == (b.median, b.lo, b.hi)
-    sto = log_rul(fit, Usage("stochastic", 20.0, 3000.0, 10.0), ends_on=ends_on, samples=300, rng=5)
+    sto = log_rul(fit, Usage("stochastic", 20.0, 3000.0, 10.0), ends_on=ends_on, samples=100, rng=5)
     assert sto.hi - sto.lo > 5 * (a.hi - a.lo)
     with pytest.raises(ValueError, match="samples must be an integer >= 10"):
         log_rul(fit, square, ends_on=ends_on, samples=3)

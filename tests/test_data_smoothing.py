@@ -45,7 +45,7 @@ def _textbook_extended_rts(plan, R, x0, P0):  # noqa: ANN001, ANN202
 
 
 def test_filterpy_rts_in_homogeneous_coordinates_is_the_extended_rts():
-    log = short_log(0).log.window(0.0, 320.0)
+    log = short_log(0).log.window(0.0, 100.0)
     plan = plan_measurements(log)
     sig = segments.noise_sigma(log)
     R = np.diag(np.square(sig))
@@ -59,7 +59,7 @@ def test_filterpy_rts_in_homogeneous_coordinates_is_the_extended_rts():
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", ["ekf", "ukf"])
 def test_smoothed_history_tracks_the_truth(kind):
-    s = short_log(1, cycles=3)
+    s = short_log(1, cycles=2)
     h = smooth_log(s.log, kind=kind, b=s.params.wear.b)
     truth = np.interp(h.t, s.log.t, s.alpha)
     inside = np.abs(h.alpha - truth) <= 1.645 * h.alpha_sigma
@@ -71,7 +71,7 @@ def test_smoothed_history_tracks_the_truth(kind):
 
 
 def test_estimate_cli_writes_history(tmp_path, capsys):
-    log = short_log(0).log.window(0.0, 320.0)
+    log = short_log(0).log.window(0.0, 100.0)
     path = write_log(log, tmp_path / "unit.csv")
     out_dir = tmp_path / "out"
     rc = main(

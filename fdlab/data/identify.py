@@ -440,7 +440,7 @@ def fit_log(
 ) -> WearLawFit:
     """Identify b and m·c of the logged unit, and α and D̄ now (module docstring).
 
-    Two passes: a quick one over at most 8 start-ups with ``params``' law as the filter's
+    Two passes: a quick one over at most 5 start-ups with ``params``' law as the filter's
     local slope, then all (at most ``max_windows``, evenly spread) start-ups with the
     slope that pass found, so the filter's α drift matches the unit's.
 
@@ -471,7 +471,7 @@ def fit_log(
     n_on = int(ph.starts.size)
     mc_nominal = params.wear.m * params.c
     steps = [
-        (max(1, math.ceil(n_on / 8)), mc_nominal),
+        (max(1, math.ceil(n_on / 5)), mc_nominal),
         (max(1, math.ceil(n_on / max_windows)), None),
     ]
     theta = None
