@@ -8,7 +8,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-_spec = importlib.util.spec_from_file_location("update_figures", ROOT / "benchmarks" / "update_figures.py")
+_spec = importlib.util.spec_from_file_location(
+    "update_figures", ROOT / "benchmarks" / "update_figures.py"
+)
 assert _spec and _spec.loader
 update_figures = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(update_figures)
