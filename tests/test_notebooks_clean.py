@@ -1,9 +1,9 @@
 """Committed notebooks carry no outputs, and the nbstripout set-up is harmless without it.
 
-Notebooks are committed stripped (docs/CONVENTIONS.md): no outputs, no execution counts, and the
-first code cell is the standard install cell that works both in a checkout and on a fresh
-Colab-like kernel. ``.gitattributes`` names the nbstripout filter; git ignores it where the
-filter is not installed (as in CI's fresh clone), which is tested here on a scratch repository.
+Notebooks are committed stripped (docs/CONVENTIONS.md): no outputs, no execution counts (their
+text sources and install cell: tests/test_notebooks_sources.py). ``.gitattributes`` names the
+nbstripout filter; git ignores it where the filter is not installed (as in CI's fresh clone),
+which is tested here on a scratch repository.
 """
 
 from __future__ import annotations
@@ -21,9 +21,6 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 ALL = sorted(p for p in NOTEBOOKS.glob("*.ipynb"))
-
-sys.path.insert(0, str(NOTEBOOKS / "_build"))
-from _common import INSTALL_CELL  # noqa: E402  (the generators' cell: one definition)
 
 # metadata keys Jupyter adds while running a cell; nbstripout removes them
 RUNTIME_CELL_METADATA = ("execution", "collapsed", "scrolled", "ExecuteTime")
@@ -54,18 +51,7 @@ def test_notebook_is_stripped(path: Path) -> None:
             dirty.append(f"cell {k} has run-time metadata {extra}")
     assert not dirty, (
         f"{path.name} is not stripped ({'; '.join(dirty)}): run `nbstripout {path.name}` "
-        "or rebuild it with its notebooks/_build script"
-    )
-
-
-@pytest.mark.parametrize("path", ALL, ids=_ids(ALL))
-def test_first_code_cell_is_the_install_cell(path: Path) -> None:
-    nb = nbformat.read(path, as_version=4)
-    code = [c for c in nb.cells if c.cell_type == "code"]
-    assert code, f"{path.name} has no code cell"
-    assert code[0].source.strip() == INSTALL_CELL, (
-        f"the first code cell of {path.name} must be the standard install cell "
-        "(docs/CONVENTIONS.md), verbatim"
+        "before committing (or install the filter: `nbstripout --install`)"
     )
 
 

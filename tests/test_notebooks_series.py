@@ -2,24 +2,22 @@
 
 The series (docs/CONVENTIONS.md, issue 7): 00-index, 01-model-and-sharp-stage,
 02-life-and-duty-cycle, 03-monte-carlo, 04-linear-analysis, 05-estimation, 06-prognosis,
-07-reliability-adaptive-control. Each notebook follows one template: a title, learning goals,
-a recap and a link to its exercises (``../exercises/``); the index links every notebook.
+07-reliability-adaptive-control. Each notebook follows one template, checked on its MyST Markdown
+source: a title, learning goals, the idea with the paper's equation numbers, a reading after the
+results, a recap and a link to its exercises (``../exercises/``); the index links every notebook.
 """
 
 from __future__ import annotations
 
 import re
-import subprocess
-import sys
 from pathlib import Path
 
-import nbformat
+import jupytext
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 EXERCISES = ROOT / "exercises"
-BUILD = NOTEBOOKS / "_build"
 
 SERIES = (
     "00-index",
@@ -31,13 +29,14 @@ SERIES = (
     "06-prognosis",
     "07-reliability-adaptive-control",
 )
-PRESENT = [n for n in SERIES if (NOTEBOOKS / f"{n}.ipynb").is_file()]
+PRESENT = [n for n in SERIES if (NOTEBOOKS / f"{n}.md").is_file()]
+LESSONS = [n for n in PRESENT if n != "00-index"]  # the index is a map: no idea, no readings
 NUMBERED = re.compile(r"^(\d\d)-([a-z0-9]+(?:-[a-z0-9]+)*)\.ipynb$")
 EXERCISE_LINK = re.compile(r"\.\./exercises/([A-Za-z0-9_.\-]*)/?")
 
 
 def _markdown(name: str) -> str:
-    nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+    nb = jupytext.read(NOTEBOOKS / f"{name}.md")
     return "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
 
 
@@ -49,7 +48,7 @@ def _headings(name: str) -> list[str]:
 
 
 def test_series_is_complete() -> None:
-    missing = [f"notebooks/{n}.ipynb" for n in SERIES if n not in PRESENT]
+    missing = [f"notebooks/{n}.md" for n in SERIES if n not in PRESENT]
     assert not missing, f"the notebook series is incomplete; missing: {', '.join(missing)}"
 
 
@@ -77,7 +76,7 @@ def test_series_is_consistently_numbered() -> None:
 
 @pytest.mark.parametrize("name", PRESENT)
 def test_notebook_has_the_template_sections(name: str) -> None:
-    nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+    nb = jupytext.read(NOTEBOOKS / f"{name}.md")
     first = nb.cells[0] if nb.cells else None
     assert first is not None and first.cell_type == "markdown", f"{name}: no title cell first"
     assert re.match(r"^#\s+\S", first.source.lstrip()), f"{name}: the first cell is not a # title"
@@ -126,29 +125,20 @@ def test_index_links_every_notebook_of_the_series() -> None:
     unlinked = [n for n in PRESENT if n != "00-index" and f"({n}.ipynb" not in text]
     assert not unlinked, f"00-index does not link: {', '.join(unlinked)} (rebuild the index)"
     # and it does not point at a notebook that does not exist
-    dangling = sorted(
-        {t for t in re.findall(r"\]\(([^)#]+\.ipynb)", text) if not (NOTEBOOKS / t).is_file()}
-    )
+    local = re.findall(r"\]\((?!https?://)([^)#]+\.ipynb)", text)
+    dangling = sorted({t for t in local if not (NOTEBOOKS / t).is_file()})
     assert not dangling, f"00-index links missing notebooks: {', '.join(dangling)}"
 
 
-GENERATED = sorted(
-    p
-    for p in BUILD.glob("build_*.py")
-    if "from _common import" in p.read_text(encoding="utf-8")
-    and (NOTEBOOKS / f"{p.stem.removeprefix('build_').replace('_', '-')}.ipynb").is_file()
-)
-
-
-@pytest.mark.parametrize("script", GENERATED, ids=[p.stem for p in GENERATED])
-def test_generator_reproduces_the_committed_notebook(script: Path, tmp_path: Path) -> None:
-    """Rebuilding from notebooks/_build gives the committed cells (edit the script, not JSON)."""
-    name = script.stem.removeprefix("build_").replace("_", "-")
-    out = tmp_path / f"{name}.ipynb"
-    subprocess.run([sys.executable, str(script), str(out)], check=True, capture_output=True)
-    built = nbformat.read(out, as_version=4)
-    committed = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
-    cells = lambda nb: [(c.cell_type, c.source) for c in nb.cells]  # noqa: E731
-    assert cells(built) == cells(committed), (
-        f"notebooks/{name}.ipynb differs from what {script.name} builds: rerun the script"
+@pytest.mark.parametrize("name", LESSONS)
+def test_lesson_states_the_idea_with_equation_numbers_and_reads_its_results(name: str) -> None:
+    text = _markdown(name)
+    ideas = re.findall(r"^#{2,3}\s+the idea\b(.*)$", text, flags=re.M | re.I)
+    assert ideas, f"{name}: no '## The idea ...' heading"
+    assert any(re.search(r"\beqs?\.\s*\d", h) for h in ideas), (
+        f"{name}: the idea's heading names no equation of the paper (e.g. '(eqs. 15-23)')"
+    )
+    readings = re.findall(r"^\*\*Reading (?:it|the \w+)\.\*\*", text, flags=re.M)
+    assert len(readings) >= 2, (
+        f"{name}: fewer than two '**Reading it.**' interpretations of its results"
     )
