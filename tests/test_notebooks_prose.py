@@ -158,12 +158,12 @@ def test_written_number_matching_is_token_wise() -> None:
 
 @pytest.mark.slow
 def test_a_changed_model_constant_makes_the_notebook_fail() -> None:
-    """Notebook 01 with the motor's damping B1 raised by 10 %: its first check cell raises."""
+    """Notebook 01 with the motor's damping B1 raised by 10 %: the right-hand side's check fails."""
     from nbclient import NotebookClient
     from nbclient.exceptions import CellExecutionError
 
     source = NOTEBOOKS / "01-model-and-sharp-stage.md"
-    first_check = _check_cells(source)[0][0]
+    rhs_check = next(k for k, cell, _ in _check_cells(source) if "model.rhs" in cell.source)
     imports = "from fdlab.params import PAPER\n"
     perturbed = (
         "from dataclasses import replace\n"
@@ -173,13 +173,13 @@ def test_a_changed_model_constant_makes_the_notebook_fail() -> None:
 
     def run(substitute: str) -> None:
         nb = jupytext.read(source)
-        nb.cells = nb.cells[: first_check + 1]
+        nb.cells = nb.cells[: rhs_check + 1]
         (cell,) = [c for c in nb.cells if imports in c.source]
         cell.source = cell.source.replace(imports, substitute)
         NotebookClient(
             nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": NOTEBOOKS}}
         ).execute()
 
-    run(imports)  # as written, the prefix passes its check
-    with pytest.raises(CellExecutionError, match="the text says"):
+    run(imports)  # as written, the prefix passes its checks
+    with pytest.raises(CellExecutionError, match="the text says -352, the computation gives"):
         run(perturbed)
