@@ -20,6 +20,8 @@ from decimal import ROUND_HALF_EVEN, Decimal, InvalidOperation
 __all__ = ["check_quoted", "format_as_written", "parse_written"]
 
 _SPACES = re.compile(r"[ \u00a0\u2009\u202f]|\\,")
+_SUPERSCRIPT = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺", "0123456789-+")
+_SUPERSCRIPT_TAIL = re.compile(r"10([⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺]+)$")
 _POWER = re.compile(r"^(?P<mant>[^\\·×]*?)(?:\\cdot|\\times|·|×)?10\^\{?(?P<exp>[+-]?\d+)\}?$")
 _PLAIN = re.compile(r"^[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$")
 
@@ -32,7 +34,7 @@ def parse_written(written: str) -> Decimal:
     written : str
         A number as printed in prose: ``"300.003"``, ``"−0.05"`` (Unicode minus), ``"10 000"``
         (spaces, thin spaces or LaTeX ``\\,`` between digit groups), ``"2.1e-4"``,
-        ``"2.2\\cdot10^6"``, ``"3·10^7"``, ``"10^{-5}"``.
+        ``"2.2\\cdot10^6"``, ``"3·10^7"``, ``"10^{-5}"``, ``"1.818·10⁻⁶"``.
 
     Returns
     -------
@@ -48,6 +50,7 @@ def parse_written(written: str) -> Decimal:
     if not isinstance(written, str):
         raise ValueError(f"written must be the number as a string, got {type(written).__name__}")
     text = _SPACES.sub("", written.strip()).replace("\u2212", "-")
+    text = _SUPERSCRIPT_TAIL.sub(lambda m: "10^{" + m.group(1).translate(_SUPERSCRIPT) + "}", text)
     power = _POWER.match(text)
     if power and power.group("mant") in ("", "+", "-"):
         text = f"{power.group('mant')}1e{power.group('exp')}"

@@ -43,6 +43,8 @@ LESSONS = [p for p in SOURCES if not p.stem.startswith("00-")]
         ("2.2\\cdot10^{6}", Decimal("2.2E+6")),
         ("3·10^7", Decimal("3E+7")),
         ("10^{-5}", Decimal("1E-5")),
+        ("+1.818·10⁻⁶", Decimal("1.818E-6")),
+        ("\u22124.34·10⁻⁵", Decimal("-4.34E-5")),
         ("0", Decimal("0")),
     ],
 )
