@@ -20,6 +20,8 @@ import jupytext
 import nbformat
 import pytest
 
+import fdlab
+
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 SOURCES = sorted(NOTEBOOKS.glob("*.md"))
@@ -82,20 +84,44 @@ def test_jupytext_pairs_markdown_and_notebook() -> None:
     assert config["formats"] == "ipynb,md:myst"
 
 
+def _drift(source: Path, notebook: Path) -> str | None:
+    """Why ``source`` (.md) and ``notebook`` (.ipynb) differ in cells, or None if they agree."""
+    a = _cells(jupytext.read(source))
+    b = _cells(nbformat.read(notebook, as_version=4))
+    differ = [k for k, (x, y) in enumerate(zip(a, b, strict=False)) if x != y]
+    if len(a) == len(b) and not differ:
+        return None
+    first = f", first difference at cell {differ[0]}" if differ else ""
+    return f"{len(a)} vs {len(b)} cells{first}"
+
+
 @pytest.mark.parametrize("source", SOURCES, ids=_ids(SOURCES))
 def test_markdown_source_and_notebook_have_the_same_cells(source: Path) -> None:
     """A .md edited without `jupytext --sync` (or the reverse) fails here."""
     text = jupytext.read(source)
     assert text.metadata["jupytext"]["text_representation"]["format_name"] == "myst"
     assert text.metadata["kernelspec"]["name"] == "python3"
-    paired = nbformat.read(source.with_suffix(".ipynb"), as_version=4)
-    a, b = _cells(text), _cells(paired)
-    differ = [k for k, (x, y) in enumerate(zip(a, b, strict=False)) if x != y]
-    assert len(a) == len(b) and not differ, (
-        f"{source.name} and {source.stem}.ipynb have drifted ({len(a)} vs {len(b)} cells"
-        + (f", first difference at cell {differ[0]}" if differ else "")
-        + f"): run `jupytext --sync notebooks/{source.name}`"
+    why = _drift(source, source.with_suffix(".ipynb"))
+    assert why is None, (
+        f"{source.name} and {source.stem}.ipynb have drifted ({why}): "
+        f"run `jupytext --sync notebooks/{source.name}`"
     )
+
+
+def test_drift_is_detected_in_sources_types_and_tags(tmp_path: Path) -> None:
+    source = SOURCES[1]
+    text = source.read_text(encoding="utf-8")
+    edits = {
+        "source": text.replace("## Learning goals", "## Learning goal", 1),
+        "type": text.replace("```{code-cell}\n%matplotlib", "```\n%matplotlib", 1),
+        "tags": text.replace(":tags: [remove-cell]", ":tags: [hide-input]", 1),
+    }
+    for what, edited in edits.items():
+        assert edited != text, what
+        copy = tmp_path / source.name
+        copy.write_text(edited, encoding="utf-8")
+        assert _drift(copy, source.with_suffix(".ipynb")) is not None, what
+    assert _drift(source, source.with_suffix(".ipynb")) is None
 
 
 @pytest.mark.parametrize("source", SOURCES, ids=_ids(SOURCES))
@@ -121,7 +147,7 @@ def _run_install_cell(
     monkeypatch: pytest.MonkeyPatch, cwd: Path, source: str | None
 ) -> list[list[str]]:
     """Execute the install cell with fdlab missing; return the pip commands it ran."""
-    real = sys.modules["fdlab"]
+    real = fdlab
     calls: list[list[str]] = []
 
     def fake_pip(cmd: list[str]) -> int:
