@@ -3,7 +3,9 @@
 
 Run (from the repository root)::
 
-    .venv/bin/python benchmarks/bench_data.py [--replicates N] [--out benchmarks/results/data.json]
+    .venv/bin/python benchmarks/bench_data.py [--replicates N]
+
+and it writes ``benchmarks/results/data.json`` (see ``benchmarks/_results.py``).
 
 The log is a hidden unit (b, m, c drawn from a seeded generator, never passed to the
 commands) on Fig. 10's duty cycle (20 A, on 10000 s, off 10 s), logged for 61 h with
@@ -20,7 +22,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -28,6 +29,9 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import write_result  # noqa: E402
 
 from fdlab import inputs
 from fdlab.data.io import write_log
@@ -116,17 +120,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--replicates", type=int, default=30)
     ap.add_argument("--seed", type=int, default=2016)
-    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "data.json"))
     args = ap.parse_args()
-    result: dict = {
-        "command": " ".join(["python", "benchmarks/bench_data.py", *sys.argv[1:]]),
-        "machine": {
-            "cpus": os.cpu_count(),
-            "load_avg_at_start": os.getloadavg(),
-            "python": platform.python_version(),
-        },
-        "goal_s": GOAL_S,
-    }
+    result: dict = {"load_avg_at_start": list(os.getloadavg()), "goal_s": GOAL_S}
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "unit.csv"
         truth = big_log(args.seed, path)
@@ -198,9 +193,9 @@ def main() -> int:
                 for k in ("b", "mc", "dbar_now")
             )
         )
-    result["machine"]["load_avg_at_end"] = os.getloadavg()
-    Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
-    print(f"wrote {args.out}")
+    result["load_avg_at_end"] = list(os.getloadavg())
+    command = " ".join(["python", "benchmarks/bench_data.py", *sys.argv[1:]])
+    print(f"wrote {write_result('data', result, command=command)}")
     all_ok = all(result["fit"]["accuracy"].values()) and all(
         result["rul_data"]["accuracy"].values()
     )
