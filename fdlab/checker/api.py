@@ -2,13 +2,15 @@
 
 A ``check.py`` defines
 
-``FORBIDDEN``
-    (optional) dotted names of fdlab reference functions hidden from the student process;
-``probe(rng) -> list[Call]``
-    the calls to make in the student process, with inputs drawn from ``rng``;
-``evaluate(calls, results) -> list[CheckResult]``
+``probe(rng, ref) -> list[Call]``
+    the calls to make in the student's process, with inputs drawn from ``rng``;
+``evaluate(calls, results, ref) -> list[CheckResult]``
     the checks, built with :func:`check`, comparing ``results`` (the student's values)
-    with references computed here, in the parent process.
+    with references computed here, in the checker's process.
+
+``ref`` holds the references and tools the exercise declares in its ``exercise.toml``
+(``ref.rhs``, ``ref.PAPER``, ...): a ``check.py`` imports no other part of fdlab than
+``fdlab.checker``, so every fdlab name an exercise depends on is declared in one place.
 
 A check function returns ``True`` (pass), ``False`` or a string (fail, the string is a
 detail appended to the author's message) or raises :class:`Mismatch`. It must never put
@@ -60,8 +62,8 @@ class Call:
         return {
             "key": self.key,
             "func": self.func,
-            "args": protocol.encode(list(self.args)),
-            "kwargs": protocol.encode(dict(self.kwargs)),
+            "args": protocol.encode_inputs(list(self.args)),
+            "kwargs": protocol.encode_inputs(dict(self.kwargs)),
         }
 
 
@@ -89,7 +91,7 @@ class Results:
             raise StudentCallFailed(f"no result for {key}")
         if not entry.get("ok"):
             raise StudentCallFailed(str(entry.get("error", "failed")))
-        return protocol.decode(entry.get("value"))
+        return protocol.decode_value(entry.get("value"))
 
 
 def as_array(value: Any, shape: tuple[int, ...] | None = None, what: str = "the result") -> Any:

@@ -1,37 +1,53 @@
-"""Check one file against one exercise; the self-test of every exercise.
+"""Check one submission against one exercise; the self-test of every exercise.
 
-The flow for one exercise: load its ``check.py`` from the package (compiled from its
-source bytes, never from a cached ``.pyc``), draw the inputs in the parent, run the
-student's file in a limited subprocess (:mod:`fdlab.checker.runner`) that returns only
-its computed values, undo any change it made to the checker's files
-(:mod:`fdlab.checker.integrity`), then compare in the parent. Any failure of the checker
-itself becomes an ``error`` verdict for that exercise: nothing raises out of here.
+The flow for one exercise (:meth:`Session.check`): the exercise's ``check.py`` and its
+declared references are loaded in the checker's process; the inputs are drawn there
+(``probe``); the submission's bytes run in the sandbox (:mod:`fdlab.checker.runner`),
+which returns only the values the student's functions computed; the integrity guard
+verifies every trusted file (:mod:`fdlab.checker.integrity`); the values are compared in
+the checker (``evaluate``). Any failure of the checker itself becomes an ``error``
+verdict for that exercise: nothing raises out of here.
+
+:func:`check_in_process` judges functions given by the caller (a notebook checkpoint)
+with the same ``probe``/``evaluate`` and the same value conversion as the sandbox.
 """
 
 from __future__ import annotations
 
+import functools
 import os
 import secrets
 import shutil
 import tempfile
-import threading
 import time
 import types
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
-from . import api
+import numpy as np
+
+from . import api, closure, harness
 from .integrity import Guard
+from .isolation import Isolation, detect
 from .registry import EXERCISES, Exercise
 from .runner import Limits, run_student
+from .solutions import solution_file
+from .submission import read_submission, sha256
 from .verdict import CheckResult, ExerciseResult, exercise_status
 
-__all__ = ["load_check", "check_exercise", "SelfTestRow", "self_test", "new_seed"]
-
-_CACHE: dict[str, types.ModuleType] = {}
-_CACHE_LOCK = threading.Lock()
-_GUARD: list[Guard] = []
+__all__ = [
+    "load_check",
+    "allowed_modules",
+    "Session",
+    "check_exercise",
+    "check_in_process",
+    "SelfTestRow",
+    "self_test",
+    "new_seed",
+]
 
 
 def new_seed() -> int:
@@ -39,99 +55,161 @@ def new_seed() -> int:
     return secrets.randbelow(2**31)
 
 
-def _guard() -> Guard:
-    with _CACHE_LOCK:
-        if not _GUARD:
-            _GUARD.append(Guard())
-        return _GUARD[0]
+@functools.cache
+def load_check(ex: Exercise) -> tuple[types.ModuleType, types.SimpleNamespace]:
+    """The exercise's ``check.py`` as a module (compiled from its bytes) and its ``ref``."""
+    ref = ex.resolve()
+    mod = types.ModuleType(f"fdlab_exercise_check_{ex.name.replace('-', '_')}")
+    mod.__file__ = str(ex.check_file)
+    code = compile(ex.check_file.read_bytes(), str(ex.check_file), "exec")
+    exec(code, mod.__dict__)  # noqa: S102 - the package's own checks
+    return mod, ref
 
 
-def load_check(ex: Exercise) -> types.ModuleType:
-    """The exercise's ``check.py`` as a module (cached per process).
+@functools.cache
+def allowed_modules(ex: Exercise) -> frozenset[str]:
+    """The fdlab modules of the exercise's sandbox (its ``allow`` and their imports)."""
+    return closure.closure(ex.allow)
 
-    Its folder's ``solution.py`` is available to it as the global ``solution`` module.
-    """
-    with _CACHE_LOCK:
-        if ex.name in _CACHE:
-            return _CACHE[ex.name]
-        solution = _module_from_file(f"fdlab_exercise_solution_{len(_CACHE)}", ex.solution)
-        mod = _module_from_file(
-            f"fdlab_exercise_check_{len(_CACHE)}", ex.check_file, {"solution": solution}
+
+def _reason_of_change(guard: Guard, changed: list[str]) -> str:
+    lost = [p for p in changed if not guard.can_restore(p)]
+    if lost:
+        return (
+            f"the checked code changed files the checker trusts ({guard.short(changed)}); "
+            f"they could not be restored: reinstall {guard.short(lost)}"
         )
-        _CACHE[ex.name] = mod
-        return mod
+    return (
+        f"the checked code changed files the checker trusts ({guard.short(changed)}); "
+        "they were restored"
+    )
 
 
-def _module_from_file(name: str, path: Path, extra: dict | None = None) -> types.ModuleType:
-    mod = types.ModuleType(name)
-    mod.__file__ = str(path)
-    mod.__dict__.update(extra or {})
-    code = compile(path.read_bytes(), str(path), "exec")
-    exec(code, mod.__dict__)  # noqa: S102 - the package's own reference code
-    return mod
+class Session:
+    """What a series of checks shares: the isolation, the loaded checks, the integrity snapshot.
+
+    Parameters
+    ----------
+    exercises : tuple of Exercise
+        The exercises that will be checked (loaded before any student code runs).
+    iso : Isolation, optional
+        Default: :func:`fdlab.checker.isolation.detect`.
+    hash_libraries : bool
+        Hash the libraries' files before the first run (a batch), else compare inodes.
+    """
+
+    def __init__(
+        self,
+        exercises: tuple[Exercise, ...] = EXERCISES,
+        *,
+        iso: Isolation | None = None,
+        hash_libraries: bool = True,
+    ) -> None:
+        for ex in exercises:
+            load_check(ex)
+            allowed_modules(ex)
+        self.iso = iso or detect()
+        self.guard = Guard(
+            hash_libraries=hash_libraries, keep_library_bytes=self.iso.mode == "process"
+        )
+        self._source = self.guard.source()
+
+    def unchecked(self, ex: Exercise, reason: str, *, seed: int) -> ExerciseResult:
+        """The verdict when nothing could be run: every check ``error``, ``reason`` given."""
+        mod, ref = load_check(ex)
+        calls = mod.probe(np.random.default_rng(seed), ref)
+        checks = mod.evaluate(calls, api.Results(None, reason), ref)
+        return ExerciseResult(ex.name, "error", checks, reason, seed=seed, isolation=self.iso.mode)
+
+    def check(
+        self,
+        ex: Exercise,
+        path: str | os.PathLike[str],
+        *,
+        seed: int | None = None,
+        limits: Limits | None = None,
+    ) -> ExerciseResult:
+        """Check the submission at ``path`` against ``ex``; never raises."""
+        start = time.perf_counter()
+        seed = new_seed() if seed is None else int(seed)
+        limits = limits or Limits(timeout_s=ex.timeout_s)
+        result = ExerciseResult(
+            ex.name, "error", file=str(path), seed=seed, isolation=self.iso.mode
+        )
+        try:
+            mod, ref = load_check(ex)
+            calls = mod.probe(np.random.default_rng(seed), ref)
+            source, why = read_submission(Path(path))
+            if source is None:
+                result.message = why
+                result.checks = mod.evaluate(calls, api.Results(None, why), ref)
+                return result
+            result.submission_sha256 = sha256(source)
+            token = self.guard.begin()
+            try:
+                outcome = run_student(
+                    source,
+                    ex.student_file,
+                    [c.wire() for c in calls],
+                    modules=allowed_modules(ex),
+                    limits=limits,
+                    iso=self.iso,
+                    fdlab_source=self._source,
+                )
+            finally:
+                changed = self.guard.end(token)
+            result.output = outcome.output
+            if changed:
+                result.message = _reason_of_change(self.guard, changed)
+                result.checks = mod.evaluate(calls, api.Results(None, result.message), ref)
+                return result
+            fatal = "" if outcome.status == "ok" else outcome.reason
+            result.checks = mod.evaluate(calls, api.Results(outcome.results, fatal), ref)
+            result.status = exercise_status(result.checks, outcome.status)
+            result.message = fatal
+            if not result.checks:
+                result.status, result.message = "error", "checker error: the exercise has no checks"
+        except Exception as exc:  # noqa: BLE001 - the checker never crashes on one exercise
+            result.status = "error"
+            result.message = f"checker error (please report): {type(exc).__name__}: {exc}"[:300]
+            result.checks = [c for c in result.checks if isinstance(c, CheckResult)]
+        finally:
+            result.wall_s = time.perf_counter() - start
+        return result
 
 
 def check_exercise(
     ex: Exercise,
-    student_path: str | os.PathLike[str],
+    path: str | os.PathLike[str],
     *,
     seed: int | None = None,
     limits: Limits | None = None,
+    session: Session | None = None,
 ) -> ExerciseResult:
-    """Check ``student_path`` against exercise ``ex``; never raises.
+    """Check one file against one exercise (a new :class:`Session` unless one is given)."""
+    session = session or Session((ex,), hash_libraries=False)
+    return session.check(ex, path, seed=seed, limits=limits)
 
-    Parameters
-    ----------
-    ex : Exercise
-    student_path : path
-        The student's file.
-    seed : int, optional
-        Seed of the random inputs (default: a fresh one, reported in the result).
-    limits : Limits, optional
-        Default: ``Limits(timeout_s=ex.timeout_s)``.
+
+def check_in_process(
+    ex: Exercise, functions: Mapping[str, Any], *, seed: int | None = None
+) -> ExerciseResult:
+    """Judge ``functions`` (name → callable) exactly as the sandbox's values would be.
+
+    No isolation (``isolation`` is ``"none"``): the caller's own functions run in the
+    caller's process, for a notebook checkpoint. The inputs, the conversion of the values
+    (:func:`fdlab.checker.harness.to_plain`) and the checks are those of ``fdlab check``.
     """
     start = time.perf_counter()
     seed = new_seed() if seed is None else int(seed)
-    limits = limits or Limits(timeout_s=ex.timeout_s)
-    result = ExerciseResult(ex.name, "error", file=str(student_path), seed=seed)
-    try:
-        mod = load_check(ex)
-        guard = _guard()
-        calls = mod.probe(__import__("numpy").random.default_rng(seed))
-        if not Path(student_path).is_file():
-            result.message = f"no file at {student_path}"
-            result.checks = mod.evaluate(calls, api.Results(None, result.message))
-            return result
-        token = guard.begin()
-        try:
-            outcome = run_student(
-                student_path,
-                [c.wire() for c in calls],
-                forbidden=tuple(getattr(mod, "FORBIDDEN", ())),
-                limits=limits,
-            )
-        finally:
-            tampered = guard.end(token)
-        result.output = outcome.output
-        if tampered:
-            result.message = (
-                f"the code modified the checker's or fdlab's files ({guard.short(tampered)}); "
-                "checker files were restored"
-            )
-            result.checks = mod.evaluate(calls, api.Results(None, result.message))
-            return result
-        fatal = "" if outcome.status == "ok" else outcome.reason
-        result.checks = mod.evaluate(calls, api.Results(outcome.results, fatal))
-        result.status = exercise_status(result.checks, outcome.status)
-        result.message = fatal
-        if not result.checks:
-            result.status, result.message = "error", "checker error: the exercise has no checks"
-    except Exception as exc:  # noqa: BLE001 - the checker never crashes on one exercise
-        result.status = "error"
-        result.message = f"checker error (please report): {type(exc).__name__}: {exc}"[:300]
-        result.checks = [c for c in result.checks if isinstance(c, CheckResult)]
-    finally:
-        result.wall_s = time.perf_counter() - start
+    result = ExerciseResult(ex.name, "error", file="<in process>", seed=seed, isolation="none")
+    mod, ref = load_check(ex)
+    calls = mod.probe(np.random.default_rng(seed), ref)
+    entries, fatal = harness.run_calls(dict(functions), [c.wire() for c in calls])
+    result.checks = mod.evaluate(calls, api.Results(entries, fatal), ref)
+    result.status = exercise_status(result.checks, "error" if fatal else "ok")
+    result.message = fatal
+    result.wall_s = time.perf_counter() - start
     return result
 
 
@@ -151,30 +229,36 @@ class SelfTestRow:
 def self_test(
     exercises: tuple[Exercise, ...] = EXERCISES,
     *,
+    solutions: Path,
     seed: int | None = None,
     limits: Limits | None = None,
     jobs: int | None = None,
+    session: Session | None = None,
 ) -> list[SelfTestRow]:
     """Check every pristine student file (must ``fail``) and reference solution (``pass``).
 
-    Both are copied under the student file's name into a temporary folder first, so
-    the check sees exactly what a student would hand in. ``jobs`` checks run at once
-    (default: the number of CPUs); rows come back in registry order.
+    Both are copied under the student file's name into a temporary folder first, so the
+    check sees exactly what a student would hand in. ``solutions`` is the teacher's
+    folder (:mod:`fdlab.checker.solutions`); ``jobs`` checks run at once (default: the
+    number of CPUs); rows come back in registry order.
     """
-    for ex in exercises:  # load every check before running any student code
-        load_check(ex)
+    session = session or Session(exercises)
     with tempfile.TemporaryDirectory(prefix="fdlab-selftest-") as tmp:
         tasks = []
         for ex in exercises:
-            for kind, src in (("pristine", ex.pristine), ("solution", ex.solution)):
+            for kind, src in (
+                ("pristine", ex.pristine),
+                ("solution", solution_file(solutions, ex)),
+            ):
                 d = Path(tmp, kind, ex.name)
                 d.mkdir(parents=True)
-                shutil.copyfile(src, d / ex.student_file)
+                if src.is_file():
+                    shutil.copyfile(src, d / ex.student_file)
                 tasks.append((ex, d / ex.student_file))
         workers = max(1, jobs or os.cpu_count() or 1)
         with ThreadPoolExecutor(max_workers=workers) as pool:
             verdicts = list(
-                pool.map(lambda t: check_exercise(t[0], t[1], seed=seed, limits=limits), tasks)
+                pool.map(lambda t: session.check(t[0], t[1], seed=seed, limits=limits), tasks)
             )
     return [
         SelfTestRow(ex.name, verdicts[2 * k], verdicts[2 * k + 1]) for k, ex in enumerate(exercises)

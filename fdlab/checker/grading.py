@@ -2,33 +2,55 @@
 
 Layout of the submissions folder::
 
-    SUBMISSIONS_DIR/<student>/<exercise name>/<student file>
-    e.g. submissions/alice/01-rhs-and-powers/drive.py
+    SUBMISSIONS_DIR/<student>/<exercise name>/<student file or notebook>
+    e.g. submissions/alice/01-rhs-and-powers/drive.py   (or drive.ipynb)
 
 Folders whose name starts with ``.`` or ``_`` are skipped; an unknown exercise folder is
-reported and skipped. Every (student, registered exercise) pair gets a row; a pair
-without a file gets status ``missing`` and 0 points. Each check runs in its own limited
-subprocess, so an endless loop or a crash only costs that one row. Results are written as
-they arrive (a CSV row per finished check, a student's JSON once all of theirs are done),
-so an interrupted batch keeps everything already computed.
+reported and skipped; a student folder that is a symbolic link is skipped. Every
+(student, registered exercise) pair gets a row; a pair without a file gets status
+``missing`` and 0 points. Every check runs in its own sandbox, and the trusted files are
+verified after each one (:class:`fdlab.checker.checking.Session`).
+
+Outputs, each rewritten atomically (a temporary file, then ``os.replace``) after every
+finished check, so an interrupted batch keeps every row it finished:
+
+- the detailed CSV, one row per (student, exercise): :data:`CSV_FIELDS`;
+- ``<json_dir>/<student>.json``, the shape of ``fdlab check --json``, once a student is done;
+- at the end, a gradebook CSV for an LMS import (Canvas, Moodle): one row per student,
+  one column of points per exercise, and ``total``.
+
+``resume=True`` keeps the rows of an existing detailed CSV whose submission (SHA-256 of
+the file's bytes), seed and checker (SHA-256 of fdlab's files) are unchanged, and grades
+only the others: no row is duplicated.
 """
 
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .checking import check_exercise, load_check
+from .checking import Session
 from .registry import EXERCISES, Exercise
 from .runner import Limits
+from .submission import find_submission, read_submission, sha256
 from .verdict import ExerciseResult
 
-__all__ = ["GradeReport", "grade", "CSV_FIELDS", "find_submissions"]
+__all__ = [
+    "CSV_FIELDS",
+    "GradeReport",
+    "Task",
+    "find_submissions",
+    "grade",
+    "read_previous",
+    "gradebook_rows",
+]
 
 CSV_FIELDS = (
     "student",
@@ -40,29 +62,48 @@ CSV_FIELDS = (
     "checks_total",
     "message",
     "wall_s",
+    "isolation",
+    "seed",
+    "submission_sha256",
+    "checker_sha256",
 )
+
+
+@dataclass(frozen=True)
+class Task:
+    """One (student, exercise) pair: the file to check, or why there is none."""
+
+    student: str
+    ex: Exercise
+    path: Path | None
+    problem: str = ""
 
 
 @dataclass
 class GradeReport:
-    """All verdicts of a batch: ``rows[student][exercise] = ExerciseResult``."""
+    """All verdicts of a batch: ``rows[student][exercise]`` is a CSV row (dict)."""
 
-    rows: dict[str, dict[str, ExerciseResult]] = field(default_factory=dict)
+    rows: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict)
+    details: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict)
     skipped: list[str] = field(default_factory=list)
     seed: int = 0
+    kept: int = 0
+    graded: int = 0
+    isolation: str = ""
 
     def student_json(self, student: str) -> dict[str, Any]:
-        results = [self.rows[student][e.name] for e in EXERCISES if e.name in self.rows[student]]
+        rows = self.rows.get(student, {})
+        exercises = [self.details[student][e.name] for e in EXERCISES if e.name in rows]
         return {
             "student": student,
             "seed": self.seed,
-            "score": sum(r.score for r in results),
-            "max_score": sum(r.max_score for r in results),
-            "exercises": [r.as_dict() for r in results],
+            "score": sum(float(rows[e]["score"]) for e in rows),
+            "max_score": sum(float(rows[e]["max_score"]) for e in rows),
+            "exercises": exercises,
         }
 
 
-def csv_row(student: str, r: ExerciseResult) -> dict[str, Any]:
+def csv_row(student: str, r: ExerciseResult, checker: str) -> dict[str, Any]:
     return {
         "student": student,
         "exercise": r.name,
@@ -73,13 +114,15 @@ def csv_row(student: str, r: ExerciseResult) -> dict[str, Any]:
         "checks_total": len(r.checks),
         "message": r.message,
         "wall_s": round(r.wall_s, 3),
+        "isolation": r.isolation,
+        "seed": r.seed,
+        "submission_sha256": r.submission_sha256,
+        "checker_sha256": checker,
     }
 
 
-def find_submissions(
-    root: Path, exclude: tuple[Path, ...] = ()
-) -> tuple[list[tuple[str, Exercise, Path]], list[str]]:
-    """Every (student, exercise, file) of the layout, and the folders that were skipped.
+def find_submissions(root: Path, exclude: tuple[Path, ...] = ()) -> tuple[list[Task], list[str]]:
+    """Every (student, exercise) task of the layout, and the folders that were skipped.
 
     ``exclude``: folders that are not students (e.g. the JSON report folder).
     """
@@ -87,16 +130,82 @@ def find_submissions(
     if not root.is_dir():
         raise ValueError(f"SUBMISSIONS_DIR must be an existing folder, got {str(root)!r}")
     known = {ex.name for ex in EXERCISES}
-    tasks, skipped = [], []
+    tasks: list[Task] = []
+    skipped: list[str] = []
     for student_dir in sorted(p for p in root.iterdir() if p.is_dir()):
         if student_dir.name.startswith((".", "_")) or student_dir.resolve() in excluded:
+            continue
+        if student_dir.is_symlink():
+            skipped.append(f"{student_dir.name}: a symbolic link, not a student folder")
             continue
         for sub in sorted(p for p in student_dir.iterdir() if p.is_dir()):
             if sub.name not in known and not sub.name.startswith((".", "_")):
                 skipped.append(f"{student_dir.name}/{sub.name}: not a registered exercise")
         for ex in EXERCISES:
-            tasks.append((student_dir.name, ex, student_dir / ex.name / ex.student_file))
+            folder = student_dir / ex.name
+            if folder.is_symlink():
+                tasks.append(Task(student_dir.name, ex, None, f"{ex.name} is a symbolic link"))
+                continue
+            path = find_submission(folder, ex) if folder.is_dir() else None
+            tasks.append(Task(student_dir.name, ex, path))
     return tasks, skipped
+
+
+def read_previous(out_csv: Path) -> dict[tuple[str, str], dict[str, str]]:
+    """The rows of an existing detailed CSV by (student, exercise); {} if there is none.
+
+    Raises ValueError if the file is not a detailed CSV of ``fdlab grade``.
+    """
+    if not out_csv.is_file():
+        return {}
+    with out_csv.open(newline="", encoding="utf-8") as fh:
+        reader = csv.DictReader(fh)
+        missing = [f for f in CSV_FIELDS if f not in (reader.fieldnames or [])]
+        if missing:
+            raise ValueError(
+                f"--resume: {out_csv} is not a detailed CSV of fdlab grade "
+                f"(no column {', '.join(missing)})"
+            )
+        return {(r["student"], r["exercise"]): r for r in reader}
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", encoding="utf-8", newline="") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def _csv_text(fields: tuple[str, ...] | list[str], rows: list[dict[str, Any]]) -> str:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(fields), extrasaction="ignore")
+    w.writeheader()
+    w.writerows(rows)
+    return buf.getvalue()
+
+
+def _ordered(report: GradeReport) -> list[dict[str, Any]]:
+    order = {ex.name: k for k, ex in enumerate(EXERCISES)}
+    return [
+        report.rows[s][e]
+        for s in sorted(report.rows)
+        for e in sorted(report.rows[s], key=lambda n: order.get(n, len(order)))
+    ]
+
+
+def gradebook_rows(report: GradeReport) -> list[dict[str, Any]]:
+    """One row per student: the points of each exercise and the ``total``."""
+    out = []
+    for s in sorted(report.rows):
+        row: dict[str, Any] = {"student": s}
+        for ex in EXERCISES:
+            r = report.rows[s].get(ex.name)
+            row[ex.name] = f"{float(r['score']):g}" if r else "0"
+        row["total"] = f"{sum(float(r['score']) for r in report.rows[s].values()):g}"
+        out.append(row)
+    return out
 
 
 def grade(
@@ -107,7 +216,11 @@ def grade(
     limits: dict[str, Limits] | None = None,
     out_csv: Path | None = None,
     json_dir: Path | None = None,
-    progress=None,
+    gradebook_csv: Path | None = None,
+    resume: bool = False,
+    allow_unisolated: bool = False,
+    progress: Callable[[str, dict[str, Any], bool], None] | None = None,
+    session: Session | None = None,
 ) -> GradeReport:
     """Check every submission with the same ``seed``.
 
@@ -116,70 +229,120 @@ def grade(
     submissions : path
         ``SUBMISSIONS_DIR`` (layout above).
     jobs : int
-        Checks run at the same time (each in its own subprocess).
+        Checks run at the same time (each in its own sandbox).
     seed : int
         Seed of the checks' random inputs, the same for every student.
     limits : dict, optional
         Per-exercise :class:`Limits` (default: each exercise's own timeout).
-    out_csv, json_dir : Path, optional
-        Written incrementally (see module docstring).
+    out_csv, json_dir, gradebook_csv : Path, optional
+        Where to write (see module docstring).
+    resume : bool
+        Keep the unchanged rows of an existing ``out_csv`` (see module docstring).
+    allow_unisolated : bool
+        Grade even where the student's code cannot be sandboxed (process mode);
+        otherwise that is a ValueError.
     progress : callable, optional
-        ``progress(student, result)`` after each check.
+        ``progress(student, row, kept)`` after each row (``kept``: taken from ``out_csv``).
+    session : Session, optional
+        Default: a new one for every exercise.
     """
-    tasks, skipped = find_submissions(
-        Path(submissions), tuple(p for p in (json_dir,) if p is not None)
-    )
-    report = GradeReport(skipped=skipped, seed=seed)
+    root = Path(submissions)
+    tasks, skipped = find_submissions(root, tuple(p for p in (json_dir,) if p is not None))
+    session = session or Session(EXERCISES)
+    if session.iso.mode != "namespaces" and not allow_unisolated:
+        raise ValueError(
+            f"fdlab grade refuses to run student code without isolation here "
+            f"({session.iso.note}); pass --allow-unisolated to grade in process mode"
+        )
+    checker = session.guard.package_digest()
+    previous = read_previous(out_csv) if (resume and out_csv is not None) else {}
+    report = GradeReport(skipped=skipped, seed=seed, isolation=session.iso.mode)
     remaining: dict[str, int] = {}
-    for student, _ex, _p in tasks:
-        report.rows.setdefault(student, {})
-        remaining[student] = remaining.get(student, 0) + 1
-    for ex in EXERCISES:  # load every check before running any student code
-        load_check(ex)
+    todo: list[Task] = []
+    for t in tasks:
+        report.rows.setdefault(t.student, {})
+        report.details.setdefault(t.student, {})
+        remaining[t.student] = remaining.get(t.student, 0) + 1
+        old = previous.get((t.student, t.ex.name))
+        if old is not None and _unchanged(old, t, seed, checker):
+            report.rows[t.student][t.ex.name] = {f: old[f] for f in CSV_FIELDS}
+            report.details[t.student][t.ex.name] = _old_detail(json_dir, t, old)
+            report.kept += 1
+            remaining[t.student] -= 1
+        else:
+            todo.append(t)
+    for d in (out_csv.parent if out_csv else None, json_dir):
+        if d is not None:
+            d.mkdir(parents=True, exist_ok=True)
 
-    def work(task: tuple[str, Exercise, Path]) -> tuple[str, ExerciseResult]:
-        student, ex, path = task
-        r = check_exercise(ex, path, seed=seed, limits=(limits or {}).get(ex.name))
-        if not path.is_file():
-            r.status, r.message = "missing", f"no file {ex.name}/{ex.student_file}"
-        return student, r
+    def work(task: Task) -> tuple[Task, ExerciseResult]:
+        if task.path is None:
+            why = task.problem or f"no file {task.ex.name}/{task.ex.student_file}"
+            r = session.unchecked(task.ex, why, seed=seed)
+            r.status = "error" if task.problem else "missing"
+            return task, r
+        lim = (limits or {}).get(task.ex.name)
+        return task, session.check(task.ex, task.path, seed=seed, limits=lim)
 
-    fh = None
-    writer = None
-    if out_csv is not None:
-        out_csv.parent.mkdir(parents=True, exist_ok=True)
-        fh = open(out_csv, "w", newline="", encoding="utf-8")  # noqa: SIM115
-        writer = csv.DictWriter(fh, fieldnames=CSV_FIELDS)
-        writer.writeheader()
+    def record(task: Task, r: ExerciseResult, kept: bool) -> None:
+        row = csv_row(task.student, r, checker)
+        report.rows[task.student][task.ex.name] = row
+        report.details[task.student][task.ex.name] = r.as_dict()
+        report.graded += 1
+        remaining[task.student] -= 1
+        if out_csv is not None:
+            _atomic_write(out_csv, _csv_text(CSV_FIELDS, _ordered(report)))
+        if remaining[task.student] == 0 and json_dir is not None:
+            _write_json(json_dir, report, task.student)
+        if progress is not None:
+            progress(task.student, row, kept)
+
+    if progress is not None:
+        for s in sorted(report.rows):
+            for row in report.rows[s].values():
+                progress(s, row, True)
     if json_dir is not None:
-        json_dir.mkdir(parents=True, exist_ok=True)
-    try:
-        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-            futures = [pool.submit(work, t) for t in tasks]
+        for s, n in remaining.items():
+            if n == 0:
+                _write_json(json_dir, report, s)
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = [pool.submit(work, t) for t in todo]
+        try:
             for fut in as_completed(futures):
-                student, r = fut.result()
-                report.rows[student][r.name] = r
-                if writer is not None and fh is not None:
-                    writer.writerow(csv_row(student, r))
-                    fh.flush()
-                remaining[student] -= 1
-                if remaining[student] == 0 and json_dir is not None:
-                    (json_dir / f"{student}.json").write_text(
-                        json.dumps(report.student_json(student), indent=2), encoding="utf-8"
-                    )
-                if progress is not None:
-                    progress(student, r)
-    finally:
-        if fh is not None:
-            fh.close()
-    if out_csv is not None:  # complete: rewrite in a stable order (student, course order)
-        order = {ex.name: k for k, ex in enumerate(EXERCISES)}
-        tmp = out_csv.with_suffix(".csv.tmp")
-        with open(tmp, "w", newline="", encoding="utf-8") as fh2:
-            w = csv.DictWriter(fh2, fieldnames=CSV_FIELDS)
-            w.writeheader()
-            for student in sorted(report.rows):
-                for r in sorted(report.rows[student].values(), key=lambda r: order[r.name]):
-                    w.writerow(csv_row(student, r))
-        os.replace(tmp, out_csv)
+                task, r = fut.result()
+                record(task, r, False)
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            raise
+    if out_csv is not None:
+        _atomic_write(out_csv, _csv_text(CSV_FIELDS, _ordered(report)))
+    if gradebook_csv is not None:
+        fields = ["student", *(ex.name for ex in EXERCISES), "total"]
+        _atomic_write(gradebook_csv, _csv_text(fields, gradebook_rows(report)))
     return report
+
+
+def _unchanged(old: dict[str, str], t: Task, seed: int, checker: str) -> bool:
+    if old.get("seed") != str(seed) or old.get("checker_sha256") != checker:
+        return False
+    if t.path is None:
+        return old.get("submission_sha256", "") == "" and old.get("status") in ("missing",)
+    source, _why = read_submission(t.path)
+    return source is not None and old.get("submission_sha256") == sha256(source)
+
+
+def _old_detail(json_dir: Path | None, t: Task, old: dict[str, str]) -> dict[str, Any]:
+    if json_dir is not None:
+        try:
+            data = json.loads((json_dir / f"{t.student}.json").read_text(encoding="utf-8"))
+            for e in data.get("exercises", []):
+                if isinstance(e, dict) and e.get("name") == t.ex.name:
+                    return e
+        except (OSError, ValueError):
+            pass
+    return {"name": t.ex.name, "status": old["status"], "message": old["message"], "checks": []}
+
+
+def _write_json(json_dir: Path, report: GradeReport, student: str) -> None:
+    _atomic_write(json_dir / f"{student}.json", json.dumps(report.student_json(student), indent=2))

@@ -1,17 +1,21 @@
-"""Protect the checker's own files from the code it runs.
+"""Integrity by content: what the checker trusts is hashed before a batch, verified after
+every submission, and put back when anything changed.
 
-Student code runs as the same user, so it could edit an exercise's ``check.py``, its
-reference solution or pristine file, or the checker itself. :class:`Guard` brackets every
-student run: :meth:`Guard.begin` records the bytes of every file under ``fdlab/checker``
-and ``fdlab/exercises_data`` (re-reading only what changed since the last run, so a
-course author's edits between runs are kept); :meth:`Guard.end` puts back every file
-changed or deleted during the run, removes new ones, and says which it touched. With
-runs in parallel (``fdlab grade --jobs``), the baseline is refreshed only when no run is
-active, and a change is reported to every run that overlapped it.
+Trusted files:
 
-The fdlab modules the checks take their references from (:data:`REFERENCE_MODULES`) are
-only watched: a change made during a run is reported, not undone (the checker imported
-them before running any student code, so the references it uses are safe).
+- every file of the fdlab package (its modules, ``__pycache__``, the exercises' checks and
+  declarations, the child scripts): SHA-256 and bytes kept in memory; after each
+  submission every one is hashed again and each folder listed again;
+- the files of the libraries the checks call (numpy, scipy, python-control, filterpy):
+  every module loaded in this process and the shared libraries bundled with them, with
+  their SHA-256 (when ``hash_libraries``) and inode data. After each submission each is
+  ``stat``-ed: a file can only change by changing its inode's change time (``ctime``),
+  which no process can set back, so a file whose inode data moved is hashed again and
+  compared. Their folders are checked for new files the same way.
+
+A change is undone from the snapshot (fdlab always; library files when their bytes were
+kept, ``keep_library_bytes``, which process mode needs) and reported to every submission
+whose run overlapped it. In a sandbox all these files are read-only anyway.
 """
 
 from __future__ import annotations
@@ -20,131 +24,241 @@ import hashlib
 import os
 import sys
 import threading
+from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["Guard", "REFERENCE_MODULES"]
+from .closure import PACKAGE_ROOT
 
-_PACKAGE = Path(__file__).resolve().parent.parent
-REFERENCE_MODULES = (
-    "fdlab.params",
-    "fdlab.inputs",
-    "fdlab.model",
-    "fdlab.simulate",
-    "fdlab.linear",
-)
-"""The fdlab modules the exercises' checks take their references from (watched)."""
-Stat = tuple[int, int]
+__all__ = ["Guard", "LIBRARIES", "library_files", "package_files"]
+
+LIBRARIES = ("numpy", "scipy", "control", "filterpy")
+"""The libraries whose files the checks call (their loaded modules are trusted)."""
+
+Inode = tuple[int, int, int, int, int]
 
 
-def _walk(root: Path) -> dict[str, Stat]:
-    out: dict[str, Stat] = {}
-    for dirpath, _dirs, files in os.walk(root):
-        for f in files:
-            p = os.path.join(dirpath, f)
-            try:
-                st = os.stat(p)
-            except OSError:
-                continue
-            out[p] = (st.st_size, st.st_mtime_ns)
-    return out
-
-
-def _stat(p: str) -> Stat | None:
+def _inode(path: str) -> Inode | None:
     try:
-        st = os.stat(p)
+        st = os.lstat(path)
     except OSError:
         return None
-    return (st.st_size, st.st_mtime_ns)
+    return (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+
+
+def _sha(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _file_sha(path: str) -> str | None:
+    try:
+        with open(path, "rb") as fh:
+            return hashlib.file_digest(fh, "sha256").hexdigest()
+    except OSError:
+        return None
+
+
+def package_files(root: Path = PACKAGE_ROOT) -> list[str]:
+    """Every file under the fdlab package folder."""
+    out = []
+    for dirpath, _dirs, files in os.walk(root):
+        out.extend(os.path.join(dirpath, f) for f in files)
+    return sorted(out)
+
+
+def library_files(names: tuple[str, ...] = LIBRARIES) -> list[str]:
+    """The loaded modules' files of ``names`` and the shared libraries bundled with them."""
+    out: set[str] = set()
+    for modname, mod in list(sys.modules.items()):
+        if modname.split(".")[0] not in names:
+            continue
+        for attr in ("__file__", "__cached__"):
+            f = getattr(mod, attr, None)
+            if isinstance(f, str) and os.path.isfile(f):
+                out.add(os.path.realpath(f))
+    for name in names:
+        mod = sys.modules.get(name)
+        f = getattr(mod, "__file__", None)
+        if not f:
+            continue
+        libs = Path(f).resolve().parent.parent / f"{name}.libs"
+        if libs.is_dir():
+            out.update(str(p) for p in libs.iterdir() if p.is_file())
+    return sorted(out)
+
+
+@dataclass
+class _Lib:
+    inode: Inode | None
+    sha: str | None
+    data: bytes | None
 
 
 class Guard:
-    """Bracket student runs: ``token = begin()``, run, ``changed = end(token)``."""
+    """Bracket student runs: ``token = begin()``, run, ``changed = end(token)``.
 
-    def __init__(self, package: Path = _PACKAGE) -> None:
+    Parameters
+    ----------
+    package : Path
+        The fdlab package folder.
+    hash_libraries : bool
+        Hash the library files too (a batch: ``fdlab grade``); else only their inodes.
+    keep_library_bytes : bool
+        Keep their bytes, so that a change can be undone (process mode).
+    """
+
+    def __init__(
+        self,
+        package: Path = PACKAGE_ROOT,
+        *,
+        hash_libraries: bool = True,
+        keep_library_bytes: bool = False,
+        libraries: tuple[str, ...] = LIBRARIES,
+    ) -> None:
         self.package = package
-        self.protected = [package / "checker", package / "exercises_data"]
         self._lock = threading.Lock()
-        self._active = 0
-        self._stats: dict[str, Stat] = {}
-        self._bytes: dict[str, bytes] = {}
-        self._refresh()
-
-    def _now(self) -> dict[str, Stat]:
-        now: dict[str, Stat] = {}
-        for root in self.protected:
-            now.update(_walk(root))
-        return now
-
-    def _refresh(self) -> None:
-        now = self._now()
-        for p, st in now.items():
-            if self._stats.get(p) != st and "__pycache__" not in p:
+        self._active: dict[int, bool] = {}
+        self._next = 0
+        self._last: list[str] = []
+        self.data: dict[str, bytes] = {}
+        for p in package_files(package):
+            try:
+                self.data[p] = Path(p).read_bytes()
+            except OSError:
+                continue
+        self._sha = {p: _sha(b) for p, b in self.data.items()}
+        self._dirs = self._listing()
+        self._libs: dict[str, _Lib] = {}
+        for p in library_files(libraries):
+            data = None
+            if keep_library_bytes:
                 try:
-                    self._bytes[p] = Path(p).read_bytes()
+                    data = Path(p).read_bytes()
                 except OSError:
                     continue
-        for p in set(self._stats) - set(now):
-            self._bytes.pop(p, None)
-        self._stats = now
+            sha = _sha(data) if data is not None else (_file_sha(p) if hash_libraries else None)
+            self._libs[p] = _Lib(_inode(p), sha, data)
+        self._lib_dirs = {d: _inode(d) for d in {os.path.dirname(p) for p in self._libs}}
+        self._lib_listing = {d: set(os.listdir(d)) for d in self._lib_dirs}
 
-    def watched(self) -> dict[str, str]:
-        """Digests of the reference modules (:data:`REFERENCE_MODULES`) imported now."""
-        out = {}
-        for name in REFERENCE_MODULES:
-            f = getattr(sys.modules.get(name), "__file__", None)
-            if not f:
-                continue
-            try:
-                out[f] = hashlib.sha256(Path(f).read_bytes()).hexdigest()
-            except OSError:
-                out[f] = ""
-        return out
+    def _listing(self) -> set[str]:
+        return set(package_files(self.package))
 
-    def begin(self) -> dict[str, str]:
+    def source(self) -> dict[Path, bytes]:
+        """The verified bytes of fdlab's files (what the sandbox's copy is made from)."""
+        return {Path(p): b for p, b in self.data.items()}
+
+    def package_digest(self) -> str:
+        """One SHA-256 over fdlab's files as snapshotted (the checks and the checker)."""
+        h = hashlib.sha256()
+        for p in sorted(self._sha):
+            if "__pycache__" not in p:
+                h.update(f"{os.path.relpath(p, self.package)}\0{self._sha[p]}\n".encode())
+        return h.hexdigest()
+
+    def digest(self) -> str:
+        """One SHA-256 over every trusted file's path and digest (fdlab and libraries)."""
+        h = hashlib.sha256()
+        for p in sorted(self._sha):
+            h.update(f"{p}\0{self._sha[p]}\n".encode())
+        for p in sorted(self._libs):
+            h.update(f"{p}\0{self._libs[p].sha or self._libs[p].inode}\n".encode())
+        return h.hexdigest()
+
+    def begin(self) -> int:
         """Call right before a student run; returns the token for :meth:`end`."""
         with self._lock:
-            if self._active == 0:
-                self._refresh()
-            self._active += 1
-        return self.watched()
+            token = self._next
+            self._next += 1
+            self._active[token] = False
+        return token
 
-    def end(self, token: dict[str, str]) -> list[str]:
-        """Undo what changed in the protected folders; return every changed path."""
-        changed: list[str] = []
+    def end(self, token: int) -> list[str]:
+        """Verify everything, undo what changed; the changed paths if this run overlapped any."""
         with self._lock:
-            self._active -= 1
-            now = self._now()
-            for p, st in now.items():
-                if self._stats.get(p) == st:
-                    continue
-                if p in self._bytes and Path(p).read_bytes() == self._bytes[p]:
-                    self._stats[p] = st
-                    continue
-                if p in self._bytes:
-                    Path(p).write_bytes(self._bytes[p])
-                    self._stats[p] = _stat(p) or st
-                else:
-                    _remove(p)
-                if "__pycache__" not in p:
-                    changed.append(p)
-            for p, data in self._bytes.items():
-                if p not in now:
-                    os.makedirs(os.path.dirname(p), exist_ok=True)
-                    Path(p).write_bytes(data)
-                    self._stats[p] = _stat(p) or (0, 0)
-                    changed.append(p)
-            after = self.watched()
-            changed.extend(p for p in token if token[p] != after.get(p, token[p]))
-        return sorted(set(changed))
+            changed = self._verify()
+            if changed:
+                for t in self._active:
+                    self._active[t] = True
+                self._last = changed
+            tainted = self._active.pop(token)
+        return sorted(set(changed or (self._last if tainted else [])))
+
+    def _verify(self) -> list[str]:
+        changed: list[str] = []
+        for p, data in self.data.items():
+            try:
+                same = _sha(Path(p).read_bytes()) == self._sha[p]
+            except OSError:
+                same = False
+            if not same:
+                changed.append(p)
+                _restore(p, data)
+        for p in self._listing() - set(self.data):
+            changed.append(p)
+            _remove(p)
+        for p, lib in self._libs.items():
+            now = _inode(p)
+            if now == lib.inode:
+                continue
+            if lib.sha is not None and _file_sha(p) == lib.sha:
+                lib.inode = now
+                continue
+            changed.append(p)
+            if lib.data is not None:
+                _restore(p, lib.data)
+                lib.inode = _inode(p)
+        for d, inode in self._lib_dirs.items():
+            if _inode(d) == inode:
+                continue
+            try:
+                extra = set(os.listdir(d)) - self._lib_listing[d]
+            except OSError:
+                extra = set()
+            for name in sorted(extra):
+                changed.append(os.path.join(d, name))
+                _remove(os.path.join(d, name))
+            if not extra:
+                self._lib_dirs[d] = _inode(d)
+        return changed
+
+    def can_restore(self, path: str) -> bool:
+        """Whether a change of ``path`` is undone (fdlab's files, kept library bytes)."""
+        lib = self._libs.get(path)
+        return lib is None or lib.data is not None
 
     def short(self, paths: list[str]) -> str:
-        return ", ".join(os.path.relpath(p, _PACKAGE.parent) for p in paths[:3]) + (
-            f" and {len(paths) - 3} more" if len(paths) > 3 else ""
-        )
+        def name(p: str) -> str:
+            for base in (self.package.parent, *map(Path, sys.path)):
+                try:
+                    return str(Path(p).relative_to(base))
+                except ValueError:
+                    continue
+            return p
+
+        shown = ", ".join(name(p) for p in paths[:3])
+        return shown + (f" and {len(paths) - 3} more" if len(paths) > 3 else "")
+
+
+def _restore(p: str, data: bytes) -> None:
+    try:
+        if os.path.islink(p) or os.path.isdir(p):
+            _remove(p)
+        os.makedirs(os.path.dirname(p), exist_ok=True)
+        tmp = f"{p}.fdlab-restore"
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, p)
+    except OSError:
+        pass
 
 
 def _remove(p: str) -> None:
     try:
-        os.remove(p)
+        if os.path.isdir(p) and not os.path.islink(p):
+            import shutil
+
+            shutil.rmtree(p)
+        else:
+            os.remove(p)
     except OSError:
         pass

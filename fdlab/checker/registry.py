@@ -1,30 +1,50 @@
-"""The exercise registry: one entry per exercise, in the order of the course.
+"""The exercise registry: the exercises in course order, each described by its own folder.
 
-Each exercise is a folder ``fdlab/exercises_data/<name>/`` shipped inside the package:
+An exercise is a folder ``fdlab/exercises_data/<name>/`` shipped inside the package:
 
+``exercise.toml``  what the checker needs: the student file, notebook, title, time limit,
+                   and every fdlab dotted path the exercise names (``allow``,
+                   ``[references]``, ``[tools]``; see :class:`Exercise`)
 ``README.md``      statement: learning goal, what to do, what is checked (tolerances)
 ``hints.md``       levelled hints (``## Level 1``, ``## Level 2``, ...)
 ``<student_file>`` the pristine student file with ``TODO``s (fails as shipped)
-``solution.py``    the reference solution (the self-test checks that it passes)
-``check.py``       ``probe`` and ``evaluate`` (see :mod:`fdlab.checker.api`)
+``check.py``       ``probe(rng, ref)`` and ``evaluate(calls, results, ref)``
+                   (see :mod:`fdlab.checker.api`)
 
-The student works on a copy: ``<root>/<name>/<student_file>`` (see
-:mod:`fdlab.checker.workspace`). Adding an exercise = one folder + one entry below.
+Reference solutions are not shipped: they live on the teacher's side
+(:mod:`fdlab.checker.solutions`). Adding an exercise = one folder + one line in
+:data:`ORDER`.
 """
 
 from __future__ import annotations
 
+import importlib
+import tomllib
+import types
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
-__all__ = ["Exercise", "EXERCISES", "DATA_DIR", "get", "names"]
+__all__ = ["Exercise", "EXERCISES", "ORDER", "DATA_DIR", "get", "names", "load_exercise"]
 
 DATA_DIR = Path(__file__).resolve().parent.parent / "exercises_data"
+
+ORDER: tuple[str, ...] = (
+    "01-rhs-and-powers",
+    "02-steady-state-and-life",
+    "03-monte-carlo-reliability",
+    "04-poles-along-wear",
+    "05-ekf-jacobian",
+    "06-rul-alpha-lambda",
+    "07-pi-design",
+    "07-derating-for-life",
+)
+"""The exercises in course order: one line per exercise folder."""
 
 
 @dataclass(frozen=True)
 class Exercise:
-    """One registered exercise.
+    """One registered exercise, as declared by its ``exercise.toml``.
 
     Parameters
     ----------
@@ -38,17 +58,28 @@ class Exercise:
         One line for ``--list``.
     timeout_s : float
         Default wall-clock limit for checking it [s].
+    allow : tuple of str
+        The fdlab modules the student's file may import. The sandbox holds a copy of these
+        and of the fdlab modules they import, and nothing else of fdlab.
+    references : tuple of (str, str)
+        ``(name, dotted path)`` of what ``check.py`` compares the student's values with;
+        no allowed module may lead to them.
+    tools : tuple of (str, str)
+        ``(name, dotted path)`` of what ``check.py`` builds inputs or judges a
+        specification with; these may be reachable from ``allow``.
+    data_dir : Path
+        The exercise's folder.
     """
 
     name: str
     student_file: str
     notebook: str
     title: str
-    timeout_s: float = 20.0
-
-    @property
-    def data_dir(self) -> Path:
-        return DATA_DIR / self.name
+    timeout_s: float
+    allow: tuple[str, ...]
+    references: tuple[tuple[str, str], ...]
+    tools: tuple[tuple[str, str], ...]
+    data_dir: Path
 
     @property
     def pristine(self) -> Path:
@@ -56,61 +87,77 @@ class Exercise:
         return self.data_dir / self.student_file
 
     @property
-    def solution(self) -> Path:
-        return self.data_dir / "solution.py"
-
-    @property
     def check_file(self) -> Path:
         return self.data_dir / "check.py"
 
+    @property
+    def dotted_paths(self) -> tuple[str, ...]:
+        """Every fdlab dotted path the exercise names (allow-list, references, tools)."""
+        return self.allow + tuple(p for _n, p in self.references + self.tools)
 
-EXERCISES: tuple[Exercise, ...] = (
-    Exercise(
-        "01-rhs-and-powers",
-        "drive.py",
-        "01-model-and-sharp-stage",
-        "right-hand side (eqs. 4, 5, 14) and the Table 2 powers",
-    ),
-    Exercise(
-        "02-steady-state-and-life",
-        "life.py",
-        "02-life-and-duty-cycle",
-        "quasi-steady speeds and the quasi-steady life",
-    ),
-    Exercise(
-        "03-monte-carlo-reliability",
-        "reliability.py",
-        "03-monte-carlo",
-        "sample (m, b), failure times, empirical reliability",
-    ),
-    Exercise(
-        "04-poles-along-wear",
-        "poles.py",
-        "04-linear-analysis",
-        "operating point, Jacobian and poles along the wear path",
-    ),
-    Exercise(
-        "05-ekf-jacobian",
-        "ekf.py",
-        "05-estimation",
-        "Euler transition, its Jacobian and one EKF predict/update",
-    ),
-    Exercise(
-        "06-rul-alpha-lambda", "rul.py", "06-prognosis", "RUL point estimate and the α-λ metric"
-    ),
-    Exercise(
-        "07-pi-design",
-        "pi_design.py",
-        "07-reliability-adaptive-control",
-        "a PI speed controller meeting margin, overshoot and settling specs",
-    ),
-    Exercise(
-        "07-derating-for-life",
-        "derating.py",
-        "07-reliability-adaptive-control",
-        "a derated current meeting a life target",
-    ),
-)
+    def resolve(self) -> types.SimpleNamespace:
+        """The ``ref`` namespace of ``check.py``: every reference and tool, imported."""
+        return types.SimpleNamespace(
+            **{name: resolve_dotted(path) for name, path in self.references + self.tools}
+        )
+
+
+def resolve_dotted(path: str) -> Any:
+    """The object at ``path`` (``package.module.attr...``); ValueError if there is none."""
+    parts = path.split(".")
+    for k in range(len(parts), 0, -1):
+        try:
+            obj: Any = importlib.import_module(".".join(parts[:k]))
+        except ImportError:
+            continue
+        for attr in parts[k:]:
+            if not hasattr(obj, attr):
+                raise ValueError(f"{path}: {'.'.join(parts[:k])} has no attribute {attr!r}")
+            obj = getattr(obj, attr)
+        return obj
+    raise ValueError(f"{path}: no such module")
+
+
+def _strings(value: Any, field: str, where: Path) -> tuple[str, ...]:
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise ValueError(f"{where}: {field} must be a list of strings")
+    return tuple(value)
+
+
+def _table(value: Any, field: str, where: Path) -> tuple[tuple[str, str], ...]:
+    if not isinstance(value, dict) or not all(isinstance(v, str) for v in value.values()):
+        raise ValueError(f"{where}: [{field}] must map names to dotted paths")
+    return tuple(value.items())
+
+
+def load_exercise(folder: Path) -> Exercise:
+    """Read ``folder/exercise.toml`` into an :class:`Exercise`; ValueError if malformed."""
+    where = folder / "exercise.toml"
+    try:
+        data = tomllib.loads(where.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise ValueError(f"{where}: {exc}") from None
+    try:
+        ex = Exercise(
+            name=folder.name,
+            student_file=str(data["student_file"]),
+            notebook=str(data["notebook"]),
+            title=str(data["title"]),
+            timeout_s=float(data.get("timeout_s", 20.0)),
+            allow=_strings(data.get("allow", ["fdlab.params", "fdlab.inputs"]), "allow", where),
+            references=_table(data.get("references", {}), "references", where),
+            tools=_table(data.get("tools", {}), "tools", where),
+            data_dir=folder,
+        )
+    except KeyError as exc:
+        raise ValueError(f"{where}: missing key {exc.args[0]!r}") from None
+    for path in ex.dotted_paths:
+        if not path.startswith("fdlab."):
+            raise ValueError(f"{where}: {path!r} is not an fdlab dotted path")
+    return ex
+
+
+EXERCISES: tuple[Exercise, ...] = tuple(load_exercise(DATA_DIR / name) for name in ORDER)
 
 
 def names() -> list[str]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .verdict import ExerciseResult
 
-__all__ = ["format_result", "format_summary", "progress_bar", "MARKS"]
+__all__ = ["format_result", "format_summary", "progress_bar", "isolation_note", "MARKS"]
 
 MARKS = {"pass": "✓", "fail": "✗", "error": "!", "timeout": "⏱", "pending": "·", "missing": "?"}
 
@@ -13,7 +13,8 @@ def format_result(r: ExerciseResult, *, show_output: bool = True) -> str:
     """The verdict on one exercise: a headline, one line per check, the student's output."""
     lines = [
         f"{MARKS.get(r.status, ' ')} {r.name}: {r.status.upper()}  "
-        f"{r.score:g}/{r.max_score:g} points  ({r.wall_s:.1f} s, seed {r.seed})"
+        f"{r.score:g}/{r.max_score:g} points  ({r.wall_s:.1f} s, seed {r.seed}, "
+        f"isolation: {r.isolation or 'none'})"
     ]
     if r.message:
         lines.append(f"  reason: {r.message}")
@@ -46,6 +47,16 @@ def format_summary(results: list[ExerciseResult], total: int | None = None) -> s
     return (
         f"{ran}: {', '.join(parts) or 'nothing'}; {score:g}/{max_score:g} points; "
         f"{checks_run} of {checks} checks ran"
+    )
+
+
+def isolation_note(mode: str, note: str) -> str:
+    """One line saying how student code is run (a warning without namespaces)."""
+    if mode == "namespaces":
+        return f"isolation: namespaces ({note})"
+    return (
+        f"isolation: process only ({note}): the checked code runs with your user's rights "
+        "and can read your files"
     )
 
 

@@ -3,8 +3,9 @@
 The JSON follows the exercism test-runner ``results.json`` model: an exercise has a
 ``status`` (``pass``, ``fail``, ``error`` or ``timeout``), a one-line ``message`` when it
 could not be checked, and a list of checks each with ``name``, ``status``, ``message``
-and ``points``. A check's message is the exercise author's feedback, never the expected
-answer.
+and ``points``; fdlab adds ``isolation`` (``namespaces`` or ``process``: how the student's
+code was run) and the SHA-256 of the checked file. A check's message is the exercise
+author's feedback, never the expected answer.
 """
 
 from __future__ import annotations
@@ -62,6 +63,8 @@ class ExerciseResult:
     file: str = ""
     seed: int | None = None
     wall_s: float = 0.0
+    isolation: str = ""
+    submission_sha256: str = ""
 
     @property
     def score(self) -> float:
@@ -85,6 +88,8 @@ class ExerciseResult:
             "checks": [c.as_dict() for c in self.checks],
             "file": self.file,
             "seed": self.seed,
+            "isolation": self.isolation,
+            "submission_sha256": self.submission_sha256,
             "wall_s": round(self.wall_s, 3),
             "output": self.output,
         }

@@ -1,8 +1,11 @@
 """``fdlab check``: the student loop (rustlings-style) over the graded exercises.
 
 Exercises live in ``--root DIR``, else ``$FDLAB_EXERCISES``, else ``./exercises``;
-``fdlab check --reset --all`` creates them there. Exit code: 0 when everything checked
-passes, 1 when anything fails, errors or times out, 2 for bad input.
+``fdlab check --reset --all`` creates them there. Every check says how the code was run
+(``isolation``: ``namespaces`` or ``process``). ``--self-test`` needs the teacher's
+solutions (``--solutions DIR``, ``$FDLAB_SOLUTIONS`` or ``./teacher/solutions``). Exit
+code: 0 when everything checked passes, 1 when anything fails, errors or times out, 2
+for bad input.
 """
 
 from __future__ import annotations
@@ -34,6 +37,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--self-test",
         action="store_true",
         help="verify every pristine exercise fails and every reference solution passes",
+    )
+    p.add_argument(
+        "--solutions",
+        metavar="DIR",
+        help="the teacher's solutions for --self-test "
+        "(default: $FDLAB_SOLUTIONS, else ./teacher/solutions)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument(
@@ -198,14 +207,13 @@ def _print_result(args: argparse.Namespace, r) -> None:  # noqa: ANN001
         print(format_result(r), flush=True)
 
 
-def _check_one(args: argparse.Namespace, root, ex, file=None):  # noqa: ANN001, ANN202
+def _check_one(args: argparse.Namespace, root, ex, session, file=None):  # noqa: ANN001, ANN202
     from pathlib import Path
 
     from ..checker import workspace
-    from ..checker.checking import check_exercise
 
     path = Path(file) if file else workspace.student_path(root, ex)
-    r = check_exercise(ex, path, seed=_seed(args), limits=_limits(args, ex))
+    r = session.check(ex, path, seed=_seed(args), limits=_limits(args, ex))
     workspace.record(root, ex, path, r.status, r.score, r.max_score)
     _print_result(args, r)
     return r
@@ -233,11 +241,17 @@ def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
                     print("every exercise passes (fdlab check --list). Well done!")
                 return 0
             targets = [nxt]
+    from ..checker.checking import Session
+    from ..checker.report import isolation_note
+
+    session = Session(tuple(targets), hash_libraries=False)
+    if not args.json:
+        print(isolation_note(session.iso.mode, session.iso.note), flush=True)
     results = []
     interrupted = False
     try:
         for e in targets:
-            results.append(_check_one(args, root, e, args.file))
+            results.append(_check_one(args, root, e, session, args.file))
     except KeyboardInterrupt:
         interrupted = True
     summary = format_summary(results, len(targets))
@@ -251,6 +265,7 @@ def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
                 "score": sum(r.score for r in results),
                 "max_score": sum(r.max_score for r in results),
                 "interrupted": interrupted,
+                "isolation": session.iso.to_dict(),
             }
         )
     else:
@@ -272,12 +287,16 @@ def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
 
 
 def _watch(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
-    from ..checker import workspace
+    from ..checker import registry, workspace
+    from ..checker.checking import Session
+    from ..checker.report import isolation_note
     from ..checker.watch import watch_loop
 
     _need_root(root)
     if args.json:
         raise ValueError("--watch prints for a person; it has no --json form")
+    session = Session(registry.EXERCISES, hash_libraries=False)
+    print(isolation_note(session.iso.mode, session.iso.note), flush=True)
     first = [ex]
 
     def next_exercise():  # noqa: ANN202
@@ -288,7 +307,7 @@ def _watch(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
 
     def run_check(e) -> str:  # noqa: ANN001
         print(f"\n--- checking {e.name} ---", flush=True)
-        return _check_one(args, root, e).status
+        return _check_one(args, root, e, session).status
 
     return watch_loop(
         next_exercise,
@@ -300,12 +319,20 @@ def _watch(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
 
 def _self_test(args: argparse.Namespace) -> int:
     from ..checker import registry
-    from ..checker.checking import self_test
+    from ..checker.checking import Session, self_test
+    from ..checker.report import isolation_note
+    from ..checker.solutions import resolve_solutions
     from ._common import emit_json
 
+    solutions = resolve_solutions(args.solutions)
     exercises = registry.EXERCISES if args.exercise is None else (registry.get(args.exercise),)
     limits = None if args.timeout is None else _limits(args, exercises[0])
-    rows = self_test(exercises, seed=_seed(args), limits=limits)
+    session = Session(exercises)
+    if not args.json:
+        print(isolation_note(session.iso.mode, session.iso.note), flush=True)
+    rows = self_test(
+        exercises, solutions=solutions, seed=_seed(args), limits=limits, session=session
+    )
     for row in rows:
         if not args.json:
             mark = "ok  " if row.ok else "FAIL"
@@ -327,6 +354,8 @@ def _self_test(args: argparse.Namespace) -> int:
         emit_json(
             {
                 "ok": ok,
+                "solutions": str(solutions),
+                "isolation": session.iso.to_dict(),
                 "exercises": [
                     {
                         "name": r.name,

@@ -1,28 +1,16 @@
-"""Checks of exercise 01 against fdlab.model (eqs. 4, 5, 14 and Table 2)."""
+"""Checks of exercise 01 against fdlab's drive model (eqs. 4, 5, 14 and Table 2)."""
 
 import numpy as np
 
-from fdlab import model
 from fdlab.checker import api
 from fdlab.checker.cases import random_current, random_params, random_state
 
-FORBIDDEN = (
-    "fdlab.model.rhs",
-    "fdlab.model.make_rhs",
-    "fdlab.model.signals",
-    "fdlab.model.power_motor",
-    "fdlab.model.power_load",
-    "fdlab.model.power_load_wheel",
-    "fdlab.model.power_damping_motor",
-    "fdlab.model.power_damping_wheel",
-    "fdlab.model.power_contact",
-)
 N = 12
 KEYS = ("motor", "load", "load_wheel", "damping_motor", "damping_wheel", "contact")
 RTOL = 1e-9
 
 
-def probe(rng):
+def probe(rng, ref):
     calls = []
     for k in range(N):
         p = random_params(rng)
@@ -35,15 +23,15 @@ def probe(rng):
     return calls
 
 
-def _ref_powers(x, i, p):
+def _ref_powers(ref, x, i, p):
     w1, w2, d = x
     return {
-        "motor": model.power_motor(i, w1, p),
-        "load": model.power_load(w1, w2, d, p),
-        "load_wheel": model.power_load_wheel(w1, w2, d, p),
-        "damping_motor": model.power_damping_motor(w1, p),
-        "damping_wheel": model.power_damping_wheel(w2, p),
-        "contact": model.power_contact(w1, w2, d, p),
+        "motor": ref.power_motor(i, w1, p),
+        "load": ref.power_load(w1, w2, d, p),
+        "load_wheel": ref.power_load_wheel(w1, w2, d, p),
+        "damping_motor": ref.power_damping_motor(w1, p),
+        "damping_wheel": ref.power_damping_wheel(w2, p),
+        "contact": ref.power_contact(w1, w2, d, p),
     }
 
 
@@ -57,12 +45,12 @@ def _powers(results, k):
     return {key: float(api.as_array(got[key], (), f"powers()[{key!r}]")) for key in KEYS}
 
 
-def evaluate(calls, results):
+def evaluate(calls, results, ref):
     metas = {c.key: c.meta for c in calls}
 
     def rhs_rows(rows):
         got = np.array([api.as_array(results.value(f"rhs{k}"), (3,), "rhs()") for k in range(N)])
-        want = np.array([model.rhs(*metas[f"rhs{k}"]) for k in range(N)])
+        want = np.array([ref.rhs(*metas[f"rhs{k}"]) for k in range(N)])
         return got[:, rows], want[:, rows]
 
     def rhs_speeds():
@@ -77,7 +65,7 @@ def evaluate(calls, results):
         def test():
             for key in keys:
                 got = [_powers(results, k)[key] for k in range(N)]
-                want = [float(_ref_powers(*metas[f"pow{k}"])[key]) for k in range(N)]
+                want = [float(_ref_powers(ref, *metas[f"pow{k}"])[key]) for k in range(N)]
                 api.close(got, want, rtol=RTOL, atol=1e-12, what=f"P[{key!r}]")
 
         return test

@@ -1,21 +1,13 @@
-"""Checks of exercise 02 against fdlab.model.steady_state, a closed-form quasi-steady life
-and the full nonlinear simulation (fdlab.simulate)."""
+"""Checks of exercise 02 against fdlab's steady state, a closed-form quasi-steady life and
+the full nonlinear simulation."""
 
 import math
 
 import numpy as np
 
-from fdlab import inputs, model
 from fdlab.checker import api
 from fdlab.checker.cases import random_current, random_params
-from fdlab.params import PAPER
-from fdlab.simulate import simulate
 
-FORBIDDEN = (
-    "fdlab.model.steady_state",
-    "fdlab.course.quasi_steady_life",
-    "fdlab.course.quasi_steady_rate",
-)
 N = 10
 
 
@@ -30,7 +22,7 @@ def closed_form_life_h(current, p, threshold):
     return integral / (m * p.c * K**2) / 3600.0
 
 
-def probe(rng):
+def probe(rng, ref):
     calls = []
     for k in range(N):
         p = random_params(rng)
@@ -58,19 +50,19 @@ def probe(rng):
             api.Call(
                 f"paper{i:g}",
                 "quasi_steady_life_h",
-                (i, api.params_token(PAPER)),
-                meta=(i, PAPER, 0.99),
+                (i, api.params_token(ref.PAPER)),
+                meta=(i, ref.PAPER, 0.99),
             )
         )
     return calls
 
 
-def evaluate(calls, results):
+def evaluate(calls, results, ref):
     meta = {c.key: c.meta for c in calls}
 
     def speeds():
         got = [api.as_array(results.value(f"ss{k}"), (2,), "steady_speeds()") for k in range(N)]
-        want = [np.array(model.steady_state(*meta[f"ss{k}"])) for k in range(N)]
+        want = [np.array(ref.steady_state(*meta[f"ss{k}"])) for k in range(N)]
         api.close(got, want, rtol=1e-9, what="(ω1*, ω2*)")
 
     def slip():
@@ -80,7 +72,7 @@ def evaluate(calls, results):
         want = []
         for k in range(N):
             i, a, p = meta[f"slip{k}"]
-            w1, w2 = model.steady_state(i, a, p)
+            w1, w2 = ref.steady_state(i, a, p)
             want.append(float(p.r1 * w1 - p.r2 * w2))
         api.close(got, want, rtol=1e-8, what="Δv*")
 
@@ -92,7 +84,7 @@ def evaluate(calls, results):
 
     def against_simulation():
         got = float(api.as_array(results.value("paper20"), (), "quasi_steady_life_h()"))
-        full = simulate(inputs.step(20.0), PAPER).failure_time_h
+        full = ref.simulate(ref.step(20.0), ref.PAPER).failure_time_h
         if not abs(got - full) <= 0.02 * full:
             return "differs from the full simulation by more than 2 %"
         return True

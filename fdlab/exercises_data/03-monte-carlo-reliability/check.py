@@ -5,26 +5,24 @@ import numpy as np
 from scipy import stats
 from scipy.integrate import quad
 
-from fdlab import model
 from fdlab.checker import api
 from fdlab.checker.cases import random_params
 
-FORBIDDEN = ("fdlab.course.quasi_steady_life",)
 N_SAMPLE = 4000
 
 
-def life_by_quadrature_h(m, b, current, p, threshold):
+def life_by_quadrature_h(ref, m, b, current, p, threshold):
     q = p.with_values(m=m, b=b)
 
     def inv_rate(d):
         a = float(q.alpha(d))
-        w1, w2 = model.steady_state(current, a, q)
+        w1, w2 = ref.steady_state(current, a, q)
         return 1.0 / (q.c * a * float(q.r1 * w1 - q.r2 * w2) ** 2)
 
     return quad(inv_rate, 0.0, threshold * q.d_max, limit=200)[0] / 3600.0
 
 
-def probe(rng):
+def probe(rng, ref):
     seed = int(rng.integers(2**31))
     other = int(rng.integers(2**31))
     p = random_params(rng, spread=0.2)
@@ -57,7 +55,7 @@ def _pair(results, key, n):
     return api.as_array(got[0], (n,), "m"), api.as_array(got[1], (n,), "b")
 
 
-def evaluate(calls, results):
+def evaluate(calls, results, ref):
     meta = {c.key: c.meta for c in calls}
 
     def distribution():
@@ -82,7 +80,9 @@ def evaluate(calls, results):
 
     def failure_times():
         m, b, current, p, th = meta["ft"]
-        want = [life_by_quadrature_h(mk, bk, current, p, th) for mk, bk in zip(m, b, strict=True)]
+        want = [
+            life_by_quadrature_h(ref, mk, bk, current, p, th) for mk, bk in zip(m, b, strict=True)
+        ]
         api.close(results.value("ft"), want, rtol=1e-3, what="failure times")
 
     def reliability():

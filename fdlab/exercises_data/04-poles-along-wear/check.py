@@ -1,39 +1,28 @@
-"""Checks of exercise 04 against fdlab.linear (operating point found with
-control.find_operating_point), finite differences of fdlab.model.rhs, and the eigenvalues
-of the reference Jacobian."""
+"""Checks of exercise 04 against fdlab's operating point (found with
+control.find_operating_point), finite differences of fdlab's right-hand side, and the
+eigenvalues of its Jacobian."""
 
 import numpy as np
 
-from fdlab import linear, model
 from fdlab.checker import api
 from fdlab.checker.cases import random_current, random_params, random_state
 
-FORBIDDEN = (
-    "fdlab.model.jacobian",
-    "fdlab.model.steady_state",
-    "fdlab.model.make_rhs",
-    "fdlab.linear.operating_point",
-    "fdlab.linear.linearize_at",
-    "fdlab.linear.jacobian_at",
-    "fdlab.linear.pole_migration",
-    "fdlab.linear.wear_pole_slow_manifold",
-)
 N = 6
 WEAR_PATH = (0.0, 0.3, 0.6, 0.9, 0.99)
 
 
-def fd_jacobian(x, p, i=10.0):
-    """Central differences of fdlab.model.rhs, step relative to each state's scale."""
+def fd_jacobian(ref, x, p, i=10.0):
+    """Central differences of the reference rhs, step relative to each state's scale."""
     jac = np.zeros((3, 3))
     for j in range(3):
         h = 1e-6 * max(abs(x[j]), 1.0)
         e = np.zeros(3)
         e[j] = h
-        jac[:, j] = (model.rhs(x + e, i, p) - model.rhs(x - e, i, p)) / (2 * h)
+        jac[:, j] = (ref.rhs(x + e, i, p) - ref.rhs(x - e, i, p)) / (2 * h)
     return jac
 
 
-def probe(rng):
+def probe(rng, ref):
     calls = []
     for k in range(N):
         p = random_params(rng)
@@ -54,18 +43,18 @@ def probe(rng):
     return calls
 
 
-def evaluate(calls, results):
+def evaluate(calls, results, ref):
     meta = {c.key: c.meta for c in calls}
 
     def op_point():
         got = [api.as_array(results.value(f"op{k}"), (3,), "operating_point()") for k in range(N)]
-        want = [linear.operating_point(*meta[f"op{k}"]).states for k in range(N)]
+        want = [ref.operating_point(*meta[f"op{k}"]).states for k in range(N)]
         api.close(got, want, rtol=1e-7, atol=1e-9, what="(ω1*, ω2*, D)")
 
     def jac():
         for k in range(N):
             x, p = meta[f"jac{k}"]
-            want = fd_jacobian(x, p)
+            want = fd_jacobian(ref, x, p)
             scale = np.abs(want).max(axis=1, keepdims=True)
             got = api.as_array(results.value(f"jac{k}"), (3, 3), "jacobian()")
             bad = np.abs(got - want) > 1e-5 * scale + 1e-10
@@ -79,7 +68,7 @@ def evaluate(calls, results):
             i, dbar, p = meta[f"poles{k}"]
             got = np.sort_complex(api.as_array(results.value(f"poles{k}"), (3,), "poles()"))
             want = np.sort_complex(
-                np.linalg.eigvals(model.jacobian(linear.operating_point(i, dbar, p).states, p))
+                np.linalg.eigvals(ref.jacobian(ref.operating_point(i, dbar, p).states, p))
             )
             if not np.all(np.abs(got - want) <= 1e-6 * np.abs(want) + 1e-12):
                 return f"the poles at D̄ = {dbar:g} are off"

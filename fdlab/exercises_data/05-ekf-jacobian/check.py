@@ -1,35 +1,28 @@
-"""Checks of exercise 05: the Euler transition against fdlab.model.rhs, its Jacobian
+"""Checks of exercise 05: the Euler transition against fdlab's right-hand side, its Jacobian
 against finite differences of that transition, and predict/update against filterpy's
 ExtendedKalmanFilter."""
 
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
-from fdlab import model
 from fdlab.checker import api
 from fdlab.checker.cases import random_current, random_params, random_state
 
-FORBIDDEN = (
-    "fdlab.model.jacobian",
-    "fdlab.model.make_rhs",
-    "fdlab.discrete.transition_jacobian",
-    "fdlab.discrete.jacobian",
-)
 N = 6
 H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 
 
-def euler(x, i, dt, p):
-    return x + dt * model.rhs(x, i, p)
+def euler(ref, x, i, dt, p):
+    return x + dt * ref.rhs(x, i, p)
 
 
-def fd(x, i, dt, p):
+def fd(ref, x, i, dt, p):
     jac = np.zeros((3, 3))
     for j in range(3):
         h = 1e-6 * max(abs(x[j]), 1.0)
         e = np.zeros(3)
         e[j] = h
-        jac[:, j] = (euler(x + e, i, dt, p) - euler(x - e, i, dt, p)) / (2 * h)
+        jac[:, j] = (euler(ref, x + e, i, dt, p) - euler(ref, x - e, i, dt, p)) / (2 * h)
     return jac
 
 
@@ -39,7 +32,7 @@ def spd(rng, scales):
     return s @ (a @ a.T + len(scales) * np.eye(len(scales))) @ s
 
 
-def probe(rng):
+def probe(rng, ref):
     calls = []
     for k in range(N):
         p = random_params(rng)
@@ -67,17 +60,17 @@ def _pair(value, what):
     return api.as_array(value[0], (3,), f"{what} x"), api.as_array(value[1], (3, 3), f"{what} P")
 
 
-def evaluate(calls, results):
+def evaluate(calls, results, ref):
     meta = {c.key: c.meta for c in calls}
 
     def trans():
         got = [api.as_array(results.value(f"tr{k}"), (3,), "transition()") for k in range(N)]
-        want = [euler(*meta[f"tr{k}"]) for k in range(N)]
+        want = [euler(ref, *meta[f"tr{k}"]) for k in range(N)]
         api.close(got, want, rtol=1e-9, atol=1e-12, what="x_{k+1}")
 
     def jac():
         for k in range(N):
-            want = fd(*meta[f"F{k}"])
+            want = fd(ref, *meta[f"F{k}"])
             got = api.as_array(results.value(f"F{k}"), (3, 3), "transition_jacobian()")
             if np.any(np.abs(got - want) > 1e-6 * np.abs(want).max(axis=1, keepdims=True) + 1e-12):
                 return "F differs from finite differences of the Euler step"
@@ -87,8 +80,8 @@ def evaluate(calls, results):
         for k in range(N):
             x, P, i, dt, Q, p = meta[f"pr{k}"]
             xp, Pp = _pair(results.value(f"pr{k}"), "ekf_predict()")
-            F = fd(x, i, dt, p)
-            api.close(xp, euler(x, i, dt, p), rtol=1e-9, atol=1e-12, what="predicted x")
+            F = fd(ref, x, i, dt, p)
+            api.close(xp, euler(ref, x, i, dt, p), rtol=1e-9, atol=1e-12, what="predicted x")
             want = F @ P @ F.T + Q
             api.close(Pp, want, rtol=1e-5, atol=1e-7 * np.abs(want).max(), what="predicted P")
 

@@ -37,7 +37,7 @@ def history(rng, inside, alpha, lam):
     return t, pred, eol
 
 
-def probe(rng):
+def probe(rng, ref):
     calls = []
     for k in range(N):
         p = random_params(rng)
@@ -79,7 +79,7 @@ def probe(rng):
     return calls
 
 
-def evaluate(calls, results):
+def evaluate(calls, results, ref):
     meta = {c.key: c.meta for c in calls}
 
     def rul():

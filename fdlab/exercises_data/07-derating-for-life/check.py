@@ -1,26 +1,23 @@
-"""Checks of exercise 07b: the derated current is judged by the full nonlinear simulation
-(fdlab.simulate): the life must reach the target and exceed it by at most 3 %."""
+"""Checks of exercise 07b: the derated current is judged by the full nonlinear simulation:
+the life must reach the target and exceed it by at most 3 %."""
 
 import math
 
-from fdlab import inputs
 from fdlab.checker import api
 from fdlab.checker.cases import random_params
-from fdlab.params import PAPER
-from fdlab.simulate import simulate
 
 SLACK = 0.03
 
 
-def probe(rng):
+def probe(rng, ref):
     calls = []
     for k, target in enumerate((float(rng.uniform(350, 600)), float(rng.uniform(800, 2000)))):
         calls.append(
             api.Call(
                 f"paper{k}",
                 "derated_current",
-                (target, api.params_token(PAPER)),
-                meta=(target, PAPER),
+                (target, api.params_token(ref.PAPER)),
+                meta=(target, ref.PAPER),
             )
         )
     p = random_params(rng, spread=0.2)
@@ -31,7 +28,7 @@ def probe(rng):
     return calls
 
 
-def evaluate(calls, results):
+def evaluate(calls, results, ref):
     meta = {c.key: c.meta for c in calls}
     cache = {}
 
@@ -41,7 +38,7 @@ def evaluate(calls, results):
             if not (math.isfinite(current) and 0 < current <= 100):
                 raise api.Mismatch("the current must be a number in (0, 100] A")
             target, p = meta[key]
-            life = simulate(inputs.step(current), p, t_end=3 * target * 3600).failure_time_h
+            life = ref.simulate(ref.step(current), p, t_end=3 * target * 3600).failure_time_h
             cache[key] = math.inf if life is None else life / target
         return cache[key]
 

@@ -9,7 +9,6 @@ import numpy as np
 
 from fdlab.checker import api
 from fdlab.checker.cases import random_params
-from fdlab.params import PAPER
 
 WEAR = (0.0, 0.5, 0.8)
 PM_MIN_DEG = 60.0
@@ -26,10 +25,10 @@ def plant(dbar, p):
     return ct.ss2tf(ct.ss(A, [[p.Km / p.J1], [0.0]], [[0.0, 1.0]], [[0.0]]))
 
 
-def probe(rng):
+def probe(rng, ref):
     other = random_params(rng, spread=0.15)
     calls = [
-        api.Call(f"paper{k}", "design_pi", (d, api.params_token(PAPER)), meta=(d, PAPER))
+        api.Call(f"paper{k}", "design_pi", (d, api.params_token(ref.PAPER)), meta=(d, ref.PAPER))
         for k, d in enumerate(WEAR)
     ]
     dbar = float(rng.uniform(0, 0.8))
@@ -50,7 +49,7 @@ def performance(kp, ki, dbar, p):
     return pm, info["Overshoot"], info["SettlingTime"]
 
 
-def evaluate(calls, results):
+def evaluate(calls, results, ref):
     meta = {c.key: c.meta for c in calls}
     cache = {}
 

@@ -2,14 +2,22 @@
 
 import numpy as np
 
-from fdlab import model
-
 H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+
+
+def f(x, current, params):
+    w1, w2, d = x
+    p = params
+    alpha = p.alpha(d)
+    slip = p.r1 * w1 - p.r2 * w2
+    dw1 = (p.Km * current - p.r1 * alpha * slip - p.B1 * w1) / p.J1
+    dw2 = (p.r2 * alpha * slip - p.B2 * w2) / p.J2
+    return np.array([dw1, dw2, p.c * alpha * slip**2])
 
 
 def transition(x, current, dt, params):
     x = np.asarray(x, dtype=float)
-    return x + dt * model.rhs(x, current, params)
+    return x + dt * f(x, current, params)
 
 
 def transition_jacobian(x, current, dt, params):
