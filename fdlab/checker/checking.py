@@ -158,7 +158,7 @@ class Session:
                 )
             finally:
                 changed = self.guard.end(token)
-            result.output = outcome.output
+            result.output, result.run_id = outcome.output, outcome.run_id
             if changed:
                 result.message = _reason_of_change(self.guard, changed)
                 result.checks = mod.evaluate(calls, api.Results(None, result.message), ref)

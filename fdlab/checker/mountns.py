@@ -28,6 +28,7 @@ MNT_DETACH = 2
 PR_CAPBSET_DROP, PR_SET_NO_NEW_PRIVS, PR_CAP_AMBIENT = 24, 38, 47
 _PIVOT_ROOT = {"x86_64": 155, "aarch64": 41, "arm64": 41, "riscv64": 41, "ppc64le": 203}
 _DEVICES = ("null", "zero", "full", "random", "urandom", "tty")
+_CAP_SETGID, _CAP_SETUID = 6, 7  # kept as root, for the harness to switch to a fresh uid
 
 
 def command(tool, privileged, plan, env, inner, stage):
@@ -42,6 +43,7 @@ def command(tool, privileged, plan, env, inner, stage):
     newroot = os.path.join(stage, "newroot")
     os.makedirs(newroot, exist_ok=True)
     doc = {
+        "keep_caps": [_CAP_SETGID, _CAP_SETUID] if privileged else [],
         "newroot": newroot,
         "env": env,
         "inner": inner,
@@ -148,8 +150,10 @@ def _build(doc):
     os.chdir("/")
 
 
-def _drop_capabilities():
+def _drop_capabilities(keep):
     for cap in range(64):
+        if cap in keep:
+            continue
         if _libc.prctl(PR_CAPBSET_DROP, ctypes.c_ulong(cap), 0, 0, 0) != 0:
             break
     _libc.prctl(PR_CAP_AMBIENT, ctypes.c_ulong(4), 0, 0, 0)  # PR_CAP_AMBIENT_CLEAR_ALL
@@ -160,7 +164,7 @@ def main():
     with open(sys.argv[1], encoding="utf-8") as fh:
         doc = json.load(fh)
     _build(doc)
-    _drop_capabilities()
+    _drop_capabilities(set(doc["keep_caps"]))
     for fd in range(3, 1024):  # nothing of the host stays open, except the results pipe
         if str(fd) not in doc["inner"]:
             try:

@@ -74,7 +74,7 @@ class Limits:
     memory_mb: int = 1536
     cpu_s: float | None = None
     file_mb: int = 64
-    scratch_mb: int = 64
+    scratch_mb: int = 32
     nproc: int = 64
     output_kb: int = 16
     results_mb: int = 32
@@ -339,6 +339,8 @@ def _launch(iso: isolation.Isolation, root: Path, limits: Limits, run_id: str) -
         timed_out = True
     finally:
         _end(proc, iso.mode == "namespaces")
+        if iso.mode != "namespaces":
+            _kill_stragglers(run_id)
     output.join(timeout=5.0)
     results.join(timeout=5.0)
     out = RunOutcome("error", output=output.text(), output_bytes=output.total)
@@ -393,6 +395,26 @@ def _end(proc: subprocess.Popen[bytes], sandboxed: bool) -> None:
     except (ProcessLookupError, PermissionError):
         pass
     proc.wait()
+
+
+def _kill_stragglers(run_id: str) -> None:
+    """Process mode, Linux: kill what the run left behind (a ``setsid`` daemon, say).
+
+    Found by the run's token on the command line (a forked process keeps it); a process
+    that replaced its program (``exec``) is not found: process mode is not isolation.
+    """
+    token = run_id.encode()
+    try:
+        pids = [int(p) for p in os.listdir("/proc") if p.isdigit()]
+    except OSError:
+        return
+    for pid in pids:
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as fh:
+                if token in fh.read().split(b"\0"):
+                    os.kill(pid, signal.SIGKILL)
+        except (OSError, ProcessLookupError):
+            continue
 
 
 def _exit_reason(code: int | None, limits: Limits) -> str:

@@ -65,6 +65,7 @@ class ExerciseResult:
     wall_s: float = 0.0
     isolation: str = ""
     submission_sha256: str = ""
+    run_id: str = field(default="", repr=False)
 
     @property
     def score(self) -> float:

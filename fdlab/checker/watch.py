@@ -85,11 +85,14 @@ def watch_loop(
     interval_s: float = 0.5,
     use_events: bool = True,
     stop: threading.Event | None = None,
+    make_watcher: Callable[[Path], FileWatcher] | None = None,
 ) -> int:
     """Check the next unsolved exercise, then again on every save; 0 when all pass.
 
-    ``run_check(ex)`` checks and prints, and returns the status.
+    ``run_check(ex)`` checks and prints, and returns the status; ``make_watcher(path)``
+    builds the watcher of a file (default: :class:`FileWatcher`).
     """
+    make_watcher = make_watcher or (lambda path: FileWatcher(path, interval_s, use_events))
     ex = next_exercise()
     announced = False
     while ex is not None:
@@ -98,7 +101,7 @@ def watch_loop(
             ex = next_exercise()
             announced = False
             continue
-        watcher = FileWatcher(path_of(ex), interval_s, use_events)
+        watcher = make_watcher(path_of(ex))
         try:
             if not announced:
                 say(f"watching {path_of(ex)}: {watcher.mode}; Ctrl-C to stop")
