@@ -2,8 +2,8 @@
 
 Fill in every TODO, then run ``fdlab check 05-ekf-jacobian``.
 State x = (ω1, ω2, D); the encoders measure z = (ω1, ω2), so H = [[1, 0, 0], [0, 1, 0]].
-Discretise with one explicit Euler step: x_{k+1} = x_k + dt·f(x_k, I_k).
-You may use ``fdlab.model.rhs`` for f (it is not the point of this exercise).
+Discretise with one explicit Euler step: x_{k+1} = x_k + dt·f(x_k, I_k), where f is the
+drive's right-hand side: paste your ``rhs`` of exercise 01 into ``f`` below.
 """
 
 # Scaffolding: some names below are for you to use.
@@ -11,9 +11,13 @@ You may use ``fdlab.model.rhs`` for f (it is not the point of this exercise).
 
 import numpy as np
 
-from fdlab import model
-
 H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+
+
+def f(x, current, params):
+    """dx/dt = (dω1/dt, dω2/dt, dD/dt) of eqs. 4, 5 and 14: your ``rhs`` of exercise 01."""
+    # TODO: paste your rhs of exercise 01 here
+    return np.zeros(3)
 
 
 def transition(x, current, dt, params):

@@ -13,7 +13,7 @@ Modules (each small, one concept):
 ``runner``      one sandboxed run: staging, limits, timeout, output capture, outcomes
 ``integrity``   hashes of everything the checker trusts; undo what a run changed
 ``submission``  reading a ``.py`` or ``.ipynb`` submission (no symbolic links)
-``solutions``   the teacher's folder of reference solutions (never shipped)
+``teacher``     the teacher's folder of reference solutions (never shipped)
 ``checking``    one submission against one exercise; the self-test; in-process checks
 ``verdict``     check and exercise results, their JSON (exercism ``results.json`` shape)
 ``report``      the text a student reads

@@ -34,7 +34,7 @@ from .integrity import Guard
 from .isolation import Isolation, detect
 from .registry import EXERCISES, Exercise
 from .runner import Limits, run_student
-from .solutions import solution_file
+from .teacher import solution_file
 from .submission import read_submission, sha256
 from .verdict import CheckResult, ExerciseResult, exercise_status
 
@@ -239,7 +239,7 @@ def self_test(
 
     Both are copied under the student file's name into a temporary folder first, so the
     check sees exactly what a student would hand in. ``solutions`` is the teacher's
-    folder (:mod:`fdlab.checker.solutions`); ``jobs`` checks run at once (default: the
+    folder (:mod:`fdlab.checker.teacher`); ``jobs`` checks run at once (default: the
     number of CPUs); rows come back in registry order.
     """
     session = session or Session(exercises)

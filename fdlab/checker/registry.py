@@ -12,7 +12,7 @@ An exercise is a folder ``fdlab/exercises_data/<name>/`` shipped inside the pack
                    (see :mod:`fdlab.checker.api`)
 
 Reference solutions are not shipped: they live on the teacher's side
-(:mod:`fdlab.checker.solutions`). Adding an exercise = one folder + one line in
+(:mod:`fdlab.checker.teacher`). Adding an exercise = one folder + one line in
 :data:`ORDER`.
 """
 

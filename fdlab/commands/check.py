@@ -321,7 +321,7 @@ def _self_test(args: argparse.Namespace) -> int:
     from ..checker import registry
     from ..checker.checking import Session, self_test
     from ..checker.report import isolation_note
-    from ..checker.solutions import resolve_solutions
+    from ..checker.teacher import resolve_solutions
     from ._common import emit_json
 
     solutions = resolve_solutions(args.solutions)
