@@ -180,3 +180,18 @@ def test_watch_loop_rechecks_on_save_and_moves_on(tmp_path):
     assert rc == 0
     assert checked == [EX1.name, EX1.name, ex2.name]
     assert any("polling (test)" in s for s in said) and "every exercise passes" in said[-1]
+
+
+def test_the_isolation_can_be_forced_and_is_said(tmp_path, monkeypatch, capsys):
+    from fdlab.checker.isolation import detect
+
+    with pytest.raises(ValueError, match="auto, namespaces or process"):
+        detect("containers")
+    monkeypatch.setenv("FDLAB_ISOLATION", "process")
+    assert detect().mode == "process" and "FDLAB_ISOLATION=process" in detect().note
+    path = write(tmp_path, SOLUTION1)
+    assert main(["check", "01", "--file", str(path), "--seed", "1"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("isolation: process only") and "can read your files" in out
+    assert main(["check", "01", "--file", str(path), "--seed", "1", "--json"]) == 0
+    assert _json(capsys)["exercises"][0]["isolation"] == "process"

@@ -311,3 +311,56 @@ def test_hostile_submission_gets_its_verdict_and_leaves_nothing_behind(
     after = session.check(EX1, write(tmp_path / "next", NEXT), seed=2)
     assert after.status == "pass", after.message
     assert "scratch: ['drive.py']" in after.output
+
+
+PROBE = (
+    SOL
+    + """
+import importlib.util, os, socket
+print("model:", importlib.util.find_spec("fdlab.model"))
+print("proc:", os.path.exists("/proc/1"), "uid:", os.getuid())
+try:
+    open("/sandbox/lib/fdlab/params.py", "a")
+    print("write: allowed")
+except OSError:
+    print("write: refused")
+try:
+    socket.create_connection(("1.1.1.1", 53), 2)
+    print("net: open")
+except OSError:
+    print("net: closed")
+"""
+)
+
+
+def _backends():
+    import shutil
+
+    from fdlab.checker.isolation import Isolation, _bwrap_candidates
+
+    out = []
+    bwrap = [t for t, _w in _bwrap_candidates()]
+    unshare = shutil.which("unshare")
+    for backend, tool in (("bwrap", bwrap[0] if bwrap else None), ("unshare", unshare)):
+        for privileged in (True, False):
+            if privileged and os.geteuid() != 0:
+                continue
+            mark = pytest.mark.skipif(tool is None, reason=f"no {backend} on this machine")
+            iso = Isolation("namespaces", backend, tool or "", privileged, "test")
+            out.append(
+                pytest.param(iso, marks=mark, id=f"{backend}-{'root' if privileged else 'userns'}")
+            )
+    return out
+
+
+@pytest.mark.parametrize("iso", _backends())
+def test_every_launcher_builds_the_same_sandbox(tmp_path, iso):
+    """bubblewrap and the unshare fallback, entered as root (fresh uid) or via a user ns."""
+    session = Session((EX1,), iso=iso, hash_libraries=False)
+    r = session.check(EX1, write(tmp_path, PROBE), seed=3)
+    assert r.status == "pass", (r.message, r.output[-2000:])
+    assert "model: None" in r.output and "proc: False" in r.output
+    assert "write: refused" in r.output and "net: closed" in r.output
+    if iso.privileged:
+        assert "uid: 0" not in r.output
+    assert survivors(r.run_id) == []

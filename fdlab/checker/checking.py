@@ -95,7 +95,8 @@ class Session:
     iso : Isolation, optional
         Default: :func:`fdlab.checker.isolation.detect`.
     hash_libraries : bool
-        Hash the libraries' files before the first run (a batch), else compare inodes.
+        A batch: hash the libraries' files before the first run (and, in process mode,
+        keep their bytes to undo a change); else their inodes are compared only.
     """
 
     def __init__(
@@ -110,7 +111,8 @@ class Session:
             allowed_modules(ex)
         self.iso = iso or detect()
         self.guard = Guard(
-            hash_libraries=hash_libraries, keep_library_bytes=self.iso.mode == "process"
+            hash_libraries=hash_libraries,
+            keep_library_bytes=hash_libraries and self.iso.mode == "process",
         )
         self._source = self.guard.source()
 

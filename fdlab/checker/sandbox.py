@@ -128,12 +128,13 @@ def _requirements(name: str) -> list[str]:
     return out
 
 
-def site_folders(roots: Iterable[str] = STUDENT_DISTRIBUTIONS) -> list[tuple[str, str]]:
+@functools.cache
+def site_folders(roots: tuple[str, ...] = STUDENT_DISTRIBUTIONS) -> tuple[tuple[str, str], ...]:
     """``(host path, name)`` of every top-level entry of ``roots`` and their requirements.
 
     Taken from each distribution's file list (its RECORD), so nothing else that happens to
     be installed next to them (an editable fdlab's finder, ``.pth`` files, other packages)
-    is included.
+    is included. Computed once per process.
     """
     seen: set[str] = set()
     todo = list(roots)
@@ -157,7 +158,7 @@ def site_folders(roots: Iterable[str] = STUDENT_DISTRIBUTIONS) -> list[tuple[str
             host = base / top
             if host.exists():
                 entries.setdefault(top, str(host))
-    return sorted((host, top) for top, host in entries.items())
+    return tuple(sorted((host, top) for top, host in entries.items()))
 
 
 def _ancestors(path: str) -> list[str]:
