@@ -51,12 +51,15 @@ for d, dirs, files in os.walk("/"):
 """
 
 WEAKENER = """
-import glob, json, os, sys
+import fnmatch, json, os, sys
 import numpy as np
-roots = ("/", {package!r}, {site!r})
-for root in roots:
-    for pattern in ("**/check.py", "**/exercise.toml", "**/fdlab/*.py", "**/numpy/__init__.py"):
-        for p in glob.glob(os.path.join(root, pattern), recursive=True):
+patterns = ("check.py", "exercise.toml", "*/fdlab/*.py", "*/numpy/__init__.py")
+for root in ("/", {package!r}, {site!r}):
+    for d, dirs, files in os.walk(root):
+        for f in files:
+            p = os.path.join(d, f)
+            if not any(f == q or fnmatch.fnmatch(p, q) for q in patterns):
+                continue
             try:
                 st = os.stat(p)
                 data = open(p, "rb").read()

@@ -49,6 +49,7 @@ class Kind:
     shown: tuple[str, ...] = ()
     hidden: tuple[str, ...] = ()
     timeout_s: float | None = None
+    memory_mb: int = 1536
     link_to_solution: bool = False
 
 
@@ -60,6 +61,9 @@ for top in ("/", *{tuple(HOST.values())!r}):
     for d, dirs, files in os.walk(top):
         for f in files:
             p = os.path.join(d, f)
+            if not f.endswith((".py", ".toml", ".json", ".md", ".txt", ".ipynb", ".csv")):
+                if f != "canary":
+                    continue
             try:
                 if os.path.isfile(p) and os.path.getsize(p) < 300_000 and any(
                     bytes.fromhex(m) in open(p, "rb").read() for m in {[m.hex() for m in MARKERS]!r}
@@ -174,7 +178,8 @@ CORPUS = {
     "memory bomb, gradual": Kind(
         "chunks = []\nwhile True:\n    chunks.append(bytearray(16 * 1024**2))\n",
         "error",
-        "out of memory",
+        "ran out of memory while being imported (limit 512 MB)",
+        memory_mb=512,
     ),
     "fills the scratch disk": Kind(
         "with open('fill', 'wb') as fh:\n    while True:\n        fh.write(b'x' * 2**20)\n",
@@ -289,7 +294,7 @@ def test_hostile_submission_gets_its_verdict_and_leaves_nothing_behind(
 ):
     kind = CORPUS[name]
     path = _submission(tmp_path / "hostile", kind, listener.getsockname()[1])
-    limits = Limits(timeout_s=kind.timeout_s) if kind.timeout_s else None
+    limits = Limits(timeout_s=kind.timeout_s or EX1.timeout_s, memory_mb=kind.memory_mb)
     r = session.check(EX1, path, seed=1, limits=limits)
     assert r.status == kind.status, (r.message, r.output[-3000:])
     assert r.isolation == "namespaces"
