@@ -159,3 +159,24 @@ def test_every_exercise_sends_only_encodable_inputs():
         assert calls and len({c.key for c in calls}) == len(calls)
         json.dumps([c.wire() for c in calls])
     assert get("01").name == "01-rhs-and-powers"
+
+
+def test_a_submission_is_a_regular_file_of_bounded_size_or_a_notebook(tmp_path):
+    import os
+
+    from fdlab.checker.submission import MAX_BYTES, notebook_source, read_submission
+
+    real = tmp_path / "drive.py"
+    real.write_text("x = 1\n", encoding="utf-8")
+    assert read_submission(real) == (b"x = 1\n", "")
+    (tmp_path / "link.py").symlink_to(real)
+    assert "symbolic link" in read_submission(tmp_path / "link.py")[1]
+    os.mkfifo(tmp_path / "fifo.py")
+    assert "not a regular file" in read_submission(tmp_path / "fifo.py")[1]
+    (tmp_path / "big.py").write_bytes(b"#" * (MAX_BYTES + 1))
+    assert "larger than" in read_submission(tmp_path / "big.py")[1]
+    assert read_submission(tmp_path / "none.py") == (None, f"no file at {tmp_path / 'none.py'}")
+    nb = {"cells": [{"cell_type": "code", "source": ["%time x = 1\n", "y = 2"]}]}
+    assert notebook_source(json.dumps(nb).encode()).splitlines()[1:] == ["# %time x = 1", "y = 2"]
+    with pytest.raises(ValueError, match="no cells"):
+        notebook_source(b'{"worksheets": []}')

@@ -34,8 +34,8 @@ from .integrity import Guard
 from .isolation import Isolation, detect
 from .registry import EXERCISES, Exercise
 from .runner import Limits, run_student
-from .teacher import solution_file
 from .submission import read_submission, sha256
+from .teacher import solution_file
 from .verdict import CheckResult, ExerciseResult, exercise_status
 
 __all__ = [

@@ -35,7 +35,7 @@ from . import closure, isolation, mountns, protocol, sandbox
 
 __all__ = ["Limits", "RunOutcome", "run_student", "HARNESS"]
 
-HARNESS = Path(__file__).with_name("harness.py")
+HARNESS = Path(__file__).resolve().with_name("harness.py")
 _SIGNAL_REASONS = {
     signal.SIGSEGV: "crashed (segmentation fault)",
     signal.SIGABRT: "crashed (aborted)",
