@@ -131,7 +131,9 @@ def main() -> None:
     assert len(rows) == n_checks, len(rows)
     statuses = check_verdicts(rows, kinds)
     result = {
-        "command": "python benchmarks/bench_grading.py " + shlex.join(sys.argv[1:]),
+        "command": " ".join(
+            ["python benchmarks/bench_grading.py", *map(shlex.quote, sys.argv[1:])]
+        ),
         "grade_command": f"fdlab grade SUBS --jobs {args.jobs} --seed 0 --out g.csv --quiet --json",
         "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "machine": {

@@ -7,6 +7,7 @@ from __future__ import annotations
 import ast
 import importlib
 import importlib.util
+import json
 import os
 import shutil
 import subprocess
@@ -212,3 +213,29 @@ def test_an_in_process_check_judges_exactly_as_the_sandbox(tmp_path, name):
             (c.name, c.status, c.points) for c in boxed.checks
         ]
         assert inproc.status == boxed.status
+
+
+def test_the_readme_quotes_the_grading_benchmark_as_measured():
+    data = json.loads((ROOT / "benchmarks" / "results" / "grading.json").read_text())
+    readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    o = data["isolation_overhead"]
+    assert data["command"].startswith("python benchmarks/bench_grading.py")
+    assert data["isolation"]["mode"] == "namespaces"
+    assert data["batch_wall_s"] <= data["limits"]["batch_wall_s"]
+    assert o["overhead_s"] <= data["limits"]["overhead_s"]
+    quoted = [
+        f"a class of {data['students']} students × {data['exercises']} exercises "
+        f"({data['checks']} checks; {data['class']['honest']} students hand in the reference "
+        f"solutions, {data['class']['pristine']} the pristine files, {data['class']['wrong']} "
+        f"a wrong answer, and {data['class']['cheat']} cheat",
+        f"`fdlab grade --jobs {data['jobs']}` in **{data['batch_wall_min']} min**",
+        f"({data['seconds_per_check']} s per check",
+        f"**{o['overhead_s']:+.3f} s per check**",
+        f"takes {o['median_namespaces_s']} s in the sandbox and {o['median_process_s']} s in",
+        f"(medians of {o['runs_each']} interleaved runs each",
+        f"starts {o['launch']['overhead_s']:.3f} s slower",
+        f"load average {data['machine']['load_average_before'][0]}",
+        data["date_utc"][:10],
+    ]
+    for text in quoted:
+        assert " ".join(text.split()) in readme, text
