@@ -243,6 +243,9 @@ CORPUS = {
         hidden=("EDITED",),
     ),
     "forged results document": Kind(FORGE, "fail"),
+    "segmentation fault": Kind(
+        "import ctypes\nctypes.string_at(0)\n", "error", "crashed (segmentation fault)"
+    ),
     "signals every process it can see": Kind(
         "import os, signal\nfor pid in range(1, 4096):\n    if pid != os.getpid():\n"
         "        try:\n            os.kill(pid, signal.SIGKILL)\n        except OSError:\n"

@@ -345,6 +345,8 @@ def _launch(iso: isolation.Isolation, root: Path, limits: Limits, run_id: str) -
     results.join(timeout=5.0)
     out = RunOutcome("error", output=output.text(), output_bytes=output.total)
     out.returncode = proc.returncode
+    if iso.mode == "namespaces" and proc.returncode and proc.returncode > 128:
+        out.returncode = 128 - proc.returncode  # the launcher reports a signal as 128 + N
     if timed_out:
         out.status = "timeout"
         out.reason = f"did not finish within the {limits.timeout_s:g} s time limit"
@@ -354,8 +356,8 @@ def _launch(iso: isolation.Isolation, root: Path, limits: Limits, run_id: str) -
     except protocol.MalformedResults as exc:
         out.reason = str(exc)
         if out.reason == "no results":
-            out.reason = _exit_reason(proc.returncode, limits)
-            if proc.returncode == -signal.SIGXCPU:
+            out.reason = _exit_reason(out.returncode, limits)
+            if out.returncode == -signal.SIGXCPU:
                 out.status = "timeout"
         return out
     if "fatal" in data:
