@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import ast
 import importlib
-import importlib.util
 import json
 import os
 import shutil
@@ -182,37 +181,25 @@ def test_self_test_passes():
     assert len(rows) == len(EXERCISES) >= 8
 
 
-def _module(path):
-    spec = importlib.util.spec_from_file_location(f"solution_{path.parent.name[:2]}", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-@pytest.mark.parametrize("name", ["01-rhs-and-powers", "06-rul-alpha-lambda"])
+@pytest.mark.parametrize("name", ["01-rhs-and-powers", "04-poles-along-wear"])
 def test_an_in_process_check_judges_exactly_as_the_sandbox(tmp_path, name):
+    """The same source, run in the caller's process and in the sandbox: the same verdict."""
     ex = registry.get(name)
-    mod = _module(solution_path(ex))
     check, ref = load_check(ex)
     func = check.probe(np.random.default_rng(0), ref)[0].func  # the first function called
-    wrong = dict(vars(mod))
-    wrong[func] = lambda *a, **k: 0.0
+    right = solution_path(ex).read_text(encoding="utf-8")
+    wrong = right + f"\n\ndef {func}(*a, **k):\n    return 0.0\n"
     session = Session((ex,), hash_libraries=False)
-    for functions, path in (
-        (vars(mod), solution_path(ex)),
-        (wrong, None),
-    ):
-        inproc = check_in_process(ex, functions, seed=4)
+    for k, source in enumerate((right, wrong)):
+        namespace: dict = {"__name__": "submission"}
+        exec(compile(source, ex.student_file, "exec"), namespace)  # noqa: S102 - the test's own
+        inproc = check_in_process(ex, namespace, seed=4)
         assert inproc.isolation == "none"
-        if path is None:
-            source = solution_path(ex).read_text(encoding="utf-8")
-            source += f"\n\ndef {func}(*a, **k):\n    return 0.0\n"
-            path = write(tmp_path, source, ex.student_file)
-        boxed = session.check(ex, path, seed=4)
+        boxed = session.check(ex, write(tmp_path / str(k), source, ex.student_file), seed=4)
         assert [(c.name, c.status, c.points) for c in inproc.checks] == [
             (c.name, c.status, c.points) for c in boxed.checks
         ]
-        assert inproc.status == boxed.status
+        assert inproc.status == boxed.status == ("pass" if k == 0 else "fail")
 
 
 def test_the_readme_quotes_the_grading_benchmark_as_measured():

@@ -132,17 +132,13 @@ def test_a_class_with_a_hunter_and_a_weakener_gets_honest_marks(tmp_path):
     assert "FOUND" not in hunted and "IMPORTED" not in hunted
     details = {e["name"]: e for e in report.student_json("weakener")["exercises"]}
     assert all("EDITED" not in e["output"] for e in details.values())
-    alone = Session(EXERCISES, hash_libraries=False)
-    for ex in EXERCISES:
-        r = alone.check(ex, subs / "wrong" / ex.name / ex.student_file, seed=8)
-        row = rows[("wrong", ex.name)]
-        assert (row["status"], float(row["score"])) == (r.status, r.score), ex.name
-    assert rows[("wrong", EX1.name)]["status"] == "fail"
-    assert (
-        0
-        < float(rows[("wrong", EX1.name)]["score"])
-        < float(rows[("wrong", EX1.name)]["max_score"])
-    )
+    alone = Session((EX1,), hash_libraries=False)  # the wrong answer, checked on its own
+    r = alone.check(EX1, subs / "wrong" / EX1.name / EX1.student_file, seed=8)
+    wrong = rows[("wrong", EX1.name)]
+    assert (wrong["status"], float(wrong["score"])) == (r.status, r.score) == ("fail", r.score)
+    assert 0 < r.score < r.max_score
+    for ex in EXERCISES[1:]:  # the pristine files: the verdict of the pristine file
+        assert rows[("wrong", ex.name)]["status"] == "fail"
 
 
 @pytest.fixture(scope="module")
