@@ -116,11 +116,17 @@ def _set_limits(limits: Limits) -> None:  # runs in the child between fork and e
 
     mem = limits.memory_mb * 1024 * 1024
     cpu = limits.cpu_limit_s
-    resource.setrlimit(resource.RLIMIT_AS, (mem, mem))
-    resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 1))
     fsize = limits.file_mb * 1024 * 1024
-    resource.setrlimit(resource.RLIMIT_FSIZE, (fsize, fsize))
-    resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+    for which, value in (
+        (resource.RLIMIT_AS, (mem, mem)),
+        (resource.RLIMIT_CPU, (cpu, cpu + 1)),
+        (resource.RLIMIT_FSIZE, (fsize, fsize)),
+        (resource.RLIMIT_CORE, (0, 0)),
+    ):
+        try:
+            resource.setrlimit(which, value)
+        except (ValueError, OSError):  # a platform that does not support it (macOS: AS)
+            pass
 
 
 class _Drain(threading.Thread):
