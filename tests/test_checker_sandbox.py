@@ -337,6 +337,12 @@ try:
     print("net: open")
 except OSError:
     print("net: closed")
+import ctypes
+libc = ctypes.CDLL(None, use_errno=True)
+header = (ctypes.c_uint32 * 2)(0x20080522, 0)
+data = (ctypes.c_uint32 * 6)()
+assert libc.capget(header, data) == 0
+print("capabilities:", sum(data), "no_new_privs:", libc.prctl(39, 0, 0, 0, 0))
 """
 )
 
@@ -369,6 +375,7 @@ def test_every_launcher_builds_the_same_sandbox(tmp_path, iso):
     assert r.status == "pass", (r.message, r.output[-2000:])
     assert "model: None" in r.output and "proc: False" in r.output
     assert "write: refused" in r.output and "net: closed" in r.output
+    assert "capabilities: 0 no_new_privs: 1" in r.output
     if iso.privileged:
         assert "uid: 0" not in r.output
     assert survivors(r.run_id) == []

@@ -237,11 +237,22 @@ class _Sender:
 
 
 def _become(drop):
-    """Switch to the unprivileged uid/gid: every capability is gone after this."""
+    """Switch to the unprivileged uid/gid and clear every capability set.
+
+    Leaving root empties the permitted and effective sets; the inheritable set, which the
+    launcher left holding the two capabilities needed for the switch, is emptied here.
+    """
+    import ctypes
+
     uid, gid = int(drop["uid"]), int(drop["gid"])
     os.setgroups([])
     os.setresgid(gid, gid, gid)
     os.setresuid(uid, uid, uid)
+    libc = ctypes.CDLL(None, use_errno=True)
+    header = (ctypes.c_uint32 * 2)(0x20080522, 0)  # _LINUX_CAPABILITY_VERSION_3, this thread
+    empty = (ctypes.c_uint32 * 6)()
+    if libc.capset(header, empty) != 0 or libc.capget(header, empty) != 0 or any(empty):
+        raise SystemExit("fdlab harness: could not clear the capability sets")
     if os.getuid() != uid or os.geteuid() != uid or os.getgid() != gid:
         raise SystemExit("fdlab harness: could not drop privileges")
 
