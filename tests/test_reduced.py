@@ -21,9 +21,8 @@ def test_closed_form_time_matches_quadrature_of_the_rate():
     from scipy.integrate import quad
 
     a_hi, a_lo = 9.0, 2.0
-    t_quad = quad(
-        lambda a: 1.0 / (PAPER.wear.m * reduced.quasi_steady_rate(a, 20.0, PAPER)), a_lo, a_hi
-    )[0]
+    t_quad = quad(lambda a: 1.0 / (PAPER.wear.m * reduced.quasi_steady_rate(a, 20.0, PAPER)),
+                  a_lo, a_hi)[0]
     assert reduced.smooth_time(a_hi, a_lo, 20.0, PAPER) == pytest.approx(t_quad, rel=1e-9)
     assert reduced.alpha_after(a_hi, t_quad, 20.0, PAPER) == pytest.approx(a_lo, rel=1e-9)
 
