@@ -28,6 +28,7 @@ SERIES = (
     "05-estimation",
     "06-prognosis",
     "07-reliability-adaptive-control",
+    "08-your-own-data",
 )
 PRESENT = [n for n in SERIES if (NOTEBOOKS / f"{n}.md").is_file()]
 LESSONS = [n for n in PRESENT if n != "00-index"]  # the index is a map: no idea, no readings

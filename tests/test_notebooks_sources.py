@@ -72,7 +72,7 @@ def _ids(paths: list[Path]) -> list[str]:
 
 
 def test_every_notebook_has_its_text_source_and_no_generators_are_left() -> None:
-    assert len(SOURCES) == 8, [p.name for p in SOURCES]
+    assert len(SOURCES) == 9, [p.name for p in SOURCES]
     assert [p.stem for p in SOURCES] == [p.stem for p in NOTEBOOK_FILES]
     assert not (NOTEBOOKS / "_build").exists(), "notebooks/_build: the .md files are the source"
     for doc in (ROOT / "README.md", ROOT / "docs" / "CONVENTIONS.md"):
