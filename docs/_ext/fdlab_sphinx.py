@@ -372,11 +372,11 @@ def table3_rows() -> list[tuple[str, str, str, str]]:
     drive = _documented(params.DriveParams)
     for name in params.DRIVE_FIELDS:
         meaning, unit = drive[name]
-        rows.append((name, f"{getattr(paper, name):g}", unit, meaning))
+        rows.append((name, f"{getattr(paper, name):.10g}", unit, meaning))
     wear = _documented(type(paper.wear))
     for name in params.WEAR_FIELDS:
         meaning, unit = wear[name]
-        rows.append((name, f"{getattr(paper.wear, name):g}", unit, meaning))
+        rows.append((name, f"{getattr(paper.wear, name):.10g}", unit, meaning))
     return rows
 
 
