@@ -308,7 +308,8 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps([r.to_dict() for r in reports], indent=2))
     else:
         for r in reports:
-            print(f"{'ok  ' if r.ok else 'FAIL'} {r.path}: {r.images} images, screenshot {r.screenshot}")
+            verdict = "ok  " if r.ok else "FAIL"
+            print(f"{verdict} {r.path}: {r.images} images, screenshot {r.screenshot}")
             for problem in r.broken_images:
                 print(f"     image did not load: {problem}")
             for problem in r.errors:

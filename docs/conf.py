@@ -1,6 +1,9 @@
 """Sphinx configuration of the fdlab documentation site.
 
-Build (from the repository root): ``python -m sphinx -W --keep-going -b html docs docs/_build/html``.
+Build (from the repository root)::
+
+    python -m sphinx -W --keep-going -b html docs docs/_build/html
+
 Generated at build time (never edited, ignored by git): ``api/`` (the reference, from
 ``fdlab.__all__``), ``course/`` (the notebooks, copied from ``notebooks/``) and
 ``auto_examples/`` (the gallery, from ``examples/``). See ``_ext/fdlab_sphinx.py``.
@@ -97,38 +100,42 @@ html_theme_options = {
     "footer_start": ["copyright"],
     "footer_end": [],
 }
+html_context = {"default_mode": "auto"}  # an empty mode makes the theme log a console error
+html_favicon = "_static/favicon.svg"
 html_last_updated_fmt = None
 html_show_sourcelink = False
 
 # --- what the API reference walks -----------------------------------------------------------
-# ``fdlab.__all__`` and every fdlab module it names (recursively). Until the public namespace
-# names every subpackage, today's study modules are listed beside it.
-fdlab_api_roots = [
-    "fdlab",
-    "fdlab.linear",
-    "fdlab.observability",
-    "fdlab.sensors",
-    "fdlab.discrete",
-    "fdlab.estimation",
-    "fdlab.consistency",
-    "fdlab.tracking",
-    "fdlab.sampling",
-    "fdlab.montecarlo",
-    "fdlab.mcstats",
-    "fdlab.lockstep",
-    "fdlab.reduced",
-    "fdlab.prognosis",
-    "fdlab.rul",
-    "fdlab.controller",
-    "fdlab.closedloop",
-    "fdlab.paper",
-    "fdlab.mcpaper",
-    "fdlab.course",
-    "fdlab.plots",
-    "fdlab.plots.paper",
-    "fdlab.plots.montecarlo",
-    "fdlab.plots.linear",
-    "fdlab.plots.estimation",
-    "fdlab.plots.prognosis",
-    "fdlab.plots.control",
+# ``fdlab.__all__`` and every fdlab module it names, recursively. Until the public namespace
+# names the subpackages (``fdlab.linear`` among them), today's study modules are added.
+_LEGACY_MODULES = [
+    "linear",
+    "observability",
+    "sensors",
+    "discrete",
+    "estimation",
+    "consistency",
+    "tracking",
+    "sampling",
+    "montecarlo",
+    "mcstats",
+    "lockstep",
+    "reduced",
+    "prognosis",
+    "rul",
+    "controller",
+    "closedloop",
+    "paper",
+    "mcpaper",
+    "course",
+    "plots",
+    "plots.paper",
+    "plots.montecarlo",
+    "plots.linear",
+    "plots.estimation",
+    "plots.prognosis",
+    "plots.control",
 ]
+fdlab_api_roots = ["fdlab"]
+if "linear" not in fdlab.__all__:
+    fdlab_api_roots += [f"fdlab.{m}" for m in _LEGACY_MODULES]

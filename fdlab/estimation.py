@@ -85,7 +85,7 @@ class FilterConfig:
         NIS gate: reject a measurement whose NIS exceeds ``chi2.ppf(gate_probability, 2)``;
         ``None`` disables gating. Default 0.9999 (threshold 18.4).
     merwe : (alpha, beta, kappa)
-        :class:`MerweScaledSigmaPoints` parameters (UKF only).
+        :class:`~filterpy.kalman.MerweScaledSigmaPoints` parameters (UKF only).
     drift_time : float
         Unknown law only: let the α random walk's density follow the estimated wear,
         ``q_α = q_third + drift_time·(m·c·P̂c)²`` with ``P̂c = α̂·Δv̂²`` (eqs. 9, 14, 15 with

@@ -59,7 +59,7 @@ def test_every_public_name_has_a_reference_page() -> None:
             assert f"fdlab.{name}.rst" in pages, name
             assert f"fdlab.{name}" in pages["index.rst"], name
         else:
-            assert name in _entries(top), name
+            assert name in {e.rsplit(".", 1)[-1] for e in _entries(top)}, name
     # every module page lists exactly its module's __all__
     for rel, text in pages.items():
         if rel == "index.rst":
@@ -70,12 +70,12 @@ def test_every_public_name_has_a_reference_page() -> None:
         assert listed | mods == set(module.__all__), rel
 
 
-def test_a_name_exported_twice_is_documented_once() -> None:
+def test_a_name_exported_twice_is_documented_once_where_it_is_defined() -> None:
     pages = ext.api_pages(["fdlab", "fdlab.params"])
-    assert "DriveParams" in _entries(pages["fdlab.rst"])
-    params_page = pages["fdlab.params.rst"]
-    assert "fdlab.DriveParams" in _entries(params_page)  # linked, not a second page
-    assert "DriveParams" not in _entries(params_page)
+    top, params_page = _entries(pages["fdlab.rst"]), _entries(pages["fdlab.params.rst"])
+    for name in ("DriveParams", "PAPER"):  # a class, and an instance (deepest exporter)
+        assert name in params_page and name not in top, name
+        assert f"params.{name}" in top, name  # a link to that page
 
 
 def test_cli_reference_has_every_sub_command_and_option() -> None:
@@ -162,10 +162,10 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_docs_build_is_clean_and_complete(built_site: Path) -> None:
     import fdlab
 
+    generated = {p.name for p in (built_site / "api" / "generated").glob("*.html")}
     for name in fdlab.__all__:
-        pages = [built_site / "api" / f"fdlab.{name}.html"]
-        pages.append(built_site / "api" / "generated" / f"fdlab.{name}.html")
-        assert any(p.is_file() for p in pages), name
+        module_page = (built_site / "api" / f"fdlab.{name}.html").is_file()
+        assert module_page or any(g.endswith(f".{name}.html") for g in generated), name
     stems = [Path(f).stem for f in ext.course_files(ROOT) if f != "index.rst"]
     figures = 0
     for stem in stems:

@@ -29,10 +29,10 @@ from pathlib import Path
 
 from docutils import nodes
 from docutils.parsers.rst import Directive
-from docutils.statemachine import StringList
+from docutils.parsers.rst import Parser as RstParser
+from docutils.utils import new_document
 from sphinx.application import Sphinx
 from sphinx.config import Config
-from sphinx.util.nodes import nested_parse_with_titles
 
 __all__ = [
     "setup",
@@ -107,30 +107,47 @@ def _walk(root: str) -> Iterator[tuple[str, list[tuple[str, object]]]]:
                 queue.append(f"{modname}.{n}")
 
 
+def _home(obj: object, exporters: list[str]) -> str:
+    """The module whose page documents ``obj``: where it is defined if that module exports
+    it, else the deepest module that does (``fdlab.params`` before ``fdlab``)."""
+    defined = getattr(obj, "__module__", None) if inspect.isclass(obj) or callable(obj) else None
+    if defined in exporters:
+        return defined
+    return max(exporters, key=lambda m: (m.count("."), -exporters.index(m)))
+
+
 def api_pages(roots: list[str]) -> dict[str, str]:
     """The reST pages of the API reference: ``{relative path: text}`` (``api/`` omitted).
 
-    ``index.rst`` lists the root's names; each module named in an ``__all__`` gets
+    ``index.rst`` lists the modules; each module named in an ``__all__`` gets
     ``<module>.rst``, whose autosummary tables give every member its own page under
-    ``generated/`` (the first place it is exported; later places link to that page).
+    ``generated/``. An object exported by several modules (a class re-exported by
+    ``fdlab``, say) has one page, in the module that defines it (see :func:`_home`); the
+    other modules list it with a link to that page.
     """
-    canonical: dict[int, str] = {}
     modules: list[tuple[str, list[tuple[str, object]]]] = []
     for root in roots:
-        modules.extend(_walk(root))
+        modules.extend(m for m in _walk(root) if m[0] not in {n for n, _ in modules})
+    exporters: dict[int, list[str]] = {}
+    names: dict[tuple[int, str], str] = {}  # (object, module) -> its name there
+    for modname, members in modules:
+        for name, obj in members:
+            if _is_dedupable(obj):
+                exporters.setdefault(id(obj), []).append(modname)
+                names[id(obj), modname] = name
     pages: dict[str, str] = {}
     for modname, members in modules:
         own, linked, submods = [], [], []
         for name, obj in members:
-            full = f"{modname}.{name}"
             if inspect.ismodule(obj) and obj.__name__.startswith("fdlab"):
-                submods.append(full)
-            elif _is_dedupable(obj) and id(obj) in canonical:
-                linked.append(canonical[id(obj)])
-            else:
-                if _is_dedupable(obj):
-                    canonical[id(obj)] = full
+                submods.append(f"{modname}.{name}")
+                continue
+            home = _home(obj, exporters[id(obj)]) if _is_dedupable(obj) else modname
+            if home == modname:
                 own.append(name)
+            else:  # relative to this module where it lies below it (autosummary's rule)
+                target = f"{home}.{names[id(obj), home]}"
+                linked.append(target.removeprefix(f"{modname}."))
         pages[f"{modname}.rst"] = _module_page(modname, own, linked, submods)
     top = [m for m, _ in modules if m in roots]
     lines = _title("API reference")
@@ -165,7 +182,7 @@ def _module_page(modname: str, own: list[str], linked: list[str], submods: list[
         lines += _title("Names", "-")
         lines += _autosummary(own, toctree=True)
         if linked:
-            lines += ["Also exported here (documented where first listed):", ""]
+            lines += ["Also exported here (each documented in its own module):", ""]
             lines += _autosummary(linked, toctree=False)
     if submods:
         lines += _title("Modules and subpackages", "-")
@@ -173,16 +190,24 @@ def _module_page(modname: str, own: list[str], linked: list[str], submods: list[
     return "\n".join(lines) + "\n"
 
 
+def _stubs(pages: dict[str, str]) -> set[str]:
+    """File names of the object pages autosummary will generate for ``pages``."""
+    out = set()
+    for rel, text in pages.items():
+        module = rel.removesuffix(".rst")
+        for block in text.split(".. autosummary::")[1:]:
+            if ":toctree: generated" in block.split("\n\n")[0]:
+                out |= {f"{module}.{n}.rst" for n in re.findall(r"^   (\w+)$", block, re.M)}
+    return out
+
+
 def _write_api(srcdir: Path, roots: list[str]) -> None:
     folder = srcdir / API_DIR
-    keep = set()
-    for rel, text in api_pages(roots).items():
+    pages = api_pages(roots)
+    for rel, text in pages.items():
         write_if_changed(folder / rel, text)
-        keep.add(folder / rel)
-    # generated/ belongs to autosummary; drop module pages that are gone
-    for f in folder.glob("*.rst"):
-        if f not in keep:
-            f.unlink()
+    stubs = {folder / "generated" / name for name in _stubs(pages)}
+    _prune(folder, {folder / rel for rel in pages} | stubs)
 
 
 # --- the course ---------------------------------------------------------------------------
@@ -257,7 +282,7 @@ def course_files(repo: Path) -> dict[str, str]:
     stems = {stem: f.name for stem, f in chosen.items()}
     url = _repository_url(repo)
     out: dict[str, str] = {}
-    for stem, f in chosen.items():
+    for f in chosen.values():
         text = f.read_text(encoding="utf-8")
         if f.suffix == ".md":
             out[f.name] = _fix_markdown(text, stems, url)
@@ -302,10 +327,10 @@ class _RstDirective(Directive):
         raise NotImplementedError
 
     def run(self) -> list[nodes.Node]:
-        node = nodes.section()
-        node.document = self.state.document
-        nested_parse_with_titles(self.state, StringList(self.lines(), "<fdlab>"), node)
-        return node.children
+        # parsed as reST whatever the page's own syntax (a MyST page would read it as Markdown)
+        doc = new_document(f"<{self.name}>", self.state.document.settings)
+        RstParser().parse("\n".join(self.lines()), doc)
+        return list(doc.children)
 
 
 def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
@@ -315,21 +340,25 @@ def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.Argument
     return {}
 
 
+USAGE_WIDTH = 78  # characters of a usage line on the page
+
+
 def cli_rst(parser: argparse.ArgumentParser) -> list[str]:
     """reST for every sub-command: usage, description and a table of its arguments."""
     lines: list[str] = []
     for name, sub in _subcommands(parser).items():
-        fmt = sub._get_formatter()
-        lines += _title(f"``fdlab {name}``", "-")
+        fmt = argparse.HelpFormatter(sub.prog, width=USAGE_WIDTH)
+        lines += [f".. _cli-{name}:", ""] + _title(f"``fdlab {name}``", "-")
         lines += [_rst_escape(sub.description or ""), "", ".. code-block:: text", ""]
-        usage = sub.format_usage().strip()
+        fmt.add_usage(sub.usage, sub._actions, sub._mutually_exclusive_groups)
+        usage = fmt.format_help().strip()
         lines += ["   " + u for u in usage.splitlines()] + [""]
         lines += [".. list-table::", "   :header-rows: 1", "   :widths: 30 70", ""]
         lines += ["   * - argument", "     - meaning"]
         for action in sub._actions:
             if isinstance(action, argparse._HelpAction) or action.help == argparse.SUPPRESS:
                 continue
-            invocation = fmt._format_action_invocation(action)
+            invocation = fmt._format_action_invocation(action)  # e.g. "--current A"
             helptext = fmt._expand_help(action) if action.help else ""
             if action.choices and not isinstance(action, argparse._SubParsersAction):
                 helptext += f" (one of: {', '.join(map(str, action.choices))})"
@@ -358,7 +387,7 @@ def _documented(cls: type) -> dict[str, tuple[str, str]]:
     for p in NumpyDocString(inspect.getdoc(cls) or "")["Parameters"]:
         desc = " ".join(p.desc)
         unit = _UNIT.search(desc)
-        meaning = re.split(r"\s*[\[;(]", desc, maxsplit=1)[0].rstrip(". ")
+        meaning = re.split(r"\s*\[|;", desc, maxsplit=1)[0].rstrip(". ")
         out[p.name] = (meaning, unit.group(1) if unit else "–")
     return out
 
@@ -468,6 +497,24 @@ class CodeDirective(Directive):
         return [block]
 
 
+_LITERAL = re.compile(r"(``.+?``|`[^`]+`)")
+_BARS = re.compile(r"\|(?=[^\s|])([^|\n]*?[^\s|\\])\|")
+
+
+def escape_bars(line: str) -> str:
+    """``|x|`` outside literals and roles, with escaped bars.
+
+    fdlab's docstrings are plain text for ``help()`` as much as reST for this site, and they
+    write absolute values as ``|G(jω)|``, which reST would read as a substitution.
+    """
+    parts = _LITERAL.split(line)
+    return "".join(p if i % 2 else _BARS.sub(r"\\|\1\\|", p) for i, p in enumerate(parts))
+
+
+def _escape_docstring(app, what, name, obj, options, lines: list[str]) -> None:  # noqa: ANN001
+    lines[:] = [escape_bars(line) for line in lines]
+
+
 # --- wiring -------------------------------------------------------------------------------
 def _generate(app: Sphinx, config: Config) -> None:
     srcdir = Path(app.srcdir)
@@ -478,6 +525,7 @@ def _generate(app: Sphinx, config: Config) -> None:
 def setup(app: Sphinx) -> dict[str, object]:
     app.add_config_value("fdlab_api_roots", ["fdlab"], "env")
     app.connect("config-inited", _generate)
+    app.connect("autodoc-process-docstring", _escape_docstring, priority=100)
     app.add_directive("fdlab-cli", CliDirective)
     app.add_directive("fdlab-table3", Table3Directive)
     app.add_directive("fdlab-exercises", ExercisesDirective)

@@ -25,7 +25,8 @@ commute = inputs.from_arrays(knots, currents, period=1200.0)
 
 life = simulate(commute, PAPER)
 fig10 = simulate(inputs.square(20.0, t_high=10_000.0, t_low=10.0), PAPER)
-print(f"commuter cycle: {life.failure_time_h:.1f} h; Fig. 10 duty cycle: {fig10.failure_time_h:.1f} h")
+print(f"commuter cycle: {life.failure_time_h:.1f} h")
+print(f"Fig. 10 duty cycle: {fig10.failure_time_h:.1f} h")
 
 # %%
 # Every start is a sharp stage with a large slip, so many short trips wear the contact much

@@ -7,7 +7,8 @@ cluster provides one with ``Client.get_executor()`` (``pip install "fdlab[cluste
 Run ``i`` draws its unit from ``SeedSequence(seed).spawn(N)[i]``, so the lives are the same
 on one core, on a local cluster or on a remote one. Here a small local cluster runs the
 paper's internal randomness (Fig. 12: random ``m`` and ``b``) with the full model (fdlab's
-vectorised exact integrator of the lives). For a remote cluster, pass its scheduler's address to ``Client`` instead.
+vectorised exact integrator of the lives). For a remote cluster, pass its scheduler's
+address to ``Client`` instead.
 """
 
 # %%

@@ -35,15 +35,22 @@ log_omega = sensors.corrupt(omega, spec, rng)
 # The filter believes the drive new (D̄ = 0 ± 0.3); the unknown-law formulation estimates α
 # directly, as one would for a unit whose wear law nobody knows.
 est = DriveEstimator(PAPER, FilterConfig("ukf", formulation="unknown"), prior_sigma_dbar=0.3)
-track = np.array([[e.alpha, e.alpha_sigma] for e in
-                  (est.step(z, i) for z, i in zip(log_omega, log_current, strict=True))])
-print(f"after {t[-1]:.0f} s: α̂ = {track[-1, 0]:.3f} ± {track[-1, 1]:.3f} N·s/m "
-      f"(truth {true_alpha[-1]:.3f})")
+track = np.array(
+    [
+        [e.alpha, e.alpha_sigma]
+        for e in (est.step(z, i) for z, i in zip(log_omega, log_current, strict=True))
+    ]
+)
+print(
+    f"after {t[-1]:.0f} s: α̂ = {track[-1, 0]:.3f} ± {track[-1, 1]:.3f} N·s/m "
+    f"(truth {true_alpha[-1]:.3f})"
+)
 
 fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
 ax.plot(t, track[:, 0], label="UKF estimate α̂")
-ax.fill_between(t, track[:, 0] - 2 * track[:, 1], track[:, 0] + 2 * track[:, 1], alpha=0.3,
-                label="± 2σ")
+ax.fill_between(
+    t, track[:, 0] - 2 * track[:, 1], track[:, 0] + 2 * track[:, 1], alpha=0.3, label="± 2σ"
+)
 ax.plot(t, true_alpha, "k--", label="truth α")
 ax.set_ylim(0.0, 12.0)
 ax.set_xlabel("time since start-up [s]")
