@@ -130,6 +130,10 @@ def test_markdown_links_are_rewritten() -> None:
     assert "[ex](https://example.org/fdlab/tree/main/exercises/01/)" in fixed
     assert "![b](x.png)" in fixed and "[w](https://a.b)" in fixed
     assert "`exercises/01/`" in ext._fix_markdown(text, stems, None)
+    badge = f"[![Open In Colab]({ext.COLAB_BADGE})](https://colab.example/01-model.ipynb)"
+    assert ext._fix_markdown(badge, stems, None) == (
+        f"[![Open In Colab]({ext.LOCAL_BADGE})](https://colab.example/01-model.ipynb)"
+    )
 
 
 def test_every_notebook_states_learning_goals() -> None:

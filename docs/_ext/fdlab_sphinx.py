@@ -231,8 +231,8 @@ def _fix_markdown(text: str, stems: dict[str, str], repo_url: str | None) -> str
             return f"[{label}]({repo_url.rstrip('/')}/tree/main/{path[3:]})"
         return match.group(0)
 
-    text = text.replace(COLAB_BADGE, LOCAL_BADGE)
-    return re.sub(r"(?<!!)\[([^\]]*)\]\(([^)\s]+)\)", link, text)
+    text = re.sub(r"(?<!!)\[([^\]]*)\]\(([^)\s]+)\)", link, text)
+    return text.replace(COLAB_BADGE, LOCAL_BADGE)  # the badge image ships with the site
 
 
 def _notebooks(repo: Path) -> dict[str, Path]:
@@ -348,7 +348,7 @@ def cli_rst(parser: argparse.ArgumentParser) -> list[str]:
     lines: list[str] = []
     for name, sub in _subcommands(parser).items():
         fmt = argparse.HelpFormatter(sub.prog, width=USAGE_WIDTH)
-        lines += [f".. _cli-{name}:", ""] + _title(f"``fdlab {name}``", "-")
+        lines += _title(f"``fdlab {name}``", "-")
         lines += [_rst_escape(sub.description or ""), "", ".. code-block:: text", ""]
         fmt.add_usage(sub.usage, sub._actions, sub._mutually_exclusive_groups)
         usage = fmt.format_help().strip()
@@ -374,6 +374,16 @@ class CliDirective(_RstDirective):
         from fdlab import cli
 
         return cli_rst(cli.build_parser())
+
+    def run(self) -> list[nodes.Node]:
+        """Each sub-command's section is a label ``cli-NAME`` (``{ref}`cli-check```)."""
+        out = super().run()
+        for section in out:
+            if isinstance(section, nodes.section):
+                name = section[0].astext().removeprefix("fdlab ")
+                section["names"].append(f"cli-{name}")
+                self.state.document.note_explicit_target(section, section)
+        return out
 
 
 _UNIT = re.compile(r"\[([^\]]+)\]")
