@@ -35,6 +35,7 @@ def _load(name: str, path: Path):  # noqa: ANN202
 
 ext = _load("fdlab_sphinx", DOCS / "_ext" / "fdlab_sphinx.py")
 site = _load("check_site", DOCS / "check_site.py")
+get_cache = pytest.importorskip("jupyter_cache").get_cache
 
 
 def _conf_roots() -> list[str]:
@@ -162,6 +163,10 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+def _created(record):  # noqa: ANN001, ANN202
+    return record.created
+
+
 @pytest.mark.slow
 def test_docs_build_is_clean_and_complete(built_site: Path) -> None:
     import fdlab
@@ -171,11 +176,21 @@ def test_docs_build_is_clean_and_complete(built_site: Path) -> None:
         module_page = (built_site / "api" / f"fdlab.{name}.html").is_file()
         assert module_page or any(g.endswith(f".{name}.html") for g in generated), name
     stems = [Path(f).stem for f in ext.course_files(ROOT) if f != "index.rst"]
+    cache = get_cache(DOCS / "_build" / ".jupyter_cache")  # where the build executed them
+    latest = {Path(r.uri).stem: r.pk for r in sorted(cache.list_cache_records(), key=_created)}
     figures = 0
     for stem in stems:
         html = (built_site / "course" / f"{stem}.html").read_text(encoding="utf-8")
-        figures += len(re.findall(r"<img[^>]+src=\"[^\"]*_images/", html))
-    assert figures >= 30, figures
+        shown = len(re.findall(r"<img[^>]+src=\"[^\"]*_images/", html))
+        nb = cache.get_cache_bundle(latest[stem]).nb
+        made = sum(
+            "image/png" in out.get("data", {})
+            for cell in nb.cells
+            for out in cell.get("outputs", [])
+        )
+        assert shown == made, (stem, shown, made)  # every figure the notebook draws is shown
+        figures += shown
+    assert figures > 0
     for page in ("model", "symbols", "teacher", "install", "cli", "changelog"):
         assert (built_site / f"{page}.html").is_file(), page
     assert len(list((built_site / "auto_examples").glob("plot_*.html"))) == 5
