@@ -526,10 +526,21 @@ def _escape_docstring(app, what, name, obj, options, lines: list[str]) -> None: 
 
 
 # --- wiring -------------------------------------------------------------------------------
+def _prune_gallery(srcdir: Path) -> None:
+    """Drop sphinx-gallery's output for examples that no longer exist (it keeps them)."""
+    stems = [f.stem for f in (srcdir / "examples").glob("plot_*.py")]
+    out = srcdir / "auto_examples"
+    if out.is_dir():
+        for f in out.rglob("*plot_*"):
+            if f.is_file() and not any(stem in f.name for stem in stems):
+                f.unlink()
+
+
 def _generate(app: Sphinx, config: Config) -> None:
     srcdir = Path(app.srcdir)
     _write_api(srcdir, list(config.fdlab_api_roots))
     _write_course(srcdir)
+    _prune_gallery(srcdir)
 
 
 def setup(app: Sphinx) -> dict[str, object]:
