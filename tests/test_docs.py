@@ -117,7 +117,8 @@ def test_course_copy_takes_each_notebook_once_and_fixes_links() -> None:
         if (ROOT / "notebooks" / f"{stem}.md").exists():
             assert f"{stem}.md" in files, "the jupytext text is preferred"
     for name, text in files.items():
-        assert "](../" not in text, name  # links outside notebooks/ go to the repository
+        # links outside notebooks/ go to the repository; only the site's own badge is local
+        assert not re.search(r"\]\(\.\./(?!_static/)", text), name
         assert ext.COLAB_BADGE not in text, name  # the badge image ships with the site
     for stem in stems:
         assert f"   {stem}" in files["index.rst"]
