@@ -182,7 +182,7 @@ def test_docs_build_is_clean_and_complete(built_site: Path) -> None:
     figures = 0
     for stem in stems:
         html = (built_site / "course" / f"{stem}.html").read_text(encoding="utf-8")
-        shown = len(re.findall(r"<img[^>]+src=\"[^\"]*_images/", html))
+        shown = len(re.findall(r"<img[^>]+src=\"[^\"]*_images/(?!colab-badge)", html))
         nb = cache.get_cache_bundle(latest[stem]).nb
         made = sum(
             "image/png" in out.get("data", {})
