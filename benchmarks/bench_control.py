@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import time
 
-from fdlab import closedloop as cl
-from fdlab import controller as ctl
 from fdlab import inputs
+from fdlab.loop import pi as ctl
+from fdlab.loop import stages as cl
 from fdlab.params import PAPER
 
 

@@ -13,7 +13,7 @@ import sys
 import time
 
 from fdlab import inputs
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 
 def best_of(fn, repeats: int = 7) -> tuple[float, object]:

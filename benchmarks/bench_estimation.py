@@ -11,10 +11,10 @@ import time
 
 import numpy as np
 
-from fdlab import consistency as cs
-from fdlab.estimation import FilterConfig
-from fdlab.rul import run_rul
-from fdlab.tracking import LIFE, STARTUP, run_life
+from fdlab.estimation import consistency as cs
+from fdlab.estimation.filters import FilterConfig
+from fdlab.estimation.startup import LIFE, STARTUP, run_life
+from fdlab.reliability.study import run_rul
 
 
 def startup(runs: int = 50) -> None:

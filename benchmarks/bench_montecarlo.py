@@ -22,11 +22,12 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from fdlab import inputs, lockstep, model
-from fdlab.montecarlo import run_seed, run_study
+from fdlab import inputs, model
+from fdlab.fleet import lives as lockstep
 from fdlab.params import PAPER
-from fdlab.sampling import paper_study
-from fdlab.simulate import simulate
+from fdlab.reliability.montecarlo import run_seed, run_study
+from fdlab.reliability.sampling import paper_study
+from fdlab.simulation import simulate
 
 BASE_RTOL = 1e-6
 BASE_ATOL = (1e-6, 1e-7, 1e-6)

@@ -1,14 +1,8 @@
-"""fdlab: deterioration of friction-drive contact surfaces (ESREL 2016 roller-on-tire model).
+"""fdlab: deterioration of friction-drive contact surfaces (ESREL 2016 roller-on-tire model)."""
 
-The core is re-exported here (``fdlab.simulate`` is the simulator *module*: use
-``from fdlab.simulate import simulate``); the studies live in their own modules
-(``fdlab.montecarlo``, ``fdlab.linear``, ``fdlab.estimation``, ``fdlab.prognosis``,
-``fdlab.controller``) and are imported on demand.
-"""
-
-from . import inputs, model, params, simulate
+from . import inputs, model, params, simulation
 from .params import PAPER, DriveParams, ExponentialWear, LinearWear
-from .simulate import SimulationResult
+from .simulation import SimulationResult, simulate
 
 __all__ = [
     "PAPER",
@@ -20,6 +14,7 @@ __all__ = [
     "model",
     "params",
     "simulate",
+    "simulation",
     "__version__",
 ]
 __version__ = "0.1.0"

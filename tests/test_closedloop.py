@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from fdlab import closedloop as L
-from fdlab import controller as C
 from fdlab import inputs, model
 from fdlab.cli import main
+from fdlab.loop import pi as C
+from fdlab.loop import stages as L
 from fdlab.params import PAPER
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 PAPER_SQUARE = inputs.square(20.0, 10000.0, 10.0)
 
@@ -290,7 +290,7 @@ def test_figures_build(ctrl, open_loop, adaptive):
 @pytest.mark.parametrize("dbar", [0.0, 0.8])
 def test_noise_wear_rate_matches_sampled_loop(ctrl, dbar):
     """Lyapunov prediction of the measurement-noise wear against a noisy sampled loop."""
-    from fdlab.sensors import DEFAULT_SENSORS
+    from fdlab.estimation.sensors import DEFAULT_SENSORS
 
     sens = L.averaged_sensors(DEFAULT_SENSORS, ctrl.dt)
     v0 = C.nominal_speed()
@@ -321,7 +321,7 @@ def test_noise_wear_rate_matches_sampled_loop(ctrl, dbar):
 
 def test_noise_wear_grows_with_the_gain():
     """The reason for the 2 rad/s crossover: noise wear ∝ kp² (a fast loop wears the contact)."""
-    from fdlab.sensors import DEFAULT_SENSORS
+    from fdlab.estimation.sensors import DEFAULT_SENSORS
 
     sigma = PAPER.r2 * L.averaged_sensors(DEFAULT_SENSORS, 0.01).sigma_wheel
     rates = [L.noise_wear_rate(C.design_pi(crossover=w), PAPER, 10.0, sigma) for w in (1, 2, 4, 8)]

@@ -5,7 +5,7 @@ import pytest
 from scipy.stats import chi2
 
 from fdlab.cli import main
-from fdlab.consistency import (
+from fdlab.estimation.consistency import (
     baseline_study,
     check_consistency,
     chi2_interval,
@@ -68,7 +68,7 @@ def test_runs_are_reproducible_and_independent_of_the_run_count():
 def _short():
     from dataclasses import replace
 
-    from fdlab.tracking import STARTUP
+    from fdlab.estimation.startup import STARTUP
 
     return replace(STARTUP, duration=0.2)
 

@@ -8,11 +8,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fdlab import closedloop as L
-from fdlab import controller as C
 from fdlab import inputs, model
+from fdlab.loop import pi as C
+from fdlab.loop import stages as L
 from fdlab.params import PAPER
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 
 @pytest.fixture(scope="module")

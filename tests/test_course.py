@@ -8,10 +8,12 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from fdlab import course, model, paper
+from fdlab import analysis as course
+from fdlab import model
 from fdlab.inputs import square, step
+from fdlab.paper import claims as paper
 from fdlab.params import PAPER
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 
 @pytest.mark.parametrize(("alpha", "current"), [(10.0, 20.0), (1.0, 20.0), (100.0, 7.5)])

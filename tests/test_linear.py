@@ -11,7 +11,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from fdlab import linear, model
+from fdlab import model
+from fdlab.linear import system as linear
 from fdlab.params import PAPER
 
 

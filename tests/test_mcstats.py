@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fdlab import mcstats
+from fdlab.reliability import stats as mcstats
 
 
 def test_summary_of_a_known_sample():

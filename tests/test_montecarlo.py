@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from fdlab import inputs, lockstep
-from fdlab.montecarlo import load, run_seed, run_study
+from fdlab import inputs
+from fdlab.fleet import lives as lockstep
 from fdlab.params import PAPER
-from fdlab.sampling import Study, paper_study
-from fdlab.simulate import simulate
+from fdlab.reliability.montecarlo import load, run_seed, run_study
+from fdlab.reliability.sampling import Study, paper_study
+from fdlab.simulation import simulate
 
 
 @pytest.mark.parametrize(
@@ -137,7 +138,7 @@ def test_cli_bad_input_exits_2(args, word, capsys):
 
 
 def test_fan_figure_draws_every_run_and_the_reference():
-    from fdlab.mcpaper import paper_fan_study
+    from fdlab.paper.montecarlo import paper_fan_study
     from fdlab.plots.montecarlo import fan_figure
 
     res = paper_fan_study("internal", 4, 0, progress=False, jobs=1)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from fdlab import inputs, model
-from fdlab import observability as ob
+from fdlab.linear import observability as ob
 from fdlab.params import PAPER
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 
 def _dw_star_ddbar(current: float, dbar: float, h: float = 1e-4) -> np.ndarray:

@@ -3,7 +3,7 @@ import json
 import numpy as np
 import pytest
 
-from fdlab import paper
+from fdlab.paper import claims as paper
 
 
 def test_peak_contact_loss_is_largest_near_5_25():

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from fdlab import course, paper
+from fdlab import analysis as course
 from fdlab.inputs import square
-from fdlab.plots import series
-from fdlab.simulate import simulate
+from fdlab.paper import claims as paper
+from fdlab.plots import analysis as series
+from fdlab.simulation import simulate
 
 
 def test_energy_figure_has_one_bar_per_term() -> None:

@@ -6,9 +6,10 @@ import pytest
 
 from fdlab import inputs
 from fdlab.cli import main
-from fdlab.estimation import FilterConfig
+from fdlab.estimation.filters import FilterConfig
+from fdlab.estimation.startup import LIFE, run_life
 from fdlab.params import PAPER
-from fdlab.prognosis import (
+from fdlab.reliability.rul import (
     Usage,
     WearLawEstimator,
     alpha_lambda,
@@ -18,8 +19,7 @@ from fdlab.prognosis import (
     relative_accuracy,
     rul_samples,
 )
-from fdlab.simulate import simulate
-from fdlab.tracking import LIFE, run_life
+from fdlab.simulation import simulate
 
 
 def test_rul_from_mid_life_matches_the_full_simulator():
@@ -113,7 +113,7 @@ def test_metrics_on_synthetic_predictions():
 
 @pytest.mark.slow
 def test_internal_unit_alpha_lambda_floor():
-    from fdlab.rul import run_rul
+    from fdlab.reliability.study import run_rul
 
     st = run_rul("internal", unit_seed=3)
     m = st.metrics()
@@ -149,7 +149,7 @@ def test_rul_figure_draws_truth_cone_and_predictions():
     from matplotlib.figure import Figure
 
     from fdlab.plots.prognosis import rul_figure, wear_law_figure
-    from fdlab.rul import RULStudy
+    from fdlab.reliability.study import RULStudy
 
     eol = 100 * 3600.0
     preds = [predict_rul(t, np.full(50, 10.0 - t / 40000), 10.0, 0.01) for t in (0.0, 36000.0)]

@@ -3,11 +3,12 @@
 import numpy as np
 import pytest
 
-from fdlab import inputs, reduced
-from fdlab.montecarlo import run_study
+from fdlab import inputs
+from fdlab.fleet import reduced
 from fdlab.params import PAPER
-from fdlab.sampling import paper_study
-from fdlab.simulate import simulate
+from fdlab.reliability.montecarlo import run_study
+from fdlab.reliability.sampling import paper_study
+from fdlab.simulation import simulate
 
 
 def test_quasi_steady_slip_is_the_paper_value_and_solves_the_mechanics():

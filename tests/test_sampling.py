@@ -5,8 +5,8 @@ import pytest
 from scipy import stats
 
 from fdlab import inputs
-from fdlab.montecarlo import run_seed
-from fdlab.sampling import RandomSquare, Study, paper_study, random_square
+from fdlab.reliability.montecarlo import run_seed
+from fdlab.reliability.sampling import RandomSquare, Study, paper_study, random_square
 
 
 def test_random_square_is_pure_and_lazy():

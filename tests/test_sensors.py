@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from fdlab.sensors import DEFAULT_SENSORS, EncoderSpec, corrupt, measure, sample_times
+from fdlab.estimation.sensors import DEFAULT_SENSORS, EncoderSpec, corrupt, measure, sample_times
 
 
 def test_defaults_are_the_issue_values():

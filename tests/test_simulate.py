@@ -6,7 +6,7 @@ from scipy.integrate import cumulative_simpson, quad, solve_ivp
 
 from fdlab import inputs, model
 from fdlab.params import PAPER, DriveParams, ExponentialWear
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 HOUR = 3600.0
 

@@ -7,7 +7,7 @@ Fill in the TODO, then run ``fdlab check 07-derating-for-life``.
 # ruff: noqa: F401, F841
 
 from fdlab import inputs
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 
 def derated_current(target_life_h, params):

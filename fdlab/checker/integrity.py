@@ -29,8 +29,8 @@ REFERENCE_MODULES = (
     "fdlab.params",
     "fdlab.inputs",
     "fdlab.model",
-    "fdlab.simulate",
-    "fdlab.linear",
+    "fdlab.simulation",
+    "fdlab.linear.system",
 )
 """The fdlab modules the exercises' checks take their references from (watched)."""
 Stat = tuple[int, int]

@@ -45,8 +45,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def _policy(spec: str):  # noqa: ANN202 - AdaptivePolicy, imported lazily
     import math
 
-    from ..closedloop import DEFAULT_POLICY, SOFT_ONLY
-    from ..controller import OPEN_LOOP_LIKE
+    from ..loop.pi import OPEN_LOOP_LIKE
+    from ..loop.stages import DEFAULT_POLICY, SOFT_ONLY
 
     spec = spec.strip()
     named = {"default": DEFAULT_POLICY, "soft": SOFT_ONLY, "none": OPEN_LOOP_LIKE}
@@ -73,8 +73,8 @@ def _policy(spec: str):  # noqa: ANN202 - AdaptivePolicy, imported lazily
 
 def run(args: argparse.Namespace) -> int:
     from .. import inputs
-    from ..closedloop import FEEDBACKS, closed_loop_life, comparison, open_loop_life
-    from ..controller import design_pi, loop_margins, nominal_speed
+    from ..loop.pi import design_pi, loop_margins, nominal_speed
+    from ..loop.stages import FEEDBACKS, closed_loop_life, comparison, open_loop_life
 
     if args.scenario not in SCENARIOS:
         raise ValueError(f"--scenario must be one of {SCENARIOS}, got {args.scenario!r}")
@@ -95,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
     if args.scenario == "paper-square":
         usage = inputs.square(20.0, 10000.0, 10.0)
     else:
-        from ..sampling import random_square
+        from ..reliability.sampling import random_square
 
         usage = random_square(seed)
     ol = open_loop_life(usage)
@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     }
     if args.plot:
         from ..plots.control import life_comparison_figure
-        from ..simulate import simulate
+        from ..simulation import simulate
 
         life_comparison_figure(simulate(usage), ad).savefig(args.plot, dpi=120)
         out["plot"] = args.plot

@@ -71,8 +71,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
-    from ..consistency import BURN_IN, baseline_study, startup_study
-    from ..tracking import STARTUP
+    from ..estimation.consistency import BURN_IN, baseline_study, startup_study
+    from ..estimation.startup import STARTUP
 
     study = startup_study(kind, form, runs, seed, STARTUP)
     s = study.summary(at_time=STARTUP.duration)
@@ -97,7 +97,7 @@ def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> di
 
 
 def _names(form: str) -> list[str]:
-    from ..discrete import STATE_NAMES
+    from ..estimation.transition import STATE_NAMES
 
     return list(STATE_NAMES[form])
 
@@ -107,8 +107,8 @@ def _life(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
 
     import numpy as np
 
-    from ..estimation import FilterConfig
-    from ..tracking import LIFE, run_life
+    from ..estimation.filters import FilterConfig
+    from ..estimation.startup import LIFE, run_life
 
     sc = LIFE
     if form == "unknown":

@@ -29,9 +29,9 @@ def run(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    from ..mcstats import normality, summary
-    from ..sampling import paper_study
-    from ..simulate import check_threshold
+    from ..reliability.sampling import paper_study
+    from ..reliability.stats import normality, summary
+    from ..simulation import check_threshold
     from ._common import bounded_int, emit_json, finite_float
 
     if args.mode not in _MODES:
@@ -46,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
     if horizon_h <= 0:
         raise ValueError(f"--horizon-h must be > 0, got {args.horizon_h!r}")
 
-    from ..montecarlo import run_study
+    from ..reliability.montecarlo import run_study
 
     wall0 = time.perf_counter()
     res = run_study(
@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         "wall_s": wall,
     }
     if args.out:
-        from ..mcpaper import reference_run
+        from ..paper.montecarlo import reference_run
         from ..plots.montecarlo import fan_figure
 
         d = Path(args.out)

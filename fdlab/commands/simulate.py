@@ -29,7 +29,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from .. import inputs
     from ..params import PAPER
-    from ..simulate import check_threshold, simulate
+    from ..simulation import check_threshold, simulate
 
     amplitude = inputs.check_current("--current", finite_float(args.current, "--current"))
     params = PAPER.with_values(**parse_set(args.set))

@@ -12,10 +12,10 @@ from .core import new_figure
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from ..closedloop import LifeResult, StageRecord
-    from ..controller import PIController
+    from ..loop.pi import PIController
+    from ..loop.stages import LifeResult, StageRecord
     from ..params import DriveParams
-    from ..simulate import SimulationResult
+    from ..simulation import SimulationResult
 
 __all__ = [
     "design_figure",
@@ -32,7 +32,7 @@ def design_figure(
     """Loop Bode plot ``C·P`` and the linear reference step along the wear path."""
     import control as ct
 
-    from ..controller import _loop, loop_margins, plant
+    from ..loop.pi import _loop, loop_margins, plant
     from ..params import PAPER
 
     p = params or PAPER

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from ..simulate import SimulationResult
+    from ..simulation import SimulationResult
 
 __all__ = ["new_figure", "life_figure"]
 

@@ -11,15 +11,15 @@ from .core import new_figure
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from ..consistency import StartupStudy
-    from ..tracking import TrackResult
+    from ..estimation.consistency import StartupStudy
+    from ..estimation.startup import TrackResult
 
 __all__ = ["startup_figure", "nees_figure", "life_tracking_figure"]
 
 
 def startup_figure(study: StartupStudy, run: int = 0, t_max: float | None = None) -> Figure:
     """α̂(t) ± 2σ of one run against the truth, and the relative error of every run."""
-    from ..consistency import check_consistency
+    from ..estimation.consistency import check_consistency
 
     fig, (ax_a, ax_e, ax_n) = new_figure(3, 1, sharex=True, figsize=(7.0, 7.5))
     t_ms = study.t * 1e3
@@ -58,7 +58,7 @@ def startup_figure(study: StartupStudy, run: int = 0, t_max: float | None = None
 
 def nees_figure(nees_runs: np.ndarray, t: np.ndarray, dof: int, title: str = "") -> Figure:
     """ANEES over time with the two-sided 95% χ² bounds for the number of runs."""
-    from ..consistency import chi2_interval
+    from ..estimation.consistency import chi2_interval
 
     fig, ax = new_figure(1, 1)
     v = np.atleast_2d(nees_runs)

@@ -18,8 +18,8 @@ if TYPE_CHECKING:  # pragma: no cover
     import control as ct
     from matplotlib.figure import Figure
 
-    from ..linear import PoleMigration, StepComparison
-    from ..observability import ObservabilityMatrix
+    from ..linear.observability import ObservabilityMatrix
+    from ..linear.system import PoleMigration, StepComparison
 
 __all__ = [
     "pole_migration_figure",

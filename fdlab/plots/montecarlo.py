@@ -11,8 +11,8 @@ from .core import new_figure
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from ..mcstats import Reliability
-    from ..montecarlo import MonteCarloResult
+    from ..reliability.montecarlo import MonteCarloResult
+    from ..reliability.stats import Reliability
 
 __all__ = ["fan_figure", "reliability_figure", "histogram_figure"]
 

@@ -10,7 +10,7 @@ from .core import life_figure, new_figure
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from ..simulate import SimulationResult
+    from ..simulation import SimulationResult
 
 __all__ = [
     "fig05_powers",

@@ -11,7 +11,7 @@ from .core import new_figure
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from ..rul import RULStudy
+    from ..reliability.study import RULStudy
 
 __all__ = ["rul_figure", "wear_law_figure"]
 

@@ -9,12 +9,12 @@ from fdlab import inputs, model
 from fdlab.checker import api
 from fdlab.checker.cases import random_current, random_params
 from fdlab.params import PAPER
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 FORBIDDEN = (
     "fdlab.model.steady_state",
-    "fdlab.course.quasi_steady_life",
-    "fdlab.course.quasi_steady_rate",
+    "fdlab.analysis.quasi_steady_life",
+    "fdlab.analysis.quasi_steady_rate",
 )
 N = 10
 

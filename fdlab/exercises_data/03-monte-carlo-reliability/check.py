@@ -9,7 +9,7 @@ from fdlab import model
 from fdlab.checker import api
 from fdlab.checker.cases import random_params
 
-FORBIDDEN = ("fdlab.course.quasi_steady_life",)
+FORBIDDEN = ("fdlab.analysis.quasi_steady_life",)
 N_SAMPLE = 4000
 
 

@@ -4,19 +4,20 @@ of the reference Jacobian."""
 
 import numpy as np
 
-from fdlab import linear, model
+from fdlab import model
 from fdlab.checker import api
 from fdlab.checker.cases import random_current, random_params, random_state
+from fdlab.linear import system as linear
 
 FORBIDDEN = (
     "fdlab.model.jacobian",
     "fdlab.model.steady_state",
     "fdlab.model.make_rhs",
-    "fdlab.linear.operating_point",
-    "fdlab.linear.linearize_at",
-    "fdlab.linear.jacobian_at",
-    "fdlab.linear.pole_migration",
-    "fdlab.linear.wear_pole_slow_manifold",
+    "fdlab.linear.system.operating_point",
+    "fdlab.linear.system.linearize_at",
+    "fdlab.linear.system.jacobian_at",
+    "fdlab.linear.system.pole_migration",
+    "fdlab.linear.system.wear_pole_slow_manifold",
 )
 N = 6
 WEAR_PATH = (0.0, 0.3, 0.6, 0.9, 0.99)

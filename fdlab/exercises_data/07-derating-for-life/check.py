@@ -7,7 +7,7 @@ from fdlab import inputs
 from fdlab.checker import api
 from fdlab.checker.cases import random_params
 from fdlab.params import PAPER
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 SLACK = 0.03
 

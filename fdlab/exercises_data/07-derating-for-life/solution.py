@@ -3,7 +3,7 @@
 import math
 
 from fdlab import inputs
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 
 def derated_current(target_life_h, params):

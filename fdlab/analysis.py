@@ -22,7 +22,7 @@ from scipy.integrate import quad, solve_ivp, trapezoid
 from . import model
 from .inputs import Schedule, check_current
 from .params import PAPER, DriveParams, check_positive
-from .simulate import SimulationResult, check_threshold
+from .simulation import SimulationResult, check_threshold
 
 __all__ = [
     "EnergyBalance",
@@ -87,7 +87,7 @@ def peak_loss_curve(alphas: ArrayLike, *, n_points: int = 2001) -> Array:
 
     One :func:`fdlab.paper.peak_contact_loss` per α (Fig. 6 generalised to a curve).
     """
-    from .paper import peak_contact_loss
+    from .paper.claims import peak_contact_loss
 
     return np.array(
         [peak_contact_loss(float(a), n_points=n_points)[0] for a in np.atleast_1d(alphas)]

@@ -34,12 +34,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from . import inputs, model
-from .estimation import DriveEstimator, FilterConfig, make_prior
-from .inputs import Schedule
-from .params import PAPER, DriveParams
+from .. import inputs, model
+from ..inputs import Schedule
+from ..params import PAPER, DriveParams
+from ..simulation import simulate
+from .filters import DriveEstimator, FilterConfig, make_prior
 from .sensors import DEFAULT_SENSORS, EncoderSpec, corrupt, sample_times
-from .simulate import simulate
 
 __all__ = [
     "StartupScenario",

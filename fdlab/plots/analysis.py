@@ -16,8 +16,8 @@ from .core import new_figure
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from ..course import EnergyBalance
-    from ..simulate import SimulationResult
+    from ..analysis import EnergyBalance
+    from ..simulation import SimulationResult
 
 __all__ = [
     "energy_figure",

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .inputs import PiecewiseSchedule, Schedule
-from .params import DRIVE_FIELDS, DriveParams, LinearWear
+from ..inputs import PiecewiseSchedule, Schedule
+from ..params import DRIVE_FIELDS, DriveParams, LinearWear
 
 __all__ = ["SquareCycles", "cycle_source", "supported", "lives"]
 

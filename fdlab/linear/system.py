@@ -48,10 +48,10 @@ import control as ct
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import model
-from .inputs import check_current
-from .model import quasi_steady_wear_rate
-from .params import PAPER, DriveParams, check_positive
+from .. import model
+from ..inputs import check_current
+from ..model import quasi_steady_wear_rate
+from ..params import PAPER, DriveParams, check_positive
 
 __all__ = [
     "INPUT_NAME",

@@ -35,11 +35,11 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 from scipy.linalg import solve_discrete_lyapunov
 
-from . import model
-from .controller import AdaptivePolicy, PIController, nominal_speed, steady_current
-from .inputs import Schedule
-from .params import PAPER, DriveParams
-from .sensors import EncoderSpec
+from .. import model
+from ..estimation.sensors import EncoderSpec
+from ..inputs import Schedule
+from ..params import PAPER, DriveParams
+from .pi import AdaptivePolicy, PIController, nominal_speed, steady_current
 
 __all__ = [
     "FEEDBACKS",
@@ -498,7 +498,7 @@ class LifeResult:
 def _cycle_source(
     usage: Schedule,
 ) -> tuple[float, Callable[[int, int], tuple[Array, Array]], float]:
-    from .lockstep import cycle_source
+    from ..fleet.lives import cycle_source
 
     src = cycle_source(usage)
     if src is None:
@@ -579,7 +579,7 @@ def closed_loop_life(
     v0 = nominal_speed(amplitude, params) if v_nominal is None else float(v_nominal)
     rng = np.random.default_rng(seed)
     if feedback == "estimated":
-        from .sensors import DEFAULT_SENSORS
+        from ..estimation.sensors import DEFAULT_SENSORS
 
         sensors = averaged_sensors(DEFAULT_SENSORS if sensors is None else sensors, ctrl.dt)
         estimator = estimator or ukf_feedback(params, sensors, ctrl.dt)
@@ -704,14 +704,14 @@ def ukf_feedback(
     re-initialised from the first reading of each window. Returns a callable for
     :func:`closed_loop_life`.
     """
-    from .estimation import DriveEstimator, FilterConfig
+    from ..estimation.filters import DriveEstimator, FilterConfig
 
     config = FilterConfig("ukf", "unknown", q_third=q_alpha)
     belief = {"alpha": params.alpha0, "var": (sigma_dbar0 * params.alpha0) ** 2, "t": 0.0}
     n_win = max(int(round(window / dt)), 2)
 
     def update(rec: StageRecord, dbar_hat: float, rng: np.random.Generator) -> float:
-        from .sensors import corrupt
+        from ..estimation.sensors import corrupt
 
         n = min(n_win, rec.t.size)
         if n < 2:
@@ -733,7 +733,7 @@ def open_loop_life(
     usage: Schedule, params: DriveParams = PAPER, *, threshold: float = 0.99
 ) -> LifeResult:
     """The open-loop baseline: the usage's current applied directly (:func:`fdlab.simulate`)."""
-    from .simulate import simulate
+    from ..simulation import simulate
 
     wall0 = time.perf_counter()
     amplitude, _, period = _cycle_source(usage)
@@ -910,7 +910,7 @@ def random_usage_study(
     ``SeedSequence(seed)``; open and closed loop see the same cycles. Returns per-unit
     arrays ``open_life_h, adaptive_life_h, life_ratio, distance_ratio``.
     """
-    from .sampling import random_square
+    from ..reliability.sampling import random_square
 
     if int(n_units) < 1:
         raise ValueError(f"n_units must be an int >= 1, got {n_units!r}")

@@ -22,10 +22,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.stats import chi2
 
-from .estimation import FilterConfig, direct_alpha
-from .params import PAPER, DriveParams
+from ..params import PAPER, DriveParams
+from .filters import FilterConfig, direct_alpha
 from .sensors import corrupt
-from .tracking import STARTUP, StartupScenario, run_startup, startup_truth
+from .startup import STARTUP, StartupScenario, run_startup, startup_truth
 
 __all__ = [
     "nees",

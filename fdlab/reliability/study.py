@@ -23,9 +23,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
-from .estimation import FilterConfig
-from .params import PAPER, DriveParams
-from .prognosis import (
+from ..estimation.filters import FilterConfig
+from ..estimation.startup import LIFE, TrackResult, run_life
+from ..params import PAPER, DriveParams
+from .rul import (
     FIG10_USAGE,
     RULPrediction,
     Usage,
@@ -36,7 +37,6 @@ from .prognosis import (
     prognostic_horizon,
     relative_accuracy,
 )
-from .tracking import LIFE, TrackResult, run_life
 
 __all__ = ["SCENARIOS", "RULStudy", "unit_for", "run_rul"]
 

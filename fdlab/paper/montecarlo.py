@@ -10,12 +10,12 @@ from concurrent.futures import Executor
 
 import numpy as np
 
-from . import inputs
-from .mcstats import summary
-from .montecarlo import MonteCarloResult, run_study
-from .params import PAPER
-from .sampling import paper_study
-from .simulate import simulate
+from .. import inputs
+from ..params import PAPER
+from ..reliability.montecarlo import MonteCarloResult, run_study
+from ..reliability.sampling import paper_study
+from ..reliability.stats import summary
+from ..simulation import simulate
 
 __all__ = [
     "FIGURES", "reference_run", "paper_fan_study", "summary", "delta_method_estimate",
@@ -102,7 +102,7 @@ def renewal_estimate(
     """
     from scipy.integrate import trapezoid  # (numpy.trapezoid needs numpy >= 2)
 
-    from . import reduced
+    from ..fleet import reduced
 
     table = reduced.sharp_stage_table(PAPER, current)
     c0 = 10000.0 + 10.0

@@ -39,8 +39,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
-from . import model
-from .params import PAPER, DriveParams, check_positive
+from .. import model
+from ..params import PAPER, DriveParams, check_positive
 
 __all__ = [
     "ANTI_WINDUP",
@@ -318,7 +318,7 @@ def plant(dbar: float = 0.0, params: DriveParams = PAPER, current: float = 20.0)
     The 2-state mechanical linearization (eqs. 4–5): on the controller's time scale
     (seconds) D is constant; the slow wear pole lives on a 10⁷ times longer scale.
     """
-    from .linear import linearize_at
+    from ..linear.system import linearize_at
 
     return linearize_at(current, dbar, params, mechanical_only=True)["v2", "current"]
 

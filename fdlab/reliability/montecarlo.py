@@ -32,9 +32,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .params import DRIVE_FIELDS, SETTABLE_FIELDS
+from ..params import DRIVE_FIELDS, SETTABLE_FIELDS
+from ..simulation import DEFAULT_MAX_TIME, check_threshold
 from .sampling import Study
-from .simulate import DEFAULT_MAX_TIME, check_threshold
 
 __all__ = [
     "MODELS",
@@ -163,7 +163,7 @@ def load(path: str | os.PathLike[str]) -> MonteCarloResult:
 
 # --- work done in the workers -------------------------------------------------------
 def _one_ivp(params, schedule, threshold, horizon, grid):  # noqa: ANN001, ANN202
-    from .simulate import simulate
+    from ..simulation import simulate
 
     res = simulate(schedule, params, t_end=horizon, threshold=threshold)
     d = np.interp(grid, res.t, res.dbar, right=np.nan)
@@ -172,12 +172,12 @@ def _one_ivp(params, schedule, threshold, horizon, grid):  # noqa: ANN001, ANN20
 
 def _integrate(model: str, units: list, threshold: float, horizon: float, grid: Array):  # noqa: ANN202
     """Failure times and D̄ on the grid for a list of (params, schedule); may raise."""
-    from . import lockstep
+    from ..fleet import lives as lockstep
 
     params = [u[0] for u in units]
     schedules = [u[1] for u in units]
     if model == "reduced":
-        from . import reduced
+        from ..fleet import reduced
 
         return reduced.lives(params, schedules, threshold=threshold, horizon=horizon, grid=grid)
     n = len(units)

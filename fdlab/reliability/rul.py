@@ -34,8 +34,8 @@ import numpy as np
 from filterpy.kalman import KalmanFilter
 from numpy.typing import ArrayLike, NDArray
 
-from . import reduced
-from .params import PAPER, DriveParams
+from ..fleet import reduced
+from ..params import PAPER, DriveParams
 
 __all__ = [
     "USAGES",
@@ -261,7 +261,7 @@ def contact_energy(
     current : (n,)
         Current on the interval ending at ``t[k]`` [A].
     """
-    from . import discrete
+    from ..estimation import transition as discrete
 
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)

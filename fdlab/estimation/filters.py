@@ -38,8 +38,8 @@ from filterpy.kalman import ExtendedKalmanFilter, MerweScaledSigmaPoints, Unscen
 from numpy.typing import ArrayLike, NDArray
 from scipy.stats import chi2
 
-from . import discrete
-from .params import DriveParams
+from ..params import DriveParams
+from . import transition as discrete
 from .sensors import DEFAULT_SENSORS, EncoderSpec
 
 __all__ = [

@@ -30,9 +30,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import inputs
-from .inputs import Schedule
-from .params import PAPER, SETTABLE_FIELDS, DriveParams, check_positive
+from .. import inputs
+from ..inputs import Schedule
+from ..params import PAPER, SETTABLE_FIELDS, DriveParams, check_positive
 
 __all__ = [
     "MODES",

@@ -37,10 +37,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
-from . import model
-from .inputs import check_current
-from .linear import check_dbar, operating_point
-from .params import PAPER, DriveParams, check_positive
+from .. import model
+from ..inputs import check_current
+from ..params import PAPER, DriveParams, check_positive
+from .system import check_dbar, operating_point
 
 __all__ = [
     "SAMPLE_RATE_HZ",

@@ -37,10 +37,11 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import inputs, lockstep, model
-from .lockstep import SquareCycles, cycle_source
-from .params import DRIVE_FIELDS, PAPER, DriveParams, LinearWear
-from .simulate import DEFAULT_MAX_TIME
+from .. import inputs, model
+from ..params import DRIVE_FIELDS, PAPER, DriveParams, LinearWear
+from ..simulation import DEFAULT_MAX_TIME
+from . import lives as lockstep
+from .lives import SquareCycles, cycle_source
 
 __all__ = [
     "quasi_steady_rate",

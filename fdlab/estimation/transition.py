@@ -34,8 +34,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 from scipy.linalg import block_diag
 
-from . import model
-from .params import DriveParams, LinearWear
+from .. import model
+from ..params import DriveParams, LinearWear
 
 __all__ = [
     "FORMULATIONS",

@@ -18,9 +18,9 @@ from typing import Any
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from . import inputs
-from .params import PAPER, DriveParams
-from .simulate import SimulationResult, simulate
+from .. import inputs
+from ..params import PAPER, DriveParams
+from ..simulation import SimulationResult, simulate
 
 __all__ = [
     "Claim",
@@ -179,7 +179,7 @@ def square_life(
 
 
 def _steady_efficiency(alpha: float, params: DriveParams = PAPER, current: float = 20.0) -> float:
-    from .model import steady_state
+    from ..model import steady_state
 
     w1, w2 = steady_state(current, alpha, params)
     return float(params.r2 * w2 / (params.r1 * w1))
@@ -252,7 +252,7 @@ def figure_numbers(quick: bool = False) -> tuple[dict[str, Any], dict[str, Any]]
 
 
 def _slip_new(params: DriveParams, current: float = 20.0) -> float:
-    from .model import steady_state
+    from ..model import steady_state
 
     w1, w2 = steady_state(current, params.alpha0, params)
     return float(params.r1 * w1 - params.r2 * w2)
@@ -342,8 +342,8 @@ def monte_carlo_figure(
     "reference_failure_time_h", "reference_inside_5_95"}``; the full model is used (the
     reduced model is validated against it in :mod:`fdlab.reduced`).
     """
-    from . import mcpaper
-    from .plots.montecarlo import fan_figure
+    from ..plots.montecarlo import fan_figure
+    from . import montecarlo as mcpaper
 
     runs = 20 if quick else MC_RUNS
     # distinct, reproducible streams for the two figures from one user seed
@@ -379,7 +379,7 @@ def reproduce(
     Writes ``fig05.png`` … ``fig11.png`` (and ``fig12.png``, ``fig13.png`` with the Monte
     Carlo layer), ``numbers.json`` and ``report.md``. Returns the numbers.
     """
-    from .plots import paper as paper_plots
+    from ..plots import paper as paper_plots
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
