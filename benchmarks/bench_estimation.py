@@ -13,7 +13,8 @@ import numpy as np
 
 from fdlab.estimation import consistency as cs
 from fdlab.estimation.filters import FilterConfig
-from fdlab.estimation.startup import LIFE, STARTUP, run_life
+from fdlab.estimation.life import LIFE, run_life
+from fdlab.estimation.startup import STARTUP
 from fdlab.reliability.study import run_rul
 
 

@@ -3,13 +3,8 @@ import pytest
 
 from fdlab import inputs, model
 from fdlab.estimation import transition as discrete
-from fdlab.estimation.filters import (
-    DriveEstimator,
-    FilterConfig,
-    check_covariance,
-    direct_alpha,
-    make_prior,
-)
+from fdlab.estimation.baseline import direct_alpha
+from fdlab.estimation.filters import DriveEstimator, FilterConfig, check_covariance, make_prior
 from fdlab.estimation.sensors import DEFAULT_SENSORS, corrupt, sample_times
 from fdlab.estimation.startup import STARTUP, run_startup, startup_truth
 from fdlab.params import PAPER
@@ -224,7 +219,7 @@ def test_check_covariance_accepts_a_covariance():
 def test_life_tracking_over_five_duty_cycles(kind):
     from dataclasses import replace
 
-    from fdlab.estimation.startup import LIFE, run_life
+    from fdlab.estimation.life import LIFE, run_life
 
     sc = replace(LIFE, t_end=5 * 10010.0 + 5.0)
     tr = run_life(FilterConfig(kind, "known"), sc, np.random.default_rng(1))

@@ -7,18 +7,10 @@ import pytest
 from fdlab import inputs
 from fdlab.cli import main
 from fdlab.estimation.filters import FilterConfig
-from fdlab.estimation.startup import LIFE, run_life
+from fdlab.estimation.life import LIFE, run_life
 from fdlab.params import PAPER
-from fdlab.reliability.rul import (
-    Usage,
-    WearLawEstimator,
-    alpha_lambda,
-    contact_energy,
-    predict_rul,
-    prognostic_horizon,
-    relative_accuracy,
-    rul_samples,
-)
+from fdlab.reliability.metrics import alpha_lambda, prognostic_horizon, relative_accuracy
+from fdlab.reliability.rul import Usage, WearLawEstimator, contact_energy, predict_rul, rul_samples
 from fdlab.simulation import simulate
 
 

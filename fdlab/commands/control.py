@@ -45,8 +45,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def _policy(spec: str):  # noqa: ANN202 - AdaptivePolicy, imported lazily
     import math
 
-    from ..loop.pi import OPEN_LOOP_LIKE
-    from ..loop.stages import DEFAULT_POLICY, SOFT_ONLY
+    from ..loop.policy import DEFAULT_POLICY, OPEN_LOOP_LIKE, SOFT_ONLY
 
     spec = spec.strip()
     named = {"default": DEFAULT_POLICY, "soft": SOFT_ONLY, "none": OPEN_LOOP_LIKE}
@@ -73,8 +72,10 @@ def _policy(spec: str):  # noqa: ANN202 - AdaptivePolicy, imported lazily
 
 def run(args: argparse.Namespace) -> int:
     from .. import inputs
-    from ..loop.pi import design_pi, loop_margins, nominal_speed
-    from ..loop.stages import FEEDBACKS, closed_loop_life, comparison, open_loop_life
+    from ..loop.life import FEEDBACKS, closed_loop_life, open_loop_life
+    from ..loop.pi import design_pi, loop_margins
+    from ..loop.policy import nominal_speed
+    from ..loop.studies import comparison
 
     if args.scenario not in SCENARIOS:
         raise ValueError(f"--scenario must be one of {SCENARIOS}, got {args.scenario!r}")

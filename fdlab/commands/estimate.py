@@ -71,8 +71,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
-    from ..estimation.consistency import BURN_IN, baseline_study, startup_study
-    from ..estimation.startup import STARTUP
+    from ..estimation.startup import BURN_IN, STARTUP, baseline_study, startup_study
 
     study = startup_study(kind, form, runs, seed, STARTUP)
     s = study.summary(at_time=STARTUP.duration)
@@ -108,7 +107,7 @@ def _life(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
     import numpy as np
 
     from ..estimation.filters import FilterConfig
-    from ..estimation.startup import LIFE, run_life
+    from ..estimation.life import LIFE, run_life
 
     sc = LIFE
     if form == "unknown":

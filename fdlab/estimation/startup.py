@@ -1,61 +1,47 @@
-"""Estimation scenarios: a start-up of a half-worn drive, and a whole life under a duty cycle.
+"""The start-up scenario: a half-worn drive starts from rest; filter it, many times.
 
-``startup`` (:class:`StartupScenario`): a drive at D̄ = 0.5 (true α = 5) starts from rest
-at 20 A; the filter believes it is new (α = 10) with a wide variance. One second of 1 kHz
-encoder data. The truth is simulated once; each Monte Carlo run draws new sensor noise.
-
-``life`` (:class:`LifeScenario`): the Fig. 10 duty cycle (20 A, on 10000 s, off 10 s) from
-new to failure (≈ 96.5 h). Filtering every 1 ms sample of 96 h (3.5·10⁸ samples) is
-neither affordable nor useful: the information about α is in the *sharp stages*. After a
-switch-on the slip is large and both speeds respond to α (a start-up pins D̄ to σ < 1e-3),
-while in the smooth stage the quasi-steady speeds hardly depend on α (∂ω2*/∂α ≈ 4e-3
-rad/s per N·s/m against σ = 0.05 rad/s: hours of data give σ(D̄) ≈ 0.07). So the design is
-
-* full rate (every sample) for a window after each switch: ``3·τ2(α̂)`` after a switch-on,
-  clipped to ``[window_on_min, window_on_max]`` (the wheel's time constant
-  ``τ2 = J2/(r2²·α + B2)`` grows from 0.16 s when new to ~16 s near failure), and
-  ``window_off`` after a switch-off;
-* in the smooth stage, one *decimated* measurement every ``coarse_interval`` seconds: the
-  mean of ``block_samples`` raw samples (a decimation filter; its noise covariance is
-  ``R/block_samples``, exact while the speeds are quasi-steady), between which the filter
-  coasts with the implicit integrator (:func:`fdlab.discrete.propagate`);
-* no filtering at all in the off stage after its window: coast to the next switch.
-
-The truth is co-simulated segment by segment with :func:`fdlab.simulate.simulate`, so the
-sampling grid can follow the estimator's own α̂.
+:class:`StartupScenario` (:data:`STARTUP`): a drive at D̄ = 0.5 (true α = 5) starts from
+rest at 20 A; the filter believes it is new (α = 10) with a wide variance. One second of
+1 kHz encoder data. :func:`startup_truth` simulates the truth (with torque disturbances,
+so that the filter's process noise is a property of the truth), :func:`run_startup`
+filters one run, :func:`startup_study` runs the Monte Carlo of one filter and
+:func:`baseline_study` the eq. 24 least squares (:func:`fdlab.estimation.direct_alpha`)
+on the same runs; :func:`comparison_table` puts them side by side, with the χ² checks of
+:mod:`fdlab.estimation.consistency`.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .. import inputs, model
-from ..inputs import Schedule
 from ..params import PAPER, DriveParams
 from ..simulation import simulate
+from .baseline import direct_alpha
+from .consistency import check_consistency
 from .filters import DriveEstimator, FilterConfig, make_prior
 from .sensors import DEFAULT_SENSORS, EncoderSpec, corrupt, sample_times
+from .track import RAW, TrackResult, assemble_track
 
 __all__ = [
     "StartupScenario",
-    "LifeScenario",
     "STARTUP",
-    "LIFE",
-    "TrackResult",
     "startup_truth",
     "run_startup",
-    "run_life",
-    "truth_in_formulation",
+    "BURN_IN",
+    "StartupStudy",
+    "startup_study",
+    "baseline_study",
+    "comparison_table",
+    "format_table",
 ]
 
 Array = NDArray[np.float64]
-
-RAW, BLOCK, NONE = 1, 2, 0
 
 
 @dataclass(frozen=True)
@@ -95,136 +81,8 @@ class StartupScenario:
     truth_substeps: int = 20
 
 
-@dataclass(frozen=True)
-class LifeScenario:
-    """A whole life under a duty cycle, with the sharp-stage/smooth-stage sampling design.
-
-    Parameters
-    ----------
-    schedule : Schedule
-        Current; default Fig. 10's ``square(20, 10000, 10)``.
-    t_end : float or None
-        Stop time [s]; None: at failure (D̄ = 0.99).
-    window_on_min, window_on_max : float
-        Bounds of the full-rate window after a switch-on [s] (3·τ2(α̂) in between).
-    window_off : float
-        Full-rate window after a switch-off [s].
-    coarse_interval : float
-        Spacing of the decimated measurements in the smooth stage [s].
-    block_samples : int
-        Raw samples averaged into one decimated measurement.
-    q_third_coast : float or None
-        Random-walk density of the third state during coasts (dt > 20 ms); None: the
-        filter's own. For the unknown law the α drift in the smooth stage is ~100×
-        slower than during a start-up.
-    prior_dbar, prior_sigma_dbar : float
-        The filter's belief at t = 0.
-    sensors : EncoderSpec
-    """
-
-    schedule: Schedule = field(default_factory=lambda: inputs.square(20.0, 10000.0, 10.0))
-    t_end: float | None = None
-    window_on_min: float = 1.0
-    window_on_max: float = 10.0
-    window_off: float = 0.5
-    coarse_interval: float = 1000.0
-    block_samples: int = 1000
-    q_third_coast: float | None = None
-    prior_dbar: float = 0.0
-    prior_sigma_dbar: float = 0.1
-    sensors: EncoderSpec = DEFAULT_SENSORS
-
-
 STARTUP = StartupScenario()
 """The issue's start-up: D̄ = 0.5, 20 A from rest, prior α = 10 ± 5, 1 s of 1 kHz data."""
-LIFE = LifeScenario()
-"""Fig. 10's duty cycle from new to failure with the default sampling design."""
-
-
-@dataclass(frozen=True)
-class TrackResult:
-    """Estimates against the truth along one run.
-
-    Attributes
-    ----------
-    t : (n,) [s]; x, x_true : (n, 3) in the filter's formulation; P : (n, 3, 3)
-    kind : (n,) int
-        0 prediction only, 1 raw sample, 2 decimated (block-mean) measurement.
-    nis : (n,)
-        NIS of each measurement (NaN where none).
-    alpha_hat, alpha_sigma, alpha_true, dbar_hat, dbar_sigma, dbar_true : (n,)
-    formulation, filter_kind : str
-    wall_s : float
-        Filter compute time (truth simulation excluded) [s].
-    n_updates : int
-    n_gated : int
-    failure_time : float or None
-        True failure time [s] (life scenario).
-    startup_ends : (k,) int
-        Indices of the last full-rate sample of each switch-on window (life scenario).
-    switch_on_times : (k,)
-        Instants of the switch-ons [s] (life scenario).
-    current : (n,)
-        Current on the interval ending at ``t[k]`` [A] (life scenario).
-    """
-
-    t: Array
-    x: Array
-    P: Array
-    x_true: Array
-    kind: Array
-    nis: Array
-    alpha_hat: Array
-    alpha_sigma: Array
-    alpha_true: Array
-    dbar_hat: Array
-    dbar_sigma: Array
-    dbar_true: Array
-    formulation: str
-    filter_kind: str
-    wall_s: float
-    n_updates: int
-    n_gated: int
-    failure_time: float | None = None
-    startup_ends: Array = field(default_factory=lambda: np.zeros(0, dtype=int))
-    switch_on_times: Array = field(default_factory=lambda: np.zeros(0))
-    current: Array = field(default_factory=lambda: np.zeros(0))
-
-    @property
-    def us_per_step(self) -> float:
-        """Filter compute per measurement update [µs]."""
-        return 1e6 * self.wall_s / max(self.n_updates, 1)
-
-    def nees(self) -> Array:
-        """NEES ``(x − x̂)ᵀ P⁻¹ (x − x̂)`` at every instant (see :mod:`fdlab.consistency`)."""
-        e = self.x_true - self.x
-        return np.einsum("ni,ni->n", e, np.linalg.solve(self.P, e[..., None])[..., 0])
-
-    def dbar_rmse(self) -> float:
-        """Time-weighted RMSE of D̄̂ (each estimate held until the next one)."""
-        err2 = (self.dbar_hat - self.dbar_true) ** 2
-        w = np.diff(self.t, append=self.t[-1])
-        if w.sum() <= 0:
-            return float(np.sqrt(err2.mean()))
-        return float(np.sqrt((err2 * w).sum() / w.sum()))
-
-
-def truth_in_formulation(states: Array, params: DriveParams, formulation: str) -> Array:
-    """True states ``(ω1, ω2, D)`` mapped to the filter's state (third entry α for "unknown")."""
-    x = np.array(states, dtype=float, copy=True)
-    if formulation == "unknown":
-        x[:, 2] = np.asarray(params.alpha(x[:, 2]), dtype=float)
-    return x
-
-
-def _derived(x: Array, P: Array, params: DriveParams, formulation: str) -> tuple[Array, ...]:
-    s3 = np.sqrt(np.maximum(P[:, 2, 2], 0.0))
-    if formulation == "known":
-        alpha = np.asarray(params.wear.alpha(x[:, 2]), dtype=float)
-        alpha_sigma = np.abs(np.asarray(params.wear.dalpha_dD(x[:, 2]), dtype=float)) * s3
-        return alpha, alpha_sigma, x[:, 2] / params.d_max, s3 / params.d_max
-    a0 = params.alpha0
-    return x[:, 2], s3, (a0 - x[:, 2]) / a0, s3 / a0
 
 
 def startup_truth(
@@ -284,46 +142,6 @@ def startup_truth(
     return ts, out, cur
 
 
-def _assemble(
-    est: DriveEstimator,
-    ts: list,
-    xs: list,
-    Ps: list,
-    kinds: list,
-    nis: list,
-    truth: Array,
-    true_params: DriveParams,
-    wall: float,
-    n_updates: int,
-    **extra: object,
-) -> TrackResult:
-    form = est.config.formulation
-    x = np.array(xs)
-    P = np.array(Ps)
-    a, sa, d, sd = _derived(x, P, est.params, form)
-    xt = truth_in_formulation(truth, true_params, form)
-    return TrackResult(
-        t=np.array(ts),
-        x=x,
-        P=P,
-        x_true=xt,
-        kind=np.array(kinds, dtype=int),
-        nis=np.array(nis, dtype=float),
-        alpha_hat=a,
-        alpha_sigma=sa,
-        alpha_true=np.asarray(true_params.alpha(truth[:, 2]), dtype=float),
-        dbar_hat=d,
-        dbar_sigma=sd,
-        dbar_true=truth[:, 2] / true_params.d_max,
-        formulation=form,
-        filter_kind=est.config.kind,
-        wall_s=wall,
-        n_updates=n_updates,
-        n_gated=est.n_gated,
-        **extra,  # type: ignore[arg-type]
-    )
-
-
 def run_startup(
     config: FilterConfig,
     scenario: StartupScenario = STARTUP,
@@ -353,131 +171,224 @@ def run_startup(
         Ps.append(est.P)
         t_prev = ts[k]
     wall = time.perf_counter() - wall0
-    return _assemble(
+    return assemble_track(
         est, list(ts), xs, Ps, [RAW] * ts.size, nis, states, true_params, wall, ts.size
     )
 
 
-def _tau_wheel(alpha: float, p: DriveParams) -> float:
-    return p.J2 / (p.r2**2 * max(alpha, 1e-3) + p.B2)
+BURN_IN = 0.1
+"""Burn-in of the start-up scenario before NEES is averaged [s] (the prior α = 10 is
+wrong by 1σ and the first ~50 ms are the EKF/UKF convergence transient)."""
 
 
-def run_life(
-    config: FilterConfig,
-    scenario: LifeScenario = LIFE,
-    rng: np.random.Generator | None = None,
+@dataclass(frozen=True)
+class StartupStudy:
+    """Monte Carlo of one filter on the start-up scenario (see :func:`startup_study`)."""
+
+    kind: str
+    formulation: str
+    runs: int
+    t: Array
+    alpha_true: Array  # (runs, n)
+    alpha_hat: Array  # (runs, n)
+    alpha_sigma: Array
+    dbar_true: Array
+    dbar_hat: Array
+    dbar_sigma: Array
+    nees: Array  # (runs, n)
+    nis: Array  # (runs, n)
+    us_per_step: float
+    burn_in: float
+
+    def at(self, time_s: float) -> int:
+        return int(np.argmin(np.abs(self.t - time_s)))
+
+    def summary(self, at_time: float | None = None) -> dict[str, object]:
+        k = self.t.size - 1 if at_time is None else self.at(at_time)
+        after = self.t >= self.burn_in
+        a_true, a_hat = self.alpha_true[:, k], self.alpha_hat[:, k]
+        rel = (a_hat - a_true) / a_true
+        ne = check_consistency(self.nees[:, after], 3)
+        ni = check_consistency(self.nis[:, after], 2)
+        within = np.abs((self.alpha_hat - self.alpha_true) / self.alpha_true) < 0.01
+        # first instant after which every run stays within 1 % of the truth
+        stay = np.flip(np.logical_and.accumulate(np.flip(within.all(axis=0))))
+        t_1pct = float(self.t[np.argmax(stay)]) if stay.any() else math.nan
+        return {
+            "filter": self.kind,
+            "formulation": self.formulation,
+            "runs": self.runs,
+            "t_s": float(self.t[k]),
+            "alpha_true": float(a_true.mean()),
+            "alpha_hat": float(a_hat.mean()),
+            "alpha_sigma": float(self.alpha_sigma[:, k].mean()),
+            "alpha_rel_error": float(np.mean(rel)),
+            "alpha_rel_error_max": float(np.max(np.abs(rel))),
+            "alpha_rmse": float(np.sqrt(np.mean((a_hat - a_true) ** 2))),
+            "dbar_rmse": float(np.sqrt(np.mean((self.dbar_hat[:, k] - self.dbar_true[:, k]) ** 2))),
+            "time_within_1pct_s": t_1pct,
+            "burn_in_s": self.burn_in,
+            "nees_mean": ne.mean,
+            "nees": ne.as_dict(),
+            "nis": ni.as_dict(),
+            "us_per_step": self.us_per_step,
+        }
+
+
+def _seeds(seed: int, runs: int) -> tuple[list[np.random.Generator], list[np.random.Generator]]:
+    """Run i: truth and sensor-noise generators from the i-th child of SeedSequence(seed)."""
+    pairs = [child.spawn(2) for child in np.random.SeedSequence(seed).spawn(runs)]
+    return [np.random.default_rng(a) for a, _ in pairs], [
+        np.random.default_rng(b) for _, b in pairs
+    ]
+
+
+def startup_study(
+    kind: str = "ukf",
+    formulation: str = "unknown",
+    runs: int = 50,
+    seed: int = 0,
+    scenario: StartupScenario = STARTUP,
     params: DriveParams = PAPER,
-    true_params: DriveParams = PAPER,
-) -> TrackResult:
-    """Track D̄ over a whole life with the sharp-stage/smooth-stage design (module doc)."""
-    if rng is None:
-        raise ValueError("rng is required (numpy.random.Generator)")
-    sc = scenario
-    spec = sc.sensors
-    sched = sc.schedule
-    x0, P0 = make_prior(params, config.formulation, sc.prior_dbar, sc.prior_sigma_dbar)
-    est = DriveEstimator(params, config, x0, P0, sensors=spec)
-    t_stop = sc.t_end if sc.t_end is not None else 4 * 300 * 3600.0
-    x_true = np.zeros(3)
-    t = 0.0
-    ts, xs, Ps, kinds, nis, truth = [0.0], [est.x], [est.P], [NONE], [math.nan], [x_true.copy()]
-    currents = [0.0]
-    startup_ends: list[int] = []
-    switch_on: list[float] = []
+    config: FilterConfig | None = None,
+    burn_in: float = BURN_IN,
+) -> StartupStudy:
+    """Run one filter on ``runs`` start-ups (truth disturbances and sensor noise from ``seed``).
+
+    Run i uses the i-th spawned child of ``SeedSequence(seed)``, so a run's answer does
+    not depend on how many runs are made or in which order.
+    """
+    if runs < 1:
+        raise ValueError(f"runs must be >= 1, got {runs!r}")
+    cfg = FilterConfig(kind, formulation) if config is None else config
+    truth_rngs, noise_rngs = _seeds(seed, runs)
+    ts, states, cur = startup_truth(scenario, params, truth_rngs, runs)
+    res = []
     wall = 0.0
-    n_updates = 0
-    failure_time = None
-    r_block = est.R / sc.block_samples
-    while t < t_stop and failure_time is None:
-        bps = sched.breakpoints(t, t_stop)
-        t_next = float(bps[0]) if bps.size else t_stop
-        cur = float(sched.current(t))
-        on = cur > 0.0
-        # sampling grid of this segment, decided from the estimator's own α̂
-        if on:
-            win = min(
-                max(3.0 * _tau_wheel(est.estimate().alpha, params), sc.window_on_min),
-                sc.window_on_max,
-            )
-        else:
-            win = sc.window_off
-        win = min(win, t_next - t)
-        raw = sample_times(t, t + win, spec)
-        raw = raw[raw <= t_next + 1e-12]
-        coarse = np.arange(t + win + sc.coarse_interval, t_next - 1e-9, sc.coarse_interval)
-        coarse = coarse if on else coarse[:0]
-        grid = np.r_[raw, coarse, t_next]
-        kind = np.r_[np.full(raw.size, RAW), np.full(coarse.size, BLOCK), NONE]
-        grid, idx = np.unique(grid, return_index=True)
-        kind = kind[idx]
-        res = simulate(
-            sched,
-            true_params,
-            t_start=t,
-            t_end=t_next,
-            initial_state=x_true,
-            t_eval=grid,
-            stop_at_failure=True,
-        )
-        keep = np.searchsorted(res.t, grid)
-        ok = keep < res.t.size
-        if res.failure_time is not None:
-            failure_time = res.failure_time
-            ok &= grid <= failure_time
-        keep = keep[ok]
-        grid, kind = grid[ok], kind[ok]
-        states = res.states[keep]
-        z = corrupt(states[:, :2], spec, rng)
-        n_block = kind == BLOCK
-        if n_block.any():  # block means: noise R/N about the (quasi-steady) true speeds
-            z[n_block] = states[n_block, :2] + rng.standard_normal((int(n_block.sum()), 2)) * (
-                np.sqrt(np.diag(r_block))
-            )
-        if on:
-            switch_on.append(t)
-        t_prev = t
-        wall0 = time.perf_counter()
-        for k in range(grid.size):
-            h = grid[k] - t_prev
-            if h <= 0:
-                continue
-            est.predict(cur, h, sc.q_third_coast if h > 0.02 else None)
-            if kind[k] == RAW:
-                nis.append(est.update(z[k]))
-                n_updates += 1
-            elif kind[k] == BLOCK:
-                nis.append(est.update(z[k], R=r_block))
-                n_updates += 1
-            else:
-                nis.append(math.nan)
-            ts.append(grid[k])
-            xs.append(est.x)
-            Ps.append(est.P)
-            kinds.append(int(kind[k]))
-            currents.append(cur)
-            truth.append(states[k])
-            t_prev = grid[k]
-            if on and kind[k] == RAW and (k + 1 == grid.size or kind[k + 1] != RAW):
-                startup_ends.append(len(ts) - 1)
-        wall += time.perf_counter() - wall0
-        if res.failure_time is None:
-            x_true = res.states[-1].copy()
-            # the solver's round-off may leave a stopped roller at −1e-12 rad/s
-            x_true[:2] = np.maximum(x_true[:2], 0.0)
-        t = t_next
-    return _assemble(
-        est,
-        ts,
-        xs,
-        Ps,
-        kinds,
-        nis,
-        np.array(truth),
-        true_params,
-        wall,
-        n_updates,
-        failure_time=failure_time,
-        startup_ends=np.array(startup_ends, dtype=int),
-        switch_on_times=np.array(switch_on),
-        current=np.array(currents),
+    steps = 0
+    for i in range(runs):
+        r = run_startup(cfg, scenario, noise_rngs[i], params, params, truth=(ts, states[i], cur))
+        wall += r.wall_s
+        steps += r.n_updates
+        res.append(r)
+
+    def stack(name: str) -> Array:
+        return np.array([getattr(r, name) for r in res])
+
+    return StartupStudy(
+        kind=cfg.kind,
+        formulation=cfg.formulation,
+        runs=runs,
+        t=ts,
+        alpha_true=stack("alpha_true"),
+        alpha_hat=stack("alpha_hat"),
+        alpha_sigma=stack("alpha_sigma"),
+        dbar_true=stack("dbar_true"),
+        dbar_hat=stack("dbar_hat"),
+        dbar_sigma=stack("dbar_sigma"),
+        nees=np.array([r.nees() for r in res]),
+        nis=stack("nis"),
+        us_per_step=1e6 * wall / max(steps, 1),
+        burn_in=burn_in,
     )
+
+
+def baseline_study(
+    runs: int = 50,
+    seed: int = 0,
+    scenario: StartupScenario = STARTUP,
+    params: DriveParams = PAPER,
+    window: float | None = None,
+) -> dict[str, object]:
+    """The eq. 24 least-squares estimator on the same runs (same seeds) as :func:`startup_study`.
+
+    ``window=None``: one estimate from the whole record, compared with α at its end.
+    """
+    truth_rngs, noise_rngs = _seeds(seed, runs)
+    ts, states, cur = startup_truth(scenario, params, truth_rngs, runs)
+    a_hat, a_true = [], []
+    wall = 0.0
+    for i in range(runs):
+        z = corrupt(states[i][:, :2], scenario.sensors, noise_rngs[i])
+        w0 = time.perf_counter()
+        t_end, a = direct_alpha(ts, z, cur, params, window=window, t0=0.0, omega0=(0.0, 0.0))
+        wall += time.perf_counter() - w0
+        idx = np.searchsorted(ts, t_end)
+        a_hat.append(a)
+        a_true.append(np.asarray(params.alpha(states[i][idx, 2])))
+    a_hat_arr, a_true_arr = np.array(a_hat), np.array(a_true)
+    a0 = params.alpha0
+    d_hat, d_true = (a0 - a_hat_arr) / a0, (a0 - a_true_arr) / a0
+    rel = (a_hat_arr[:, -1] - a_true_arr[:, -1]) / a_true_arr[:, -1]
+    return {
+        "filter": "eq24-ls",
+        "runs": runs,
+        "alpha_true": float(a_true_arr[:, -1].mean()),
+        "alpha_hat": float(a_hat_arr[:, -1].mean()),
+        "alpha_rel_error": float(rel.mean()),
+        "alpha_rel_error_max": float(np.abs(rel).max()),
+        "alpha_rmse": float(np.sqrt(np.mean((a_hat_arr - a_true_arr)[:, -1] ** 2))),
+        "dbar_rmse": float(np.sqrt(np.mean((d_hat - d_true)[:, -1] ** 2))),
+        "nees_mean": None,
+        "us_per_step": 1e6 * wall / (runs * ts.size),
+    }
+
+
+def comparison_table(
+    runs: int = 50,
+    seed: int = 0,
+    scenario: StartupScenario = STARTUP,
+    formulation: str = "unknown",
+    params: DriveParams = PAPER,
+) -> list[dict[str, object]]:
+    """EKF vs UKF vs eq. 24 baseline on the start-up: RMSE of α and D̄, ANEES, time per step."""
+    rows = []
+    for kind in ("ekf", "ukf"):
+        s = startup_study(kind, formulation, runs, seed, scenario, params).summary()
+        rows.append(
+            {
+                k: s[k]
+                for k in (
+                    "filter",
+                    "formulation",
+                    "runs",
+                    "alpha_rmse",
+                    "dbar_rmse",
+                    "alpha_rel_error",
+                    "nees_mean",
+                    "us_per_step",
+                )
+            }
+            | {"nees_passes": s["nees"]["passes"]}
+        )  # type: ignore[index]
+    b = baseline_study(runs, seed, scenario, params)
+    rows.append(
+        {
+            k: b[k]
+            for k in (
+                "filter",
+                "runs",
+                "alpha_rmse",
+                "dbar_rmse",
+                "alpha_rel_error",
+                "nees_mean",
+                "us_per_step",
+            )
+        }
+        | {"formulation": "-", "nees_passes": None}
+    )
+    return rows
+
+
+def format_table(rows: list[dict[str, object]]) -> str:
+    """A plain-text table of :func:`comparison_table` rows."""
+    head = f"{'estimator':<10}{'law':<9}{'RMSE α':>10}{'RMSE D̄':>10}{'ANEES':>8}{'µs/step':>9}"
+    lines = [head]
+    for r in rows:
+        ne = r["nees_mean"]
+        lines.append(
+            f"{r['filter']!s:<10}{r['formulation']!s:<9}{r['alpha_rmse']:>10.4f}"
+            f"{r['dbar_rmse']:>10.5f}{'—' if ne is None else f'{ne:.2f}':>8}"
+            f"{r['us_per_step']:>9.1f}"
+        )
+    return "\n".join(lines)

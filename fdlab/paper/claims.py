@@ -1,18 +1,16 @@
 """The paper's deterministic scenarios (Section 3, Figs. 5–11) and their published claims.
 
-Each figure is a small computation returning numbers; :func:`reproduce` runs them all,
-writes the PNGs (``fig05.png`` … ``fig13.png``), ``numbers.json`` and ``report.md`` that
-puts every published claim beside fdlab's number. The Monte Carlo figures (12, 13) come
-from :mod:`fdlab.mcpaper` (100 runs each, as in the paper).
+Each figure is a small computation returning numbers (:func:`figure_numbers`);
+:data:`CLAIMS` lists what the paper says about each and how fdlab checks it.
+:func:`fdlab.paper.reproduce` runs them all and writes the files; the Monte Carlo figures
+(12, 13) come from :mod:`fdlab.paper.montecarlo` (100 runs each, as in the paper).
 """
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -33,8 +31,6 @@ __all__ = [
     "step_life",
     "square_life",
     "figure_numbers",
-    "monte_carlo_figure",
-    "reproduce",
 ]
 
 HOUR = 3600.0
@@ -256,153 +252,3 @@ def _slip_new(params: DriveParams, current: float = 20.0) -> float:
 
     w1, w2 = steady_state(current, params.alpha0, params)
     return float(params.r1 * w1 - params.r2 * w2)
-
-
-def _lookup(numbers: dict[str, Any], key: str) -> Any:
-    node: Any = numbers
-    for part in key.split("."):
-        if not isinstance(node, dict) or part not in node:
-            return None
-        node = node[part]
-    return node
-
-
-def _fmt(value: Any) -> str:
-    if isinstance(value, bool) or value is None:
-        return str(value)
-    if isinstance(value, float):
-        return f"{value:.4g}"
-    return str(value)
-
-
-def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
-    """``report.md``: each published claim beside fdlab's number."""
-    lines = [
-        "# fdlab reproduction of Rodriguez, Martinez & Bérenguer (ESREL 2016)",
-        "",
-        f"Mode: {'quick (coarser tolerances, fewer Monte Carlo runs)' if quick else 'full'}. "
-        "Failure = first time D̄ ≥ 0.99 (the paper's 'D reaches Dmax'; D → Dmax only "
-        "asymptotically since Ḋ ∝ α).",
-        "",
-        "| figure | the paper says | fdlab | verdict |",
-        "|---|---|---|---|",
-    ]
-    for c in CLAIMS:
-        value = _lookup(numbers, c.key)
-        if value is None and c.figure in ("fig12", "fig13"):
-            continue
-        num = value if isinstance(value, (int, float)) and not isinstance(value, bool) else None
-        lines.append(f"| {c.figure} | {c.paper} | `{c.key}` = {_fmt(value)} | {c.verdict(num)} |")
-    f11 = numbers.get("fig11", {})
-    lines += [
-        "",
-        "## Notes",
-        "",
-        f"- Fig. 6: the peak contact loss of a 20 A start-up is largest at α = "
-        f"{_fmt(_lookup(numbers, 'fig06.alpha_at_peak_loss'))} N·s/m "
-        f"({_fmt(_lookup(numbers, 'fig06.peak_loss_W'))} W): small α transmits little force, "
-        "large α locks the surfaces.",
-        f"- Fig. 9: in the smooth stage of a new drive η = "
-        f"{_fmt(_lookup(numbers, 'fig09.eta_steady_new'))}; near failure η falls to "
-        f"{_fmt(_lookup(numbers, 'fig09.eta_at_310h'))} at 310 h.",
-        f"- Fig. 11: fdlab's α stays ≥ 0 (minimum {_fmt(f11.get('alpha_min'))} N·s/m over "
-        "0–140 h). "
-        "The paper's axis dips below zero: in the exact model α → 0⁺ (Ḋ = c·α·Δv² vanishes "
-        "with α), so a negative α is a numerical artifact of the paper's solver overshooting "
-        "Dmax; fdlab clips D to [0, Dmax] before evaluating α, which keeps α ≥ 0 and Ḋ ≥ 0 by "
-        "construction.",
-        f"- Fig. 10: fdlab gives {_fmt(_lookup(numbers, 'fig10.failure_time_h'))} h against "
-        "the paper's 96.7 h; the difference (≈ 0.2%) is within the reading accuracy of the "
-        "published figure and the 1% floor.",
-    ]
-    for fig in ("fig12", "fig13"):
-        stats = numbers.get(fig, {}).get("failure_time_h")
-        if stats:
-            ref = numbers[fig]["reference_failure_time_h"]
-            inside = "inside" if numbers[fig]["reference_inside_5_95"] else "OUTSIDE"
-            lines.append(
-                f"- {fig.capitalize()}: {stats['runs']} runs, failure time mean "
-                f"{stats['mean']:.2f} h, "
-                f"std {stats['std']:.2f} h, 5–95% [{stats['p5']:.2f}, {stats['p95']:.2f}] h; the "
-                f"fixed-parameter run ({ref:.2f} h) is {inside} the 5–95% band."
-            )
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
-
-
-MC_RUNS = 100
-"""Runs per Monte Carlo figure, as in the paper (Figs. 12–13); ``quick`` uses 20."""
-
-
-def monte_carlo_figure(
-    mode: str, *, quick: bool = False, seed: int = 2016, progress: bool = False
-) -> tuple[dict[str, Any], Any]:
-    """Fig. 12 (``mode="internal"``) or Fig. 13 (``"external"``): numbers and fan Figure.
-
-    The numbers are ``{"failure_time_h": {mean, std, p5, p50, p95, runs}, "failed_runs",
-    "reference_failure_time_h", "reference_inside_5_95"}``; the full model is used (the
-    reduced model is validated against it in :mod:`fdlab.reduced`).
-    """
-    from ..plots.montecarlo import fan_figure
-    from . import montecarlo as mcpaper
-
-    runs = 20 if quick else MC_RUNS
-    # distinct, reproducible streams for the two figures from one user seed
-    fig_seed = seed * 2 + (0 if mode == "internal" else 1)
-    result = mcpaper.paper_fan_study(mode, runs, fig_seed, progress=progress)
-    stats = mcpaper.summary(result)
-    ref_h = result.reference["failure_time"] / HOUR
-    numbers = {
-        "failure_time_h": stats,
-        "failed_runs": int(runs - stats["runs"]),
-        "reference_failure_time_h": ref_h,
-        "reference_inside_5_95": bool(stats["p5"] <= ref_h <= stats["p95"]),
-        "seed": fig_seed,
-    }
-    label = (
-        "Fig. 12 — internal randomness (m, b)"
-        if mode == "internal"
-        else ("Fig. 13 — external randomness (th, tl)")
-    )
-    return numbers, fan_figure(result, title=f"{label}, {runs} runs")
-
-
-def reproduce(
-    out_dir: str | Path = "fdlab-results",
-    *,
-    quick: bool = False,
-    seed: int = 2016,
-    progress: bool = False,
-    monte_carlo: bool = True,
-) -> dict[str, Any]:
-    """Regenerate the paper's results into ``out_dir``.
-
-    Writes ``fig05.png`` … ``fig11.png`` (and ``fig12.png``, ``fig13.png`` with the Monte
-    Carlo layer), ``numbers.json`` and ``report.md``. Returns the numbers.
-    """
-    from ..plots import paper as paper_plots
-
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    wall0 = time.perf_counter()
-    numbers, data = figure_numbers(quick=quick)
-    files = []
-    for name, fig in paper_plots.deterministic_figures(numbers, data):
-        path = out / f"{name}.png"
-        fig.savefig(path, dpi=110)
-        files.append(path.name)
-    if monte_carlo:
-        for name, mode in (("fig12", "internal"), ("fig13", "external")):
-            nums, fig = monte_carlo_figure(mode, quick=quick, seed=seed, progress=progress)
-            numbers[name] = nums
-            path = out / f"{name}.png"
-            fig.savefig(path, dpi=110)
-            files.append(path.name)
-    numbers["meta"] = {
-        "quick": quick,
-        "seed": seed,
-        "wall_s": time.perf_counter() - wall0,
-        "files": files + ["numbers.json", "report.md"],
-    }
-    (out / "numbers.json").write_text(json.dumps(numbers, indent=2, allow_nan=False), "utf-8")
-    write_report(numbers, out / "report.md", quick)
-    return numbers

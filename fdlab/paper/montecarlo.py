@@ -18,7 +18,11 @@ from ..reliability.stats import summary
 from ..simulation import simulate
 
 __all__ = [
-    "FIGURES", "reference_run", "paper_fan_study", "summary", "delta_method_estimate",
+    "FIGURES",
+    "reference_run",
+    "paper_fan_study",
+    "summary",
+    "delta_method_estimate",
     "renewal_estimate",
 ]
 
@@ -47,11 +51,10 @@ def paper_fan_study(
     fixed-parameter run as ``result.reference``."""
     if mode not in ("internal", "external", "both"):
         raise ValueError(f"mode must be 'internal', 'external' or 'both', got {mode!r}")
-    res = run_study(paper_study(mode), runs, seed, model=model, executor=executor,
-                    jobs=jobs, progress=progress)
+    res = run_study(
+        paper_study(mode), runs, seed, model=model, executor=executor, jobs=jobs, progress=progress
+    )
     return res.with_reference(reference_run())
-
-
 
 
 def delta_method_estimate(
@@ -138,8 +141,9 @@ def renewal_estimate(
             break
         alpha_next = float(reduced.alpha_after(alpha, 1e4, current, PAPER))
         if alpha_next <= a_fail:
-            mean_s -= c0 / g * (1.0 - float(reduced.smooth_time(alpha, a_fail, current, PAPER))
-                                / 1e4)
+            mean_s -= (
+                c0 / g * (1.0 - float(reduced.smooth_time(alpha, a_fail, current, PAPER)) / 1e4)
+            )
             break
         alpha = alpha_next
         first = False

@@ -12,8 +12,9 @@ from .core import new_figure
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
+    from ..loop.life import LifeResult
     from ..loop.pi import PIController
-    from ..loop.stages import LifeResult, StageRecord
+    from ..loop.stages import StageRecord
     from ..params import DriveParams
     from ..simulation import SimulationResult
 

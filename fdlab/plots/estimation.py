@@ -11,8 +11,8 @@ from .core import new_figure
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from ..estimation.consistency import StartupStudy
-    from ..estimation.startup import TrackResult
+    from ..estimation.startup import StartupStudy
+    from ..estimation.track import TrackResult
 
 __all__ = ["startup_figure", "nees_figure", "life_tracking_figure"]
 

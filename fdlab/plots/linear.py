@@ -19,7 +19,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
     from ..linear.observability import ObservabilityMatrix
-    from ..linear.system import PoleMigration, StepComparison
+    from ..linear.response import StepComparison
+    from ..linear.system import PoleMigration
 
 __all__ = [
     "pole_migration_figure",

@@ -1,4 +1,4 @@
-"""Remaining useful life (RUL) as a distribution, wear-law learning, and prognostic metrics.
+"""Remaining useful life (RUL) as a distribution, and learning the wear law on the way.
 
 **Propagation.** From the filter's estimate at time t (α̂ or D̂ and its variance) the RUL
 is a distribution: samples of the state (and of the wear law, when it is unknown) are
@@ -19,10 +19,8 @@ and, after each start-up, the measurement ``α̂ = b − m·c·Êc`` (eq. 15 wit
 eq. 13), where Êc is the contact energy integrated along the filter's own estimates
 (:func:`contact_energy`).
 
-**Metrics** (Saxena et al. 2010): α-λ accuracy (is the RUL at ``t_λ = t_P + λ·(EOL − t_P)``
-within ``±α·RUL*``?), the prognostic horizon (``EOL − t`` from the first prediction after
-which every prediction stays within ``±5 %·EOL`` of the true RUL) and the relative
-accuracy ``RA = 1 − |RUL* − RUL|/RUL*``.
+
+The prognostic metrics are in :mod:`fdlab.reliability.metrics`.
 """
 
 from __future__ import annotations
@@ -46,9 +44,6 @@ __all__ = [
     "rul_samples",
     "contact_energy",
     "WearLawEstimator",
-    "alpha_lambda",
-    "prognostic_horizon",
-    "relative_accuracy",
 ]
 
 Array = NDArray[np.float64]
@@ -344,71 +339,3 @@ class WearLawEstimator:
         return s[:, 0], s[:, 1]
 
 
-# --- metrics -------------------------------------------------------------------------
-def _truth(t: Array, eol: float) -> Array:
-    return eol - t
-
-
-def alpha_lambda(
-    t: ArrayLike,
-    rul: ArrayLike,
-    eol: float,
-    alpha: float = 0.2,
-    lambdas: tuple[float, ...] = (0.25, 0.5, 0.75),
-    lo: ArrayLike | None = None,
-    hi: ArrayLike | None = None,
-) -> dict[str, object]:
-    """α-λ accuracy: at ``t_λ = t_P + λ(EOL − t_P)`` is the RUL within ``±α·RUL*(t_λ)``?
-
-    The prediction used at ``t_λ`` is the last one made at or before ``t_λ``; it is
-    compared with the true RUL at its own time. ``t_P`` is the first prediction time.
-    Returns ``alpha``, ``lambdas``, ``t_lambda_h``, ``rul_true_h``, ``rul_pred_h``,
-    ``pass`` (list of bools) and, if ``lo``/``hi`` are given, whether the 90 % interval
-    overlaps the cone.
-    """
-    t = np.asarray(t, dtype=float)
-    r = np.asarray(rul, dtype=float)
-    t_p = float(t[0])
-    out: dict[str, list] = {
-        "t_lambda_h": [],
-        "rul_true_h": [],
-        "rul_pred_h": [],
-        "pass": [],
-        "relative_accuracy": [],
-    }
-    for lam in lambdas:
-        t_l = t_p + lam * (eol - t_p)
-        k = int(np.searchsorted(t, t_l, side="right") - 1)
-        k = max(k, 0)
-        truth = eol - t[k]
-        ok = abs(r[k] - truth) <= alpha * truth
-        out["t_lambda_h"].append(t_l / 3600.0)
-        out["rul_true_h"].append(truth / 3600.0)
-        out["rul_pred_h"].append(r[k] / 3600.0)
-        out["pass"].append(bool(ok))
-        out["relative_accuracy"].append(float(1.0 - abs(truth - r[k]) / truth))
-    res: dict[str, object] = {"alpha": alpha, "lambdas": list(lambdas), **out}
-    return res
-
-
-def prognostic_horizon(t: ArrayLike, rul: ArrayLike, eol: float, alpha: float = 0.05) -> float:
-    """``EOL − t_i`` [s] for the first prediction t_i after which all stay within ±α·EOL.
-
-    0 if even the last prediction is outside the bound.
-    """
-    t = np.asarray(t, dtype=float)
-    r = np.asarray(rul, dtype=float)
-    inside = np.abs(r - (eol - t)) <= alpha * eol
-    if not inside[-1]:
-        return 0.0
-    # last index that is outside; the horizon starts right after it
-    bad = np.nonzero(~inside)[0]
-    i = 0 if bad.size == 0 else int(bad[-1]) + 1
-    return float(eol - t[i])
-
-
-def relative_accuracy(t: ArrayLike, rul: ArrayLike, eol: float) -> Array:
-    """``RA = 1 − |RUL* − RUL|/RUL*`` at every prediction (RUL* = EOL − t)."""
-    t = np.asarray(t, dtype=float)
-    truth = eol - t
-    return 1.0 - np.abs(truth - np.asarray(rul, dtype=float)) / truth

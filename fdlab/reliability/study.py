@@ -24,19 +24,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..estimation.filters import FilterConfig
-from ..estimation.startup import LIFE, TrackResult, run_life
+from ..estimation.life import LIFE, run_life
+from ..estimation.track import TrackResult
 from ..params import PAPER, DriveParams
-from .rul import (
-    FIG10_USAGE,
-    RULPrediction,
-    Usage,
-    WearLawEstimator,
-    alpha_lambda,
-    contact_energy,
-    predict_rul,
-    prognostic_horizon,
-    relative_accuracy,
-)
+from .metrics import alpha_lambda, prognostic_horizon, relative_accuracy
+from .rul import FIG10_USAGE, RULPrediction, Usage, WearLawEstimator, contact_energy, predict_rul
 
 __all__ = ["SCENARIOS", "RULStudy", "unit_for", "run_rul"]
 
