@@ -7,9 +7,7 @@ from __future__ import annotations
 
 import time
 
-from fdlab import inputs
-from fdlab.loop import pi as ctl
-from fdlab.loop import stages as cl
+from fdlab import inputs, loop
 from fdlab.params import PAPER
 
 
@@ -26,14 +24,14 @@ def timed(label: str, fn, repeat: int = 1):  # noqa: ANN001, ANN201
 
 def main() -> None:
     usage = inputs.square(20.0, 10000.0, 10.0)
-    pi, _ = timed("design_pi (brentq on python-control frequency response)", ctl.design_pi, 3)
-    timed("loop_margins at 4 points (sampled loop, frd)", lambda: ctl.loop_margins(pi), 3)
-    v0 = ctl.nominal_speed()
+    pi, _ = timed("design_pi (brentq on python-control frequency response)", loop.design_pi, 3)
+    timed("loop_margins at 4 points (sampled loop, frd)", lambda: loop.loop_margins(pi), 3)
+    v0 = loop.nominal_speed()
     n = 20000
     _, t = timed(
         f"sharp_stage: {n} controller samples (200 s at 100 Hz)",
-        lambda: cl.sharp_stage(
-            cl.LoopState(),
+        lambda: loop.sharp_stage(
+            loop.LoopState(),
             pi,
             PAPER,
             target=v0,
@@ -50,16 +48,16 @@ def main() -> None:
         f"{300 * 3600 * 100 / rate / 60:.0f} min"
     )
     ol, _ = timed(
-        "open-loop life (fdlab.simulate), paper-square", lambda: cl.open_loop_life(usage), 3
+        "open-loop life (fdlab.simulate), paper-square", lambda: loop.open_loop_life(usage), 3
     )
     ad, _ = timed(
         "closed-loop life, true D̄ (default policy)",
-        lambda: cl.closed_loop_life(usage, pi, cl.DEFAULT_POLICY),
+        lambda: loop.closed_loop_life(usage, pi, loop.DEFAULT_POLICY),
         3,
     )
     est, _ = timed(
         "closed-loop life, UKF-estimated D̄ (default policy)",
-        lambda: cl.closed_loop_life(usage, pi, cl.DEFAULT_POLICY, feedback="estimated", seed=1),
+        lambda: loop.closed_loop_life(usage, pi, loop.DEFAULT_POLICY, feedback="estimated", seed=1),
     )
     print(
         f"  lives: open {ol.life_h:.2f} h, adaptive {ad.life_h:.2f} h "

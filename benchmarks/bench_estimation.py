@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from fdlab.estimation import consistency as cs
+from fdlab import estimation
 from fdlab.estimation.filters import FilterConfig
 from fdlab.estimation.life import LIFE, run_life
 from fdlab.estimation.startup import STARTUP
@@ -20,16 +20,17 @@ from fdlab.reliability.study import run_rul
 
 def startup(runs: int = 50) -> None:
     print(f"== start-up (D̄ = 0.5, α = 5, prior α = 10 ± 5), {runs} runs, t = 1 s ==")
-    lo, hi = cs.chi2_interval(3, runs)
+    lo, hi = estimation.chi2_interval(3, runs)
     for form in ("unknown", "known"):
-        rows = cs.comparison_table(runs, 0, STARTUP, form)
-        print(cs.format_table(rows))
+        rows = estimation.comparison_table(runs, 0, STARTUP, form)
+        print(estimation.format_table(rows))
         for kind in ("ekf", "ukf"):
-            s = cs.startup_study(kind, form, runs, 0, STARTUP).summary()
+            s = estimation.startup_study(kind, form, runs, 0, STARTUP).summary()
             print(
                 f"  {kind} {form}: max |α̂/α − 1| at 1 s = {s['alpha_rel_error_max']:.4f}, "
                 f"all runs within 1 % from {s['time_within_1pct_s'] * 1e3:.0f} ms, "
-                f"ANEES (t ≥ {cs.BURN_IN} s) = {s['nees_mean']:.2f} in [{lo:.2f}, {hi:.2f}]: "
+                f"ANEES (t ≥ {estimation.BURN_IN} s) = {s['nees_mean']:.2f} "
+                f"in [{lo:.2f}, {hi:.2f}]: "
                 f"{s['nees']['passes']}"  # type: ignore[index]
             )
 

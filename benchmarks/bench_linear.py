@@ -12,8 +12,8 @@ import time
 
 import numpy as np
 
+from fdlab import linear
 from fdlab.linear import observability as obs
-from fdlab.linear import system as linear
 
 
 def best_of(fn, repeats: int = 5) -> float:

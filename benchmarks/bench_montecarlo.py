@@ -67,7 +67,7 @@ def main() -> None:
     units = [(PAPER, inputs.square(20.0, 1e4, 10.0))]
     units += [study.draw(run_seed(args.seed, i))[:2] for i in range(5)]
     ref = np.array([simulate(s, p, rtol=1e-11, atol=1e-11).failure_time for p, s in units])
-    lock = lockstep.lives([u[0] for u in units], [u[1] for u in units])[0]
+    lock = lockstep.full_lives([u[0] for u in units], [u[1] for u in units])[0]
     base = np.array([plain_lsoda_life(s, p) for p, s in units])
     print(f"max |rel. error| vs rtol=1e-11 reference: lockstep {np.max(np.abs(lock/ref-1)):.2e}, "
           f"baseline LSODA rtol={BASE_RTOL:g} {np.max(np.abs(base/ref-1)):.2e}")

@@ -1,20 +1,34 @@
-"""fdlab: deterioration of friction-drive contact surfaces (ESREL 2016 roller-on-tire model)."""
+"""fdlab: deterioration of friction-drive contact surfaces (ESREL 2016 roller-on-tire model).
 
-from . import inputs, model, params, simulation
-from .params import PAPER, DriveParams, ExponentialWear, LinearWear
-from .simulation import SimulationResult, simulate
+``import fdlab as fd`` is cheap: every name is loaded on first use (``lazy_loader``; the
+names are listed in ``__init__.pyi``). The core is flat — ``fd.simulate(schedule,
+fd.PAPER)``, ``fd.DriveParams``, ``fd.inputs.square``, ``fd.model.rhs`` — and the studies
+live in domain subpackages: ``fd.fleet`` (many lives at once), ``fd.linear``
+(python-control), ``fd.estimation`` (filters), ``fd.reliability`` (Monte Carlo, RUL),
+``fd.loop`` (reliability-adaptive control), ``fd.paper`` (the paper's figures and claims),
+``fd.analysis`` (energy balance, time scales, quasi-steady life) and ``fd.plots``.
 
-__all__ = [
-    "PAPER",
-    "DriveParams",
-    "ExponentialWear",
-    "LinearWear",
-    "SimulationResult",
-    "inputs",
-    "model",
-    "params",
-    "simulate",
-    "simulation",
-    "__version__",
-]
-__version__ = "0.1.0"
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
+"""
+
+from __future__ import annotations
+
+import lazy_loader as _lazy
+
+_lazy_getattr, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
+
+
+def __getattr__(name: str) -> object:
+    if name == "__version__":
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            value = version("fdlab")
+        except PackageNotFoundError:  # pragma: no cover - running from an uninstalled tree
+            value = "0+unknown"
+        globals()["__version__"] = value
+        return value
+    return _lazy_getattr(name)

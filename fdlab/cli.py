@@ -5,7 +5,8 @@ Each sub-command lives in ``fdlab/commands/<name>.py`` and defines ``HELP`` (one
 standard library at import time, so ``fdlab --help`` stays fast; the heavy imports
 (scipy, matplotlib, …) happen inside ``run``.
 
-Bad input (``ValueError`` from validation) becomes a one-line error and exit code 2.
+Bad input (``ValueError`` from validation, or a value argparse rejects, e.g. one outside
+``choices=``) becomes a one-line error and exit code 2.
 """
 
 from __future__ import annotations
@@ -14,8 +15,9 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
-__all__ = ["main", "COMMANDS", "build_parser"]
+__all__ = ["main", "COMMANDS", "build_parser", "OneLineErrorParser"]
 
 # name -> module; a module that does not exist (yet) is skipped.
 COMMANDS = {
@@ -31,6 +33,13 @@ COMMANDS = {
 }
 
 
+class OneLineErrorParser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose errors are one line on stderr (no usage block), exit 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
 def _available() -> dict[str, object]:
     mods = {}
     for name, path in COMMANDS.items():
@@ -43,7 +52,7 @@ def _available() -> dict[str, object]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineErrorParser(
         prog="fdlab",
         description="Friction-drive deterioration workbench (ESREL 2016 roller-on-tire model).",
     )
@@ -57,7 +66,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a rejected argument (2)
+        return exc.code if isinstance(exc.code, int) else 2
     if not getattr(args, "_run", None):
         parser.print_help()
         return 2

@@ -14,11 +14,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._choices import INTERPOLATIONS, Interpolation
 from .params import check_positive
 
 __all__ = [
@@ -32,7 +33,6 @@ __all__ = [
     "check_current",
 ]
 
-INTERPOLATIONS = ("previous", "linear")
 
 
 def check_current(name: str, value: float) -> float:
@@ -88,7 +88,7 @@ class PiecewiseSchedule:
 
     times: NDArray[np.float64]
     values: NDArray[np.float64]
-    interpolation: Literal["previous", "linear"] = "previous"
+    interpolation: Interpolation = "previous"
     period: float | None = None
 
     def __post_init__(self) -> None:
@@ -234,7 +234,7 @@ def ramp(amplitude: float, t_rise: float, t_start: float = 0.0) -> PiecewiseSche
 def from_arrays(
     times: ArrayLike,
     values: ArrayLike,
-    interpolation: Literal["previous", "linear"] = "previous",
+    interpolation: Interpolation = "previous",
     period: float | None = None,
 ) -> PiecewiseSchedule:
     """A schedule from arrays of knot times [s] and currents [A]; see PiecewiseSchedule."""

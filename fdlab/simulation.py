@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from . import model
+from ._choices import METHODS
 from .inputs import Schedule
 from .params import PAPER, DriveParams
 
@@ -33,7 +34,6 @@ __all__ = [
     "check_state",
 ]
 
-METHODS = ("LSODA", "BDF", "Radau")
 DEFAULT_RTOL = 1e-7
 DEFAULT_ATOL = (1e-6, 1e-7, 1e-6)
 DEFAULT_MAX_TIME = 1e4 * 3600.0

@@ -9,9 +9,8 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from fdlab import analysis as course
-from fdlab import model
+from fdlab import model, paper
 from fdlab.inputs import square, step
-from fdlab.paper import claims as paper
 from fdlab.params import PAPER
 from fdlab.simulation import simulate
 

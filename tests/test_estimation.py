@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from fdlab import inputs, model
-from fdlab.estimation import transition as discrete
+from fdlab.estimation import process as discrete
 from fdlab.estimation.baseline import direct_alpha
 from fdlab.estimation.filters import DriveEstimator, FilterConfig, check_covariance, make_prior
 from fdlab.estimation.sensors import DEFAULT_SENSORS, corrupt, sample_times

@@ -11,8 +11,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from fdlab import model
-from fdlab.linear import system as linear
+from fdlab import linear, model
 from fdlab.params import PAPER
 
 

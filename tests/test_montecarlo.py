@@ -19,7 +19,7 @@ from fdlab.simulation import simulate
 )
 def test_lockstep_matches_the_segmentwise_solver(schedule, expected_h):
     ref = simulate(schedule, PAPER, rtol=1e-10, atol=1e-10).failure_time
-    ft, _ = lockstep.lives([PAPER], [schedule])
+    ft, _ = lockstep.full_lives([PAPER], [schedule])
     assert ft[0] == pytest.approx(ref, rel=5e-5)
     assert ft[0] / 3600 == pytest.approx(expected_h, rel=3e-3)
 
@@ -27,7 +27,7 @@ def test_lockstep_matches_the_segmentwise_solver(schedule, expected_h):
 def test_lockstep_random_units_match_simulate():
     st = paper_study("both")
     units = [st.draw(run_seed(3, i)) for i in range(6)]
-    ft, _ = lockstep.lives([u[0] for u in units], [u[1] for u in units])
+    ft, _ = lockstep.full_lives([u[0] for u in units], [u[1] for u in units])
     ref = [simulate(u[1], u[0]).failure_time for u in units]
     np.testing.assert_allclose(ft, ref, rtol=5e-5)
 

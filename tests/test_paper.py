@@ -3,7 +3,7 @@ import json
 import numpy as np
 import pytest
 
-from fdlab.paper import claims as paper
+from fdlab import paper
 
 
 def test_peak_contact_loss_is_largest_near_5_25():

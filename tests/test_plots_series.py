@@ -7,8 +7,8 @@ import pytest
 from matplotlib.figure import Figure
 
 from fdlab import analysis as course
+from fdlab import paper
 from fdlab.inputs import square
-from fdlab.paper import claims as paper
 from fdlab.plots import analysis as series
 from fdlab.simulation import simulate
 

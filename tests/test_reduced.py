@@ -40,7 +40,7 @@ def test_sharp_stage_increments_are_the_papers():
 @pytest.mark.parametrize("schedule", [inputs.step(20.0), inputs.square(20.0, 1e4, 10.0)])
 def test_deterministic_failure_times_within_1pct(schedule):
     full = simulate(schedule, PAPER).failure_time
-    red, _ = reduced.lives([PAPER], [schedule])
+    red, _ = reduced.reduced_lives([PAPER], [schedule])
     assert red[0] == pytest.approx(full, rel=0.01)
 
 
@@ -54,4 +54,4 @@ def test_200_random_units_within_1pct(mode):
 
 def test_rejects_ramps():
     with pytest.raises(ValueError, match="square"):
-        reduced.lives([PAPER], [inputs.square(20.0, 1e4, 10.0, ramp_time=5.0)])
+        reduced.reduced_lives([PAPER], [inputs.square(20.0, 1e4, 10.0, ramp_time=5.0)])

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 
+from .._choices import CONTROL_SCENARIOS, FEEDBACKS
 from ._common import emit_json, finite_float
 
 HELP = "reliability-adaptive PI speed loop: life and distance against the open loop"
 
-SCENARIOS = ("paper-square", "external")
 POLICY_KNOBS = ("k_speed", "k_current", "knee", "i_max0", "i_floor", "accel", "decel")
 
 
@@ -16,12 +16,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--scenario",
         default="paper-square",
+        choices=CONTROL_SCENARIOS,
         help="paper-square (Fig. 10: 20 A on 10000 s, off 10 s; default) or external "
         "(th ~ Exp(10000 s), tl ~ Exp(10 s), seeded by --seed)",
     )
     p.add_argument(
         "--feedback",
         default="true",
+        choices=FEEDBACKS,
         help="D̄ the adaptation uses: true (state feedback, exact speeds) or estimated "
         "(filterpy UKF on noisy 1-kHz encoders)",
     )
@@ -72,15 +74,11 @@ def _policy(spec: str):  # noqa: ANN202 - AdaptivePolicy, imported lazily
 
 def run(args: argparse.Namespace) -> int:
     from .. import inputs
-    from ..loop.life import FEEDBACKS, closed_loop_life, open_loop_life
+    from ..loop.life import closed_loop_life, open_loop_life
     from ..loop.pi import design_pi, loop_margins
     from ..loop.policy import nominal_speed
     from ..loop.studies import comparison
 
-    if args.scenario not in SCENARIOS:
-        raise ValueError(f"--scenario must be one of {SCENARIOS}, got {args.scenario!r}")
-    if args.feedback not in FEEDBACKS:
-        raise ValueError(f"--feedback must be one of {FEEDBACKS}, got {args.feedback!r}")
     rate = finite_float(args.rate, "--rate")
     if not 10.0 <= rate <= 10000.0:
         raise ValueError(f"--rate must be in [10, 10000] Hz, got {args.rate!r}")

@@ -4,21 +4,21 @@ from __future__ import annotations
 
 import argparse
 
+from .._choices import ESTIMATION_SCENARIOS, FILTERS, FORMULATIONS
 from ._common import bounded_int, emit_json
 
 HELP = "estimate α and D̄ with a filterpy EKF or UKF (start-up or whole-life scenario)"
 
-SCENARIOS = ("startup", "life")
-FILTER_CHOICES = ("ekf", "ukf")
-FORMULATIONS = ("known", "unknown")
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--filter", default="ukf", help="ekf or ukf (default ukf)")
-    p.add_argument("--scenario", default="startup", help="startup (default) or life")
+    p.add_argument("--filter", default="ukf", choices=FILTERS, help="default ukf")
+    p.add_argument(
+        "--scenario", default="startup", choices=ESTIMATION_SCENARIOS, help="default startup"
+    )
     p.add_argument(
         "--formulation",
         default=None,
+        choices=FORMULATIONS,
         help="known (state D) or unknown (state α, random walk) wear law; "
         "default: unknown for startup, known for life",
     )
@@ -30,17 +30,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="FILE", help="save a figure (PNG)")
 
 
-def _choice(value: str, name: str, allowed: tuple[str, ...]) -> str:
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
-    return value
-
-
 def run(args: argparse.Namespace) -> int:
-    kind = _choice(args.filter, "--filter", FILTER_CHOICES)
-    scenario = _choice(args.scenario, "--scenario", SCENARIOS)
+    kind, scenario = args.filter, args.scenario
     form = args.formulation or ("unknown" if scenario == "startup" else "known")
-    form = _choice(form, "--formulation", FORMULATIONS)
     seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
     if scenario == "startup":
         runs = bounded_int(args.runs or "50", "--runs", 1, 10000)
@@ -96,7 +88,7 @@ def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> di
 
 
 def _names(form: str) -> list[str]:
-    from ..estimation.transition import STATE_NAMES
+    from ..estimation.process import STATE_NAMES
 
     return list(STATE_NAMES[form])
 

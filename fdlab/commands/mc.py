@@ -4,20 +4,23 @@ from __future__ import annotations
 
 import argparse
 
+from .._choices import MODELS, PAPER_MODES
+
 HELP = "Monte Carlo lives with random m, b (internal) and/or random usage (external)"
 
-_MODES = ("internal", "external", "both")
-_MODELS = ("full", "reduced", "ivp")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--mode", default="internal", help="internal (Fig. 12), external (Fig. 13) or both"
+        "--mode",
+        default="internal",
+        choices=PAPER_MODES,
+        help="internal (Fig. 12, default), external (Fig. 13) or both",
     )
     p.add_argument("--runs", default="100", metavar="N", help="number of lives (default 100)")
     p.add_argument("--seed", default="0", metavar="S", help="root seed, an int >= 0 (default 0)")
     p.add_argument("--jobs", metavar="J", help="worker processes (default: all cores)")
-    p.add_argument("--model", default="full", help="full (default), reduced or ivp")
+    p.add_argument("--model", default="full", choices=MODELS, help="default full")
     p.add_argument("--threshold", default="0.99", metavar="X", help="failure at D̄ ≥ X")
     p.add_argument("--horizon-h", default="10000", metavar="H", help="censor lives at H hours")
     p.add_argument("--json", action="store_true", help="print one JSON object (no progress bar)")
@@ -34,10 +37,6 @@ def run(args: argparse.Namespace) -> int:
     from ..simulation import check_threshold
     from ._common import bounded_int, emit_json, finite_float
 
-    if args.mode not in _MODES:
-        raise ValueError(f"--mode must be one of {', '.join(_MODES)}, got {args.mode!r}")
-    if args.model not in _MODELS:
-        raise ValueError(f"--model must be one of {', '.join(_MODELS)}, got {args.model!r}")
     runs = bounded_int(args.runs, "--runs", 1)
     seed = bounded_int(args.seed, "--seed", 0)
     jobs = None if args.jobs is None else bounded_int(args.jobs, "--jobs", 1)

@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
     import os
 
     os.environ.setdefault("MPLBACKEND", "Agg")
-    from ..paper.reproduce import reproduce
+    from ..paper.report import reproduce
 
     if args.seed < 0:
         raise ValueError(f"--seed must be ≥ 0, got {args.seed}")

@@ -4,27 +4,28 @@ from __future__ import annotations
 
 import argparse
 
+from .._choices import FILTERS, RUL_SCENARIOS, USAGES
 from ._common import bounded_int, emit_json
 
 HELP = "predict the remaining useful life along a tracked life (α-λ, prognostic horizon)"
 
-SCENARIOS = ("paper-square", "internal")
-USAGES = ("square", "step", "stochastic")
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--scenario", default="internal", help="paper-square or internal (default)")
+    p.add_argument(
+        "--scenario", default="internal", choices=RUL_SCENARIOS, help="default internal"
+    )
     p.add_argument(
         "--unit-seed",
         default="0",
         metavar="S",
         help="seed of the unit (internal: its m, b) and of the sensor noise",
     )
-    p.add_argument("--filter", default="ekf", help="ekf (default) or ukf")
+    p.add_argument("--filter", default="ekf", choices=FILTERS, help="default ekf")
     p.add_argument(
         "--usage",
         default="square",
-        help="assumed future usage: square (default, Fig. 10), step or stochastic",
+        choices=USAGES,
+        help="assumed future usage (default square, Fig. 10)",
     )
     p.add_argument("--samples", default="400", metavar="N", help="RUL samples per prediction")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -32,12 +33,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.scenario not in SCENARIOS:
-        raise ValueError(f"--scenario must be one of {', '.join(SCENARIOS)}, got {args.scenario!r}")
-    if args.filter not in ("ekf", "ukf"):
-        raise ValueError(f"--filter must be ekf or ukf, got {args.filter!r}")
-    if args.usage not in USAGES:
-        raise ValueError(f"--usage must be one of {', '.join(USAGES)}, got {args.usage!r}")
     unit_seed = bounded_int(args.unit_seed, "--unit-seed", 0, 2**63 - 1)
     n = bounded_int(args.samples, "--samples", 10, 100000)
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from .._choices import METHODS
 from ._common import emit_json, finite_float, parse_set
 
 HELP = "simulate the drive under a step or square current, until failure or a time"
@@ -21,7 +22,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--threshold", default="0.99", metavar="X", help="failure at D̄ ≥ X (0 < X < 1)")
     p.add_argument("--t-end-h", metavar="H", help="stop after H hours (default: at failure)")
-    p.add_argument("--method", default="LSODA", help="LSODA (default), BDF or Radau")
+    p.add_argument(
+        "--method", default="LSODA", choices=METHODS, help="solve_ivp method (default LSODA)"
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="save a D̄, v1, v2 plot (PNG)")
 

@@ -38,8 +38,9 @@ from filterpy.kalman import ExtendedKalmanFilter, MerweScaledSigmaPoints, Unscen
 from numpy.typing import ArrayLike, NDArray
 from scipy.stats import chi2
 
+from .._choices import FILTERS
 from ..params import DriveParams
-from . import transition as discrete
+from . import process as discrete
 from .sensors import DEFAULT_SENSORS, EncoderSpec
 
 __all__ = [
@@ -52,7 +53,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-FILTERS = ("ekf", "ukf")
 _H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 
 

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import inputs, model
+from .._choices import FILTERS
 from ..params import PAPER, DriveParams
 from ..simulation import simulate
 from .baseline import direct_alpha
@@ -343,7 +344,7 @@ def comparison_table(
 ) -> list[dict[str, object]]:
     """EKF vs UKF vs eq. 24 baseline on the start-up: RMSE of α and D̄, ANEES, time per step."""
     rows = []
-    for kind in ("ekf", "ukf"):
+    for kind in FILTERS:
         s = startup_study(kind, formulation, runs, seed, scenario, params).summary()
         rows.append(
             {

@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 from ..inputs import PiecewiseSchedule, Schedule
 from ..params import DRIVE_FIELDS, DriveParams, LinearWear
 
-__all__ = ["SquareCycles", "cycle_source", "supported", "lives"]
+__all__ = ["SquareCycles", "cycle_source", "supported", "full_lives"]
 
 Array = NDArray[np.float64]
 _BLOCK = 64
@@ -64,7 +64,7 @@ def cycle_source(schedule: Schedule) -> tuple[float, object] | None:
 
 
 def supported(params: DriveParams, schedule: Schedule) -> bool:
-    """True if :func:`lives` can integrate this unit."""
+    """True if :func:`full_lives` can integrate this unit."""
     return isinstance(params.wear, LinearWear) and cycle_source(schedule) is not None
 
 
@@ -131,7 +131,7 @@ def _param_arrays(params: Sequence[DriveParams]) -> dict[str, Array]:
     return out
 
 
-def lives(
+def full_lives(
     params: Sequence[DriveParams],
     schedules: Sequence[Schedule],
     *,
@@ -183,7 +183,9 @@ def lives(
     p = _param_arrays(params)
     src = [cycle_source(s) for s in schedules]
     if any(s is None for s in src) or not all(isinstance(q.wear, LinearWear) for q in params):
-        raise ValueError("lives() supports the linear wear law and on/off square schedules only")
+        raise ValueError(
+            "full_lives() supports the linear wear law and on/off square schedules only"
+        )
     amp = np.array([a for a, _ in src], dtype=float)
     d_max = p["b"] / p["m"]
     d_fail = threshold * d_max

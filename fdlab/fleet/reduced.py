@@ -50,7 +50,7 @@ __all__ = [
     "alpha_after",
     "SharpStageTable",
     "sharp_stage_table",
-    "lives",
+    "reduced_lives",
 ]
 
 Array = NDArray[np.float64]
@@ -187,7 +187,7 @@ def sharp_stage_table(params: DriveParams = PAPER, current: float = 20.0,
                       rests: ArrayLike = REST_GRID) -> SharpStageTable:
     """Tabulate the sharp-stage increments with the full model (cached per drive).
 
-    All cases run as one vectorised full-model integration (:func:`fdlab.lockstep.lives`,
+    All cases run as one vectorised full-model integration (:func:`fdlab.fleet.full_lives`,
     validated against :func:`fdlab.simulate.simulate`); it takes about a second.
     """
     key = tuple(getattr(params, k) for k in DRIVE_FIELDS)
@@ -213,7 +213,7 @@ def _table(key: tuple, current: float, alphas: tuple, rests: tuple) -> SharpStag
             horizon.append(tl + ts)
             settle.append(ts)
     end: dict[str, Array] = {}
-    lockstep.lives(units, [on_forever] * len(units), threshold=1.0 - 1e-12,
+    lockstep.full_lives(units, [on_forever] * len(units), threshold=1.0 - 1e-12,
                    horizon=np.array(horizon), initial_state=np.array(x0),
                    first_off=np.array(off), final_state=end)
     shifts = np.array([
@@ -224,7 +224,7 @@ def _table(key: tuple, current: float, alphas: tuple, rests: tuple) -> SharpStag
                            shifts[:, 1:])
 
 
-def lives(
+def reduced_lives(
     params: Sequence[DriveParams],
     schedules: Sequence[inputs.Schedule],
     *,

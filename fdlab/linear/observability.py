@@ -38,6 +38,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
 from .. import model
+from .._choices import OBSERVABILITY_MODES
 from ..inputs import check_current
 from ..params import PAPER, DriveParams, check_positive
 from .system import check_dbar, operating_point
@@ -178,8 +179,8 @@ def observability_vs_dbar(
         ``"steady"``: at the quasi-steady point (I, D̄). ``"startup"``: at ``t_startup``
         seconds after switching I on from rest (default 50 ms, near the slip peak).
     """
-    if mode not in ("steady", "startup"):
-        raise ValueError(f"mode must be 'steady' or 'startup', got {mode!r}")
+    if mode not in OBSERVABILITY_MODES:
+        raise ValueError(f"mode must be one of {OBSERVABILITY_MODES}, got {mode!r}")
     i = check_current("current", current)
     out = []
     for x in np.atleast_1d(np.asarray(dbars, dtype=float)):
@@ -329,8 +330,8 @@ def crb_vs_dbar(
     window: float = 2.0,
 ) -> Array:
     """Cramér–Rao σ(D̄) [–] (speeds unknown too) along the wear path, shape (n,)."""
-    if mode not in ("steady", "startup"):
-        raise ValueError(f"mode must be 'steady' or 'startup', got {mode!r}")
+    if mode not in OBSERVABILITY_MODES:
+        raise ValueError(f"mode must be one of {OBSERVABILITY_MODES}, got {mode!r}")
     fn = steady_gramian if mode == "steady" else startup_gramian
     return np.array(
         [fn(current, float(x), params, window=window).sigma_dbar for x in np.atleast_1d(dbars)]

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from .._choices import FEEDBACKS
 from ..estimation.sensors import EncoderSpec
 from ..inputs import Schedule
 from ..params import PAPER, DriveParams
@@ -43,7 +44,6 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-FEEDBACKS = ("true", "estimated")
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
+from .._choices import ANTI_WINDUP
 from ..params import PAPER, DriveParams, check_positive
 
 __all__ = [
@@ -37,7 +38,6 @@ __all__ = [
     "DEFAULT_DT",
 ]
 
-ANTI_WINDUP = ("back-calculation", "conditional", "none")
 DEFAULT_DT = 0.01
 """Default controller sample interval [s] (100 Hz; a realistic e-bike speed loop)."""
 

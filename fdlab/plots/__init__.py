@@ -1,10 +1,10 @@
 """Figure builders: each takes results and returns a matplotlib ``Figure``.
 
-One module per study (``core`` for the deterministic paper figures; the studies add
-theirs). Nothing here calls ``plt.show()``; figures are made with the object API so
-they work under any backend (``MPLBACKEND=Agg`` in CI).
+One module per study. Nothing here calls ``plt.show()``; figures are made with the object
+API so they work under any backend (``MPLBACKEND=Agg`` in CI). Nothing outside this
+package imports matplotlib.
 """
 
-from .core import life_figure, new_figure
+import lazy_loader as _lazy
 
-__all__ = ["life_figure", "new_figure"]
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

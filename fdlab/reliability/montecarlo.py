@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._choices import MODELS
 from ..params import DRIVE_FIELDS, SETTABLE_FIELDS
 from ..simulation import DEFAULT_MAX_TIME, check_threshold
 from .sampling import Study
@@ -45,7 +46,6 @@ __all__ = [
     "load",
 ]
 
-MODELS = ("full", "reduced", "ivp")
 DEFAULT_GRID = np.linspace(0.0, 200.0 * 3600.0, 401)
 """Common time grid for D̄(t) [s]: 0–200 h every 0.5 h."""
 
@@ -179,13 +179,15 @@ def _integrate(model: str, units: list, threshold: float, horizon: float, grid: 
     if model == "reduced":
         from ..fleet import reduced
 
-        return reduced.lives(params, schedules, threshold=threshold, horizon=horizon, grid=grid)
+        return reduced.reduced_lives(
+            params, schedules, threshold=threshold, horizon=horizon, grid=grid
+        )
     n = len(units)
     ft = np.full(n, np.nan)
     db = np.full((n, grid.size), np.nan)
     fast = [i for i in range(n) if model == "full" and lockstep.supported(params[i], schedules[i])]
     if fast:
-        f, d = lockstep.lives(
+        f, d = lockstep.full_lives(
             [params[i] for i in fast], [schedules[i] for i in fast],
             threshold=threshold, horizon=horizon, grid=grid,
         )

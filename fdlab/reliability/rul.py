@@ -32,6 +32,7 @@ import numpy as np
 from filterpy.kalman import KalmanFilter
 from numpy.typing import ArrayLike, NDArray
 
+from .._choices import USAGES
 from ..fleet import reduced
 from ..params import PAPER, DriveParams
 
@@ -47,7 +48,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-USAGES = ("step", "square", "stochastic")
 
 
 @dataclass(frozen=True)
@@ -256,7 +256,7 @@ def contact_energy(
     current : (n,)
         Current on the interval ending at ``t[k]`` [A].
     """
-    from ..estimation import transition as discrete
+    from ..estimation import process as discrete
 
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)

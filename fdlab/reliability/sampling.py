@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import inputs
+from .._choices import MODES, NONPOSITIVE_POLICIES
 from ..inputs import Schedule
 from ..params import PAPER, SETTABLE_FIELDS, DriveParams, check_positive
 
@@ -44,8 +45,6 @@ __all__ = [
     "paper_study",
 ]
 
-MODES = ("internal", "external", "both", "fixed")
-NONPOSITIVE_POLICIES = ("redraw", "fail")
 _MAX_REDRAWS = 1000
 
 Array = NDArray[np.float64]

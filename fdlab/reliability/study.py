@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
+from .._choices import RUL_SCENARIOS as SCENARIOS
 from ..estimation.filters import FilterConfig
 from ..estimation.life import LIFE, run_life
 from ..estimation.track import TrackResult
@@ -33,7 +34,6 @@ from .rul import FIG10_USAGE, RULPrediction, Usage, WearLawEstimator, contact_en
 __all__ = ["SCENARIOS", "RULStudy", "unit_for", "run_rul"]
 
 Array = NDArray[np.float64]
-SCENARIOS = ("paper-square", "internal")
 
 
 @dataclass(frozen=True)

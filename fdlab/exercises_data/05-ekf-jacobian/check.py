@@ -12,8 +12,8 @@ from fdlab.checker.cases import random_current, random_params, random_state
 FORBIDDEN = (
     "fdlab.model.jacobian",
     "fdlab.model.make_rhs",
-    "fdlab.estimation.transition.transition_jacobian",
-    "fdlab.estimation.transition.jacobian",
+    "fdlab.estimation.process.transition_jacobian",
+    "fdlab.estimation.process.jacobian",
 )
 N = 6
 H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])

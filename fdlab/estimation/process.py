@@ -35,6 +35,7 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import block_diag
 
 from .. import model
+from .._choices import FORMULATIONS
 from ..params import DriveParams, LinearWear
 
 __all__ = [
@@ -51,7 +52,6 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-FORMULATIONS = ("known", "unknown")
 STATE_NAMES = {
     "known": ("omega_motor", "omega_wheel", "deterioration"),
     "unknown": ("omega_motor", "omega_wheel", "alpha"),

@@ -1,0 +1,88 @@
+"""Type stub of ``fdlab.plots`` (read by lazy_loader at run time)."""
+
+from . import analysis, control, core, estimation, linear, montecarlo, paper, prognosis
+from .analysis import (
+    energy_figure,
+    peak_loss_figure,
+    restart_figure,
+    quasi_steady_figure,
+)
+from .control import (
+    design_figure,
+    windup_figure,
+    pareto_figure,
+    life_comparison_figure,
+    estimator_figure,
+)
+from .core import (
+    new_figure,
+    life_figure,
+)
+from .estimation import (
+    startup_figure,
+    nees_figure,
+    life_tracking_figure,
+)
+from .linear import (
+    pole_migration_figure,
+    bode_figure,
+    step_comparison_figure,
+    observability_figure,
+)
+from .montecarlo import (
+    fan_figure,
+    reliability_figure,
+    histogram_figure,
+)
+from .paper import (
+    fig05_powers,
+    fig06_contact_loss,
+    fig07_deterioration,
+    fig09_efficiency,
+    fig11_alpha,
+    deterministic_figures,
+)
+from .prognosis import (
+    rul_figure,
+    wear_law_figure,
+)
+
+__all__ = [
+    "energy_figure",
+    "peak_loss_figure",
+    "restart_figure",
+    "quasi_steady_figure",
+    "design_figure",
+    "windup_figure",
+    "pareto_figure",
+    "life_comparison_figure",
+    "estimator_figure",
+    "new_figure",
+    "life_figure",
+    "startup_figure",
+    "nees_figure",
+    "life_tracking_figure",
+    "pole_migration_figure",
+    "bode_figure",
+    "step_comparison_figure",
+    "observability_figure",
+    "fan_figure",
+    "reliability_figure",
+    "histogram_figure",
+    "fig05_powers",
+    "fig06_contact_loss",
+    "fig07_deterioration",
+    "fig09_efficiency",
+    "fig11_alpha",
+    "deterministic_figures",
+    "rul_figure",
+    "wear_law_figure",
+    "analysis",
+    "control",
+    "core",
+    "estimation",
+    "linear",
+    "montecarlo",
+    "paper",
+    "prognosis",
+]
