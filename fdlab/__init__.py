@@ -16,7 +16,12 @@ friction drive system", ESREL 2016.
 
 from __future__ import annotations
 
+import sys
+import types
+
 import lazy_loader as _lazy
+
+from . import _compat
 
 _lazy_getattr, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
 
@@ -31,4 +36,24 @@ def __getattr__(name: str) -> object:
             value = "0+unknown"
         globals()["__version__"] = value
         return value
-    return _lazy_getattr(name)
+    try:
+        return _lazy_getattr(name)
+    except AttributeError:
+        if name not in _compat.TOP_LEVEL:
+            raise
+    import importlib  # an old module path, e.g. fdlab.course: import it (it warns)
+
+    return importlib.import_module(f"{__name__}.{name}")
+
+
+class _Package(types.ModuleType):
+    """Keeps ``fdlab.simulate`` the function when the old module path is imported."""
+
+    def __setattr__(self, name: str, value: object) -> None:
+        if name in _compat.SHADOWED and isinstance(value, types.ModuleType):
+            return  # the import system binding the deprecated module fdlab.simulate
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
+_compat.install()

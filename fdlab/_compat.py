@@ -1,0 +1,139 @@
+"""Old module paths, kept working for one release: one table, one import hook.
+
+The flat modules of fdlab 0.1 moved into domain subpackages. Importing an old path
+(``import fdlab.closedloop``, ``from fdlab.lockstep import lives``) still works: a
+meta-path finder (appended last, so it only sees names no real module has) builds a small
+proxy module that emits one :class:`DeprecationWarning` naming the new path and resolves
+every attribute to the new object (``fdlab.closedloop.closed_loop_life is
+fdlab.loop.closed_loop_life``). Names that were renamed or replaced are listed per module.
+
+``fdlab.simulate`` is now the simulator *function*; ``from fdlab.simulate import
+simulate`` keeps working through the proxy, but ``import fdlab.simulate`` no longer
+gives a module at ``fdlab.simulate`` (see docs/changelog.md).
+
+Standard library only: this module is imported by ``import fdlab``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import types
+import warnings
+from importlib.machinery import ModuleSpec
+
+__all__ = ["TABLE", "TOP_LEVEL", "SHADOWED", "install", "resolve"]
+
+TABLE: dict[str, tuple[str, dict[str, str]]] = {
+    "fdlab.simulate": ("fdlab.simulation", {}),
+    "fdlab.course": ("fdlab.analysis", {}),
+    "fdlab.lockstep": ("fdlab.fleet.lives", {"lives": "fdlab.fleet.lives:full_lives"}),
+    "fdlab.reduced": ("fdlab.fleet.reduced", {"lives": "fdlab.fleet.reduced:reduced_lives"}),
+    "fdlab.observability": ("fdlab.linear.observability", {}),
+    "fdlab.sensors": ("fdlab.estimation.sensors", {}),
+    "fdlab.discrete": ("fdlab.estimation.process", {}),
+    "fdlab.consistency": ("fdlab.estimation", {}),
+    "fdlab.tracking": ("fdlab.estimation", {}),
+    "fdlab.sampling": ("fdlab.reliability.sampling", {}),
+    "fdlab.montecarlo": ("fdlab.reliability.montecarlo", {}),
+    "fdlab.mcstats": ("fdlab.reliability.stats", {}),
+    "fdlab.prognosis": ("fdlab.reliability", {}),
+    "fdlab.rul": ("fdlab.reliability.study", {}),
+    "fdlab.controller": ("fdlab.loop", {}),
+    "fdlab.closedloop": ("fdlab.loop", {}),
+    "fdlab.mcpaper": ("fdlab.paper", {"summary": "fdlab.reliability.stats:summary"}),
+    "fdlab.plots.series": ("fdlab.plots.analysis", {}),
+}
+"""Old module → (new module or subpackage, {old name: "module:new name"} for renames)."""
+
+TOP_LEVEL = frozenset(old.split(".")[1] for old in TABLE if old.count(".") == 1)
+"""Old module names directly under ``fdlab`` (``fdlab.course`` …)."""
+SHADOWED = frozenset({"simulate"})
+"""Old module names that are now other public objects of ``fdlab``."""
+
+
+def resolve(old_module: str, name: str) -> object:
+    """The new object behind ``old_module.name`` (AttributeError if there is none)."""
+    new_module, renamed = TABLE[old_module]
+    target = renamed.get(name)
+    if target is not None:
+        module, _, attr = target.partition(":")
+        return getattr(importlib.import_module(module), attr)
+    try:
+        return getattr(importlib.import_module(new_module), name)
+    except AttributeError:
+        raise AttributeError(
+            f"module {old_module!r} (deprecated, now {new_module!r}) has no attribute {name!r}"
+        ) from None
+
+
+class _OldModule(types.ModuleType):
+    """A deprecated module path: every attribute comes from its new home."""
+
+    def __getattr__(self, name: str) -> object:
+        if name == "__all__":  # `from old import *`: what the new home exports
+            return self.__dir__()
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return resolve(self.__name__, name)
+
+    def __dir__(self) -> list[str]:
+        new_module, renamed = TABLE[self.__name__]
+        names = getattr(importlib.import_module(new_module), "__all__", [])
+        return sorted(set(names) | set(renamed))
+
+
+_OWN_FRAMES = frozenset(
+    {__file__, importlib.__file__, __file__.replace("_compat.py", "__init__.py")}
+)
+"""Files between the import statement and the warning (this hook, importlib, fdlab)."""
+
+
+def _caller_stacklevel() -> int:
+    """``stacklevel`` that points the warning at the code doing the import.
+
+    Counts like :func:`warnings.warn`, which skips the import system's own frames.
+    """
+    frame = sys._getframe(2)  # the caller of exec_module
+    level = 2
+    while frame is not None:
+        name = frame.f_code.co_filename
+        internal = "importlib" in name and "_bootstrap" in name
+        if not internal:
+            if name not in _OWN_FRAMES:
+                return level
+            level += 1
+        frame = frame.f_back
+    return 2  # pragma: no cover
+
+
+class _Finder:
+    """Meta-path finder and loader for the paths in :data:`TABLE`."""
+
+    def find_spec(
+        self, fullname: str, path: object = None, target: object = None
+    ) -> ModuleSpec | None:
+        return ModuleSpec(fullname, self) if fullname in TABLE else None
+
+    def create_module(self, spec: ModuleSpec) -> types.ModuleType:
+        new_module, _ = TABLE[spec.name]
+        return _OldModule(spec.name, f"Deprecated alias of {new_module}.")
+
+    def exec_module(self, module: types.ModuleType) -> None:
+        new_module, renamed = TABLE[module.__name__]
+        note = "".join(f"; {old} is now {new.replace(':', '.')}" for old, new in renamed.items())
+        warnings.warn(
+            f"{module.__name__} is deprecated and will be removed in the next release; "
+            f"import from {new_module} (or use `import fdlab as fd`){note}",
+            DeprecationWarning,
+            stacklevel=_caller_stacklevel(),
+        )
+
+
+_FINDER = _Finder()
+
+
+def install() -> None:
+    """Append the finder to ``sys.meta_path`` (once)."""
+    if _FINDER not in sys.meta_path:
+        sys.meta_path.append(_FINDER)
