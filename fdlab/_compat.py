@@ -21,15 +21,57 @@ import sys
 import types
 import warnings
 from importlib.machinery import ModuleSpec
+from typing import TYPE_CHECKING
 
-__all__ = ["TABLE", "TOP_LEVEL", "SHADOWED", "install", "resolve"]
+if TYPE_CHECKING:  # pragma: no cover - annotations only (this module stays stdlib-only)
+    import numpy as np
+    from numpy.typing import ArrayLike, NDArray
+
+    from ._choices import UsageKind
+    from .inputs import CycleSource
+    from .params import DriveParams
+
+__all__ = [
+    "TABLE",
+    "TOP_LEVEL",
+    "SHADOWED",
+    "install",
+    "resolve",
+    "course_quasi_steady_rate",
+    "reduced_quasi_steady_rate",
+    "lockstep_cycle_source",
+    "prognosis_usage",
+]
 
 TABLE: dict[str, tuple[str, dict[str, str]]] = {
     "fdlab.simulate": ("fdlab.simulation", {}),
-    "fdlab.course": ("fdlab.analysis", {}),
-    "fdlab.lockstep": ("fdlab.fleet.lives", {"lives": "fdlab.fleet.lives:full_lives"}),
-    "fdlab.reduced": ("fdlab.fleet.reduced", {"lives": "fdlab.fleet.reduced:reduced_lives"}),
-    "fdlab.observability": ("fdlab.linear.observability", {}),
+    "fdlab.course": (
+        "fdlab.analysis",
+        {"quasi_steady_rate": "fdlab._compat:course_quasi_steady_rate"},
+    ),
+    "fdlab.lockstep": (
+        "fdlab.fleet.lives",
+        {
+            "lives": "fdlab.fleet.lives:full_lives",
+            "SquareCycles": "fdlab.inputs:DutyCycle",
+            "cycle_source": "fdlab._compat:lockstep_cycle_source",
+        },
+    ),
+    "fdlab.reduced": (
+        "fdlab.fleet.reduced",
+        {
+            "lives": "fdlab.fleet.reduced:reduced_lives",
+            "quasi_steady_rate": "fdlab._compat:reduced_quasi_steady_rate",
+        },
+    ),
+    "fdlab.observability": (
+        "fdlab.linear.observability",
+        {
+            "SAMPLE_RATE_HZ": "fdlab.estimation.sensors:DEFAULT_SENSORS.rate",
+            "SIGMA_OMEGA_MOTOR": "fdlab.estimation.sensors:DEFAULT_SENSORS.sigma_motor",
+            "SIGMA_OMEGA_WHEEL": "fdlab.estimation.sensors:DEFAULT_SENSORS.sigma_wheel",
+        },
+    ),
     "fdlab.sensors": ("fdlab.estimation.sensors", {}),
     "fdlab.discrete": ("fdlab.estimation.process", {}),
     "fdlab.consistency": ("fdlab.estimation", {}),
@@ -37,14 +79,22 @@ TABLE: dict[str, tuple[str, dict[str, str]]] = {
     "fdlab.sampling": ("fdlab.reliability.sampling", {}),
     "fdlab.montecarlo": ("fdlab.reliability.montecarlo", {}),
     "fdlab.mcstats": ("fdlab.reliability.stats", {}),
-    "fdlab.prognosis": ("fdlab.reliability", {}),
+    "fdlab.prognosis": (
+        "fdlab.reliability",
+        {
+            "Usage": "fdlab._compat:prognosis_usage",
+            "FIG10_USAGE": "fdlab.inputs:FIG10",
+            "USAGES": "fdlab._choices:USAGES",
+        },
+    ),
     "fdlab.rul": ("fdlab.reliability.study", {}),
     "fdlab.controller": ("fdlab.loop", {}),
     "fdlab.closedloop": ("fdlab.loop", {}),
     "fdlab.mcpaper": ("fdlab.paper", {"summary": "fdlab.reliability.stats:summary"}),
     "fdlab.plots.series": ("fdlab.plots.analysis", {}),
 }
-"""Old module → (new module or subpackage, {old name: "module:new name"} for renames)."""
+"""Old module → (new module or subpackage, {old name: "module:new.name"} for names that
+were renamed or replaced; the adapters below stand in for the few whose call changed)."""
 
 TOP_LEVEL = frozenset(old.split(".")[1] for old in TABLE if old.count(".") == 1)
 """Old module names directly under ``fdlab`` (``fdlab.course`` …)."""
@@ -57,8 +107,11 @@ def resolve(old_module: str, name: str) -> object:
     new_module, renamed = TABLE[old_module]
     target = renamed.get(name)
     if target is not None:
-        module, _, attr = target.partition(":")
-        return getattr(importlib.import_module(module), attr)
+        module, _, path = target.partition(":")
+        obj: object = importlib.import_module(module)
+        for attr in path.split("."):
+            obj = getattr(obj, attr)
+        return obj
     try:
         return getattr(importlib.import_module(new_module), name)
     except AttributeError:
@@ -137,3 +190,55 @@ def install() -> None:
     """Append the finder to ``sys.meta_path`` (once)."""
     if _FINDER not in sys.meta_path:
         sys.meta_path.append(_FINDER)
+
+
+# --- stand-ins for the old names whose call changed (deprecated with their module) -----
+def course_quasi_steady_rate(
+    deterioration: ArrayLike, current: float, params: DriveParams | None = None
+) -> NDArray[np.float64] | float:
+    """``fdlab.course.quasi_steady_rate(D, I, params)``: the slow-manifold rate at α(D) [1/s].
+
+    Now ``fdlab.model.quasi_steady_wear_rate(I, params.alpha(D), params)``.
+    """
+    import numpy as np
+
+    from .inputs import check_current
+    from .model import quasi_steady_wear_rate
+    from .params import PAPER
+
+    p = PAPER if params is None else params
+    out = np.asarray(
+        quasi_steady_wear_rate(check_current("current", current), p.alpha(deterioration), p)
+    )
+    return float(out) if out.ndim == 0 else out
+
+
+def reduced_quasi_steady_rate(
+    alpha: ArrayLike, current: ArrayLike, params: DriveParams
+) -> NDArray[np.float64]:
+    """``fdlab.reduced.quasi_steady_rate(α, I, params)``: now
+    ``fdlab.model.quasi_steady_wear_rate(I, α, params)`` (current first)."""
+    from .model import quasi_steady_wear_rate
+
+    return quasi_steady_wear_rate(current, alpha, params)
+
+
+def lockstep_cycle_source(schedule: object) -> tuple[float, CycleSource] | None:
+    """``fdlab.lockstep.cycle_source(s)`` → ``(amplitude, source)``; now
+    ``fdlab.inputs.as_cycle_source(s)``, which returns the source (it has ``amplitude``)."""
+    from .inputs import as_cycle_source
+
+    src = as_cycle_source(schedule)
+    return None if src is None else (float(src.amplitude), src)
+
+
+def prognosis_usage(
+    kind: UsageKind = "square",
+    amplitude: float = 20.0,
+    t_high: float = 10000.0,
+    t_low: float = 10.0,
+) -> CycleSource:
+    """``fdlab.prognosis.Usage(kind, ...)``: now ``fdlab.inputs.usage(kind, ...)``."""
+    from .inputs import usage
+
+    return usage(kind, amplitude, t_high, t_low)

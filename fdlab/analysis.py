@@ -29,7 +29,6 @@ __all__ = [
     "energy_balance",
     "matched_load_alpha",
     "peak_loss_curve",
-    "quasi_steady_rate",
     "quasi_steady_life",
     "quasi_steady_trajectory",
     "single_call_failure_time",
@@ -105,17 +104,9 @@ def matched_load_alpha(params: DriveParams = PAPER) -> float:
     return params.B1 / params.r1**2
 
 
-def quasi_steady_rate(
-    deterioration: ArrayLike, current: float, params: DriveParams = PAPER
-) -> Array | float:
-    """Deterioration rate on the slow manifold ``Ḋ = c·α·Δv*(α)²`` [1/s] (eq. 14).
-
-    The mechanics are frozen at their steady state for the current α(D)
-    (:func:`fdlab.model.quasi_steady_wear_rate` at α(D)), so the rate depends on D alone.
-    """
-    i = check_current("current", current)
-    out = np.asarray(model.quasi_steady_wear_rate(i, params.alpha(deterioration), params))
-    return float(out) if out.ndim == 0 else out
+def _rate_at(deterioration: float, current: float, params: DriveParams) -> float:
+    """Slow-manifold wear rate at D: :func:`fdlab.model.quasi_steady_wear_rate` at α(D) [1/s]."""
+    return float(model.quasi_steady_wear_rate(current, params.alpha(deterioration), params))
 
 
 def quasi_steady_life(
@@ -128,7 +119,8 @@ def quasi_steady_life(
     """Time to failure on the slow manifold, as a quadrature [s].
 
     ``t_f = ∫ dD / Ḋ(D)`` from ``initial_deterioration`` to ``threshold·Dmax``, with Ḋ from
-    :func:`quasi_steady_rate` (``scipy.integrate.quad``). Starting from D = 0 ignores the
+    :func:`fdlab.model.quasi_steady_wear_rate` at α(D) (``scipy.integrate.quad``). Starting
+    from D = 0 ignores the
     sharp stage: the start-up deposits several units of D in its first second (Fig. 7), so
     pass the deposit of a :func:`fdlab.paper.sharp_stage` run as ``initial_deterioration``.
     """
@@ -144,7 +136,7 @@ def quasi_steady_life(
         )
     if d0 >= d_fail:
         return 0.0
-    val, _ = quad(lambda d: 1.0 / quasi_steady_rate(d, i, params), d0, d_fail, limit=200)
+    val, _ = quad(lambda d: 1.0 / _rate_at(d, i, params), d0, d_fail, limit=200)
     return float(val)
 
 
@@ -167,7 +159,7 @@ def quasi_steady_trajectory(
     if not math.isfinite(t_f):
         raise ValueError("current must be > 0 A for a finite quasi-steady life")
     d = np.linspace(float(initial_deterioration), threshold * params.d_max, int(n_points))
-    rate = lambda x: 1.0 / quasi_steady_rate(x, current, params)  # noqa: E731
+    rate = lambda x: 1.0 / _rate_at(x, current, params)  # noqa: E731
     pieces = [quad(rate, a, b)[0] for a, b in zip(d[:-1], d[1:], strict=True)]
     return np.concatenate(([0.0], np.cumsum(pieces))), d
 
@@ -184,7 +176,7 @@ def single_call_failure_time(
 
     An adaptive implicit method takes steps of hours in the smooth stage and steps straight
     over short off phases it never samples, so a square duty cycle looks like a single step
-    (≈ 300 h instead of ≈ 96.5 h). Compare with :func:`fdlab.simulate.simulate`, which
+    (≈ 300 h instead of ≈ 96.5 h). Compare with :func:`fdlab.simulate`, which
     restarts the solver at every breakpoint. Returns the failure time, or None.
     """
     threshold = check_threshold(threshold)
@@ -298,6 +290,6 @@ def time_scales(
     jac = model.jacobian((float(w1), float(w2), float(deterioration)), params)
     lam = np.sort(np.linalg.eigvals(jac[:2, :2]).real)
     taus = tuple(float(-1.0 / x) for x in lam)
-    rate = quasi_steady_rate(deterioration, i, params)
+    rate = _rate_at(deterioration, i, params)
     slip = float(params.r1 * w1 - params.r2 * w2)
     return TimeScales((taus[0], taus[1]), float(params.d_max / rate), slip)

@@ -8,18 +8,26 @@ negative current is rejected.
 All schedules satisfy :class:`Schedule`; the concrete one is :class:`PiecewiseSchedule`
 (optionally periodic), built by :func:`step`, :func:`square`, :func:`ramp` and
 :func:`from_arrays`.
+
+A *usage* is an on/off current seen cycle by cycle, the one :class:`CycleSource`
+protocol: a fixed :class:`DutyCycle` (the paper's :data:`FIG10`: 20 A, on 10000 s, off
+10 s), the random law :class:`ExponentialSquare` of Section 2.4 (th, tl exponential) and
+its seeded realisations (:class:`fdlab.reliability.RandomSquare`). Every
+``cycles(k0, k1, rng=None, units=None)`` has the same signature; randomness comes from
+the ``rng`` argument or, for a realisation, from its own seed. :func:`usage` builds one
+by name and :func:`as_cycle_source` reads a hard :func:`square` or :func:`step` as one.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._choices import INTERPOLATIONS, Interpolation
+from ._choices import INTERPOLATIONS, USAGES, Interpolation, UsageKind
 from .params import check_positive
 
 __all__ = [
@@ -31,7 +39,15 @@ __all__ = [
     "ramp",
     "from_arrays",
     "check_current",
+    "CycleSource",
+    "DutyCycle",
+    "FIG10",
+    "ExponentialSquare",
+    "usage",
+    "as_cycle_source",
 ]
+
+Array = NDArray[np.float64]
 
 
 
@@ -241,3 +257,198 @@ def from_arrays(
     return PiecewiseSchedule(
         np.asarray(times, dtype=float), np.asarray(values, dtype=float), interpolation, period
     )
+
+
+
+# --- usage: on/off duty cycles as cycle sources ---------------------------------------
+def _check_cycle_range(k0: int, k1: int) -> None:
+    if not 0 <= k0 <= k1:
+        raise ValueError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
+
+
+def _rows(x: Array, units: int | None) -> Array:
+    return x if units is None else np.broadcast_to(x, (int(units), x.size)).copy()
+
+
+@runtime_checkable
+class CycleSource(Protocol):
+    """An on/off usage: ``amplitude`` while on; cycle k is on for th_k, then off for tl_k.
+
+    The one protocol of every "usage" in fdlab (fleet integrators, the closed loop, RUL
+    prediction): a fixed :class:`DutyCycle` (:data:`FIG10`), the :class:`ExponentialSquare`
+    law, which draws from ``rng``, or one seeded realisation of it
+    (:class:`fdlab.reliability.RandomSquare`).
+    """
+
+    @property
+    def amplitude(self) -> float:
+        """Current while on [A]."""
+        ...
+
+    @property
+    def mean_period(self) -> float:
+        """Mean on + off duration of a cycle [s] (``inf`` for a constant current)."""
+        ...
+
+    def cycles(
+        self, k0: int, k1: int, rng: np.random.Generator | None = None, units: int | None = None
+    ) -> tuple[Array, Array]:
+        """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1``.
+
+        Shape ``(k1 - k0,)``, or ``(units, k1 - k0)`` with ``units`` (independent draws
+        per row where the usage is random). Random usages draw from ``rng``.
+        """
+        ...
+
+
+@dataclass(frozen=True)
+class DutyCycle:
+    """A fixed on/off current: on ``t_high`` at ``amplitude``, then off ``t_low``, repeated.
+
+    A :class:`Schedule` (the simulator runs it like :func:`square`, which it wraps) and a
+    :class:`CycleSource`. ``t_high = inf`` is a constant current (a step from t = 0).
+
+    Parameters
+    ----------
+    amplitude : float
+        Current while on [A], ≥ 0.
+    t_high, t_low : float
+        On and off durations [s], > 0 (``t_high`` may be ``inf``).
+    """
+
+    amplitude: float
+    t_high: float
+    t_low: float
+    schedule: PiecewiseSchedule = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "amplitude", check_current("amplitude", self.amplitude))
+        if not (float(self.t_high) > 0.0):  # also rejects NaN
+            raise ValueError(f"t_high must be in (0, inf] s, got {self.t_high!r}")
+        object.__setattr__(self, "t_high", float(self.t_high))
+        object.__setattr__(self, "t_low", check_positive("t_low", self.t_low))
+        sched = (
+            step(self.amplitude)
+            if math.isinf(self.t_high)
+            else square(self.amplitude, self.t_high, self.t_low)
+        )
+        object.__setattr__(self, "schedule", sched)
+
+    @property
+    def mean_period(self) -> float:
+        """``t_high + t_low`` [s]."""
+        return self.t_high + self.t_low
+
+    def cycles(
+        self, k0: int, k1: int, rng: np.random.Generator | None = None, units: int | None = None
+    ) -> tuple[Array, Array]:
+        """``(th, tl)`` [s] of cycles ``k0 .. k1-1``: all equal (``rng`` is not used)."""
+        _check_cycle_range(k0, k1)
+        shape = (k1 - k0,) if units is None else (int(units), k1 - k0)
+        return np.full(shape, self.t_high), np.full(shape, self.t_low)
+
+    def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
+        """Motor current I(t) [A]."""
+        return self.schedule.current(t)
+
+    def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
+        """Switch instants strictly inside ``(t_start, t_stop)`` [s]."""
+        return self.schedule.breakpoints(t_start, t_stop)
+
+    def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
+        """``(I [A], dI/dt [A/s])`` on a piece with no switch inside."""
+        return self.schedule.piece(t_start, t_stop)
+
+    @property
+    def max_current(self) -> float:
+        """Largest current [A]."""
+        return self.amplitude
+
+
+FIG10 = DutyCycle(20.0, 10000.0, 10.0)
+"""The paper's duty cycle (Fig. 10): 20 A on for 10000 s, off for 10 s."""
+
+
+@dataclass(frozen=True)
+class ExponentialSquare:
+    """The law of Section 2.4's random usage: ``th ~ Exp(mean_high)``, ``tl ~ Exp(mean_low)``.
+
+    A :class:`CycleSource` whose :meth:`cycles` draw from ``rng`` (independently per row
+    with ``units``). One seeded realisation that the simulator can run is a
+    :class:`fdlab.reliability.RandomSquare` (:func:`fdlab.reliability.random_square`).
+
+    Parameters
+    ----------
+    amplitude : float
+        Current while on [A].
+    mean_high, mean_low : float
+        Means of the on and off durations [s].
+    """
+
+    amplitude: float = 20.0
+    mean_high: float = 10000.0
+    mean_low: float = 10.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "amplitude", check_current("amplitude", self.amplitude))
+        object.__setattr__(self, "mean_high", check_positive("mean_high", self.mean_high))
+        object.__setattr__(self, "mean_low", check_positive("mean_low", self.mean_low))
+
+    @property
+    def mean_period(self) -> float:
+        """``mean_high + mean_low`` [s]."""
+        return self.mean_high + self.mean_low
+
+    def cycles(
+        self, k0: int, k1: int, rng: np.random.Generator | None = None, units: int | None = None
+    ) -> tuple[Array, Array]:
+        """Fresh exponential ``(th, tl)`` [s] for ``k1 - k0`` cycles (``units`` rows)."""
+        _check_cycle_range(k0, k1)
+        if rng is None:
+            raise ValueError("rng is required to draw cycles of a random usage")
+        shape = (k1 - k0,) if units is None else (int(units), k1 - k0)
+        return rng.exponential(self.mean_high, shape), rng.exponential(self.mean_low, shape)
+
+
+def usage(
+    kind: UsageKind = "square",
+    amplitude: float = FIG10.amplitude,
+    t_high: float = FIG10.t_high,
+    t_low: float = FIG10.t_low,
+) -> CycleSource:
+    """A usage by name: ``"square"`` (a :class:`DutyCycle`, default :data:`FIG10`),
+    ``"step"`` (constant ``amplitude``) or ``"stochastic"`` (:class:`ExponentialSquare`
+    with means ``t_high``, ``t_low``).
+
+    Parameters
+    ----------
+    kind : {"square", "step", "stochastic"}
+    amplitude : float
+        Current while on [A].
+    t_high, t_low : float
+        On and off durations, or their means for ``"stochastic"`` [s].
+    """
+    if kind not in USAGES:
+        raise ValueError(f"usage kind must be one of {USAGES}, got {kind!r}")
+    if kind == "stochastic":
+        return ExponentialSquare(amplitude, t_high, t_low)
+    return DutyCycle(amplitude, math.inf if kind == "step" else t_high, t_low)
+
+
+def as_cycle_source(schedule: object) -> CycleSource | None:
+    """``schedule`` as a :class:`CycleSource`, or None if it is not an on/off current.
+
+    A cycle source is returned as is; a :class:`PiecewiseSchedule` that holds one
+    current (a :func:`step` at t = 0) or switches between a current and 0 (a hard
+    :func:`square`) becomes the equivalent :class:`DutyCycle`.
+    """
+    if isinstance(schedule, CycleSource):
+        return schedule
+    if not isinstance(schedule, PiecewiseSchedule) or schedule.interpolation != "previous":
+        return None
+    t, v = schedule.times, schedule.values
+    if schedule.period is None and t.size == 1:
+        return DutyCycle(float(v[0]), math.inf, 1.0)
+    if schedule.period is not None and t.size == 2 and v[1] == 0.0 and v[0] > 0.0:
+        return DutyCycle(float(v[0]), float(t[1]), schedule.period - t[1])
+    return None

@@ -143,7 +143,7 @@ def rhs_at_alpha(
     """Eqs. 4, 5 and 14 for a given contact coefficient α, stacked on the last axis.
 
     The one place the drive's equations are written (vectorised): :func:`rhs` supplies
-    α = α(D) clipped to the physical range, the filters (:mod:`fdlab.discrete`) supply the
+    α = α(D) clipped to the physical range, the filters (:mod:`fdlab.estimation.process`) supply the
     unclipped law or α as a state.
 
     Returns

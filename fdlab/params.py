@@ -28,6 +28,8 @@ __all__ = [
     "WEAR_FIELDS",
     "SETTABLE_FIELDS",
     "check_positive",
+    "dbar_from_alpha",
+    "alpha_from_dbar",
 ]
 
 
@@ -161,6 +163,46 @@ class ExponentialWear:
     def deterioration(self, alpha: ArrayLike) -> NDArray[np.float64] | float:
         a = np.asarray(alpha, dtype=float)
         return _out(-self.d_max / self.k * np.log(a / self._scale() + math.exp(-self.k)))
+
+
+def dbar_from_alpha(alpha: ArrayLike, alpha0: ArrayLike) -> NDArray[np.float64] | float:
+    """Normalised deterioration from the contact coefficient, ``D̄ = (α(0) − α)/α(0)`` (eq. 26).
+
+    Exact for the linear law (eqs. 15, 22); the estimators' reading of α̂ when the wear
+    law is unknown.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Contact coefficient α [N·s/m].
+    alpha0 : array_like
+        α(0) of a new drive [N·s/m] (``b`` of the linear law).
+
+    Returns
+    -------
+    float or ndarray
+        D̄ [–].
+    """
+    a0 = np.asarray(alpha0, dtype=float)
+    return _out((a0 - np.asarray(alpha, dtype=float)) / a0)
+
+
+def alpha_from_dbar(dbar: ArrayLike, alpha0: ArrayLike) -> NDArray[np.float64] | float:
+    """Contact coefficient from the normalised deterioration, ``α = α(0)·(1 − D̄)`` (eq. 26).
+
+    Parameters
+    ----------
+    dbar : array_like
+        D̄ [–].
+    alpha0 : array_like
+        α(0) of a new drive [N·s/m].
+
+    Returns
+    -------
+    float or ndarray
+        α [N·s/m].
+    """
+    return _out(np.asarray(alpha0, dtype=float) * (1.0 - np.asarray(dbar, dtype=float)))
 
 
 DRIVE_FIELDS = ("B1", "B2", "J1", "J2", "r1", "r2", "Km", "c")

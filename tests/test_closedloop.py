@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from fdlab import inputs, model
+from fdlab import inputs, loop, model
 from fdlab.cli import main
-from fdlab.loop import pi as C
-from fdlab.loop import stages as L
+from fdlab.fleet.propagator import ZeroOrderHold
+from fdlab.loop.stages import _Totals
 from fdlab.params import PAPER
 from fdlab.simulation import simulate
 
@@ -20,22 +20,22 @@ PAPER_SQUARE = inputs.square(20.0, 10000.0, 10.0)
 
 @pytest.fixture(scope="module")
 def ctrl():
-    return C.design_pi()
+    return loop.design_pi()
 
 
 @pytest.fixture(scope="module")
 def open_loop():
-    return L.open_loop_life(PAPER_SQUARE)
+    return loop.open_loop_life(PAPER_SQUARE)
 
 
 @pytest.fixture(scope="module")
 def adaptive(ctrl):
-    return L.closed_loop_life(PAPER_SQUARE, ctrl, L.DEFAULT_POLICY)
+    return loop.closed_loop_life(PAPER_SQUARE, ctrl, loop.DEFAULT_POLICY)
 
 
 def test_discretisation_equals_van_loan_expm():
     """The closed-form ZOH coefficients against scipy's expm of Van Loan's block matrix."""
-    d = L._Discretiser(PAPER, 0.01)
+    d = ZeroOrderHold(PAPER, 0.01)
     for alpha in (10.0, 1.0, 0.1):
         phi0, phi1, W, s0, s1 = d.get(alpha)
         F, h = d.matrix(alpha), 0.01
@@ -55,10 +55,10 @@ def test_discretisation_equals_van_loan_expm():
 def test_sampled_stage_matches_solve_ivp_replay(ctrl, accel):
     """Replay the controller's held current through the core simulator (solve_ivp on the
     nonlinear model): same speeds and the same wear, soft and hard starts."""
-    v0 = C.nominal_speed()
+    v0 = loop.nominal_speed()
     d0 = 300.0
-    st, rec, _ = L.sharp_stage(
-        L.LoopState(deterioration=d0),
+    st, rec, _ = loop.sharp_stage(
+        loop.LoopState(deterioration=d0),
         ctrl,
         PAPER,
         target=v0,
@@ -85,11 +85,11 @@ def test_sampled_stage_matches_solve_ivp_replay(ctrl, accel):
 
 def test_soft_start_and_coast_stop_cut_the_sharp_wear(ctrl):
     """Hard start and stop cost several units of D; the soft start and coast-rate stop ≪ 1."""
-    v0 = C.nominal_speed()
+    v0 = loop.nominal_speed()
     wear = {}
-    for name, pol in (("hard", C.OPEN_LOOP_LIKE), ("soft", L.SOFT_ONLY)):
-        st, _, _ = L.sharp_stage(
-            L.LoopState(),
+    for name, pol in (("hard", loop.OPEN_LOOP_LIKE), ("soft", loop.SOFT_ONLY)):
+        st, _, _ = loop.sharp_stage(
+            loop.LoopState(),
             ctrl,
             PAPER,
             target=v0,
@@ -100,7 +100,7 @@ def test_soft_start_and_coast_stop_cut_the_sharp_wear(ctrl):
             settle=(2e-3, 1.0),
         )
         d1 = st.deterioration
-        st2, _, _ = L.sharp_stage(
+        st2, _, _ = loop.sharp_stage(
             st,
             ctrl,
             PAPER,
@@ -122,18 +122,18 @@ def test_quasi_steady_shortcut_matches_full_sampling(ctrl):
     """Three whole cycles (on 600 s, off 10 s) from D̄ = 0.5: fully sampled at 100 Hz
     against sampled starts/stops + quasi-steady smooth stages. Wear, distance, energy
     agree to 0.5 %."""
-    pol = L.DEFAULT_POLICY
-    v0 = C.nominal_speed()
+    pol = loop.DEFAULT_POLICY
+    v0 = loop.nominal_speed()
     d0 = PAPER.deterioration_at(0.5)
     alpha = float(PAPER.alpha(d0))
-    i0 = float(C.steady_current(v0 * 0.97, alpha, PAPER))
+    i0 = float(loop.steady_current(v0 * 0.97, alpha, PAPER))
     w1, w2 = model.steady_state(i0, alpha, PAPER)
-    start = L.LoopState(
+    start = loop.LoopState(
         float(w1), float(w2), d0, ctrl.bumpless_integral(i0, v0 * 0.97, v0 * 0.97), v0 * 0.97, i0
     )
     totals = {}
     for mode in ("full", "shortcut"):
-        tot = L._Totals()
+        tot = _Totals()
         st = start
         for _ in range(3):
             x = st.deterioration / PAPER.d_max
@@ -146,10 +146,12 @@ def test_quasi_steady_shortcut_matches_full_sampling(ctrl):
             )
             t_on_end = st.t + 600.0
             if mode == "full":
-                st, _, _ = L.sharp_stage(st, ctrl, PAPER, duration=600.0, **kw)
+                st, _, _ = loop.sharp_stage(st, ctrl, PAPER, duration=600.0, **kw)
             else:
-                st, _, _ = L.sharp_stage(st, ctrl, PAPER, duration=600.0, settle=(2e-3, 1.0), **kw)
-                st, _, _ = L.smooth_stage(
+                st, _, _ = loop.sharp_stage(
+                    st, ctrl, PAPER, duration=600.0, settle=(2e-3, 1.0), **kw
+                )
+                st, _, _ = loop.smooth_stage(
                     st,
                     ctrl,
                     pol,
@@ -159,7 +161,7 @@ def test_quasi_steady_shortcut_matches_full_sampling(ctrl):
                     dbar_feedback=None,
                     _totals=tot,
                 )
-            st, _, _ = L.sharp_stage(
+            st, _, _ = loop.sharp_stage(
                 st,
                 ctrl,
                 PAPER,
@@ -178,12 +180,12 @@ def test_quasi_steady_shortcut_matches_full_sampling(ctrl):
 
 
 def test_controller_rate_does_not_change_the_soft_start_wear(ctrl):
-    v0 = C.nominal_speed()
+    v0 = loop.nominal_speed()
     wear = []
     for dt in (0.01, 0.001):
-        c = C.design_pi(dt=dt)
-        st, _, _ = L.sharp_stage(
-            L.LoopState(),
+        c = loop.design_pi(dt=dt)
+        st, _, _ = loop.sharp_stage(
+            loop.LoopState(),
             c,
             PAPER,
             target=v0,
@@ -208,7 +210,7 @@ def test_energy_against_the_steady_power(open_loop, adaptive):
     on_s = open_loop.end_time_h * 3600 * 10000 / 10010
     assert open_loop.energy_kJ == pytest.approx(PAPER.Km * 20.0 * w1 * on_s / 1e3, rel=0.01)
     # per km, both loops need about the new drive's steady Km·I·ω1/v2
-    per_km = PAPER.Km * 20.0 * w1 / C.nominal_speed()  # [J/m] = [kJ/km]
+    per_km = PAPER.Km * 20.0 * w1 / loop.nominal_speed()  # [J/m] = [kJ/km]
     for r in (open_loop, adaptive):
         assert r.energy_kJ / r.distance_km == pytest.approx(per_km, rel=0.05)
 
@@ -218,7 +220,7 @@ def test_floor_true_feedback(open_loop, adaptive):
     assert adaptive.life_h / open_loop.life_h >= 3.0
     assert adaptive.distance_per_cycle_km / open_loop.distance_per_cycle_km >= 0.97
     assert adaptive.sharp_wear_fraction < 0.05  # the soft stages removed the sharp wear
-    assert np.all(adaptive.history["i_max"] <= L.DEFAULT_POLICY.i_max0)
+    assert np.all(adaptive.history["i_max"] <= loop.DEFAULT_POLICY.i_max0)
     assert np.all(np.diff(adaptive.history["dbar"]) > 0)
 
 
@@ -226,14 +228,16 @@ def test_floor_true_feedback(open_loop, adaptive):
 def test_stop_within_the_off_phase_cannot_reach_3x(ctrl, open_loop):
     """Physics check: a full stop in ≈ 8 s costs ≥ (J2·ω0/r2)²/(α·T) per cycle, which caps
     the life near 2.7× — why the adaptive stop decelerates at the coast-down rate."""
-    r = L.closed_loop_life(PAPER_SQUARE, ctrl, L.SOFT_ONLY.with_values(decel=0.6))
+    r = loop.closed_loop_life(PAPER_SQUARE, ctrl, loop.SOFT_ONLY.with_values(decel=0.6))
     assert 2.3 < r.life_h / open_loop.life_h < 3.0
 
 
 @pytest.mark.slow
 def test_floor_estimated_feedback(ctrl, open_loop, adaptive):
     """With the UKF's D̄̂ in the loop the life gain is ≥ 90 % of the true-feedback gain."""
-    est = L.closed_loop_life(PAPER_SQUARE, ctrl, L.DEFAULT_POLICY, feedback="estimated", seed=1)
+    est = loop.closed_loop_life(
+        PAPER_SQUARE, ctrl, loop.DEFAULT_POLICY, feedback="estimated", seed=1
+    )
     gain_true = adaptive.life_h / open_loop.life_h - 1.0
     gain_est = est.life_h / open_loop.life_h - 1.0
     assert gain_est >= 0.9 * gain_true
@@ -279,7 +283,7 @@ def test_figures_build(ctrl, open_loop, adaptive):
     }
     for fig in (
         figs.design_figure(ctrl),
-        figs.windup_figure(L.windup_demo(ctrl, t_low=5.0, t_after=5.0)),
+        figs.windup_figure(loop.windup_demo(ctrl, t_low=5.0, t_after=5.0)),
         figs.pareto_figure({"k_speed": front}, open_loop),
         figs.life_comparison_figure(simulate(PAPER_SQUARE), adaptive),
         figs.estimator_figure(adaptive),
@@ -292,16 +296,16 @@ def test_noise_wear_rate_matches_sampled_loop(ctrl, dbar):
     """Lyapunov prediction of the measurement-noise wear against a noisy sampled loop."""
     from fdlab.estimation.sensors import DEFAULT_SENSORS
 
-    sens = L.averaged_sensors(DEFAULT_SENSORS, ctrl.dt)
-    v0 = C.nominal_speed()
+    sens = loop.averaged_sensors(DEFAULT_SENSORS, ctrl.dt)
+    v0 = loop.nominal_speed()
     d = PAPER.deterioration_at(dbar)
     alpha = float(PAPER.alpha(d))
-    i = float(C.steady_current(v0, alpha, PAPER))
+    i = float(loop.steady_current(v0, alpha, PAPER))
     w1, w2 = model.steady_state(i, alpha, PAPER)
-    st = L.LoopState(float(w1), float(w2), d, ctrl.bumpless_integral(i, v0, v0), v0, i)
+    st = loop.LoopState(float(w1), float(w2), d, ctrl.bumpless_integral(i, v0, v0), v0, i)
     wear = []
     for s in (None, sens):
-        end, _, _ = L.sharp_stage(
+        end, _, _ = loop.sharp_stage(
             st,
             ctrl,
             PAPER,
@@ -315,7 +319,7 @@ def test_noise_wear_rate_matches_sampled_loop(ctrl, dbar):
         )
         wear.append(end.deterioration - d)
     measured = (wear[1] - wear[0]) / 400.0
-    predicted = L.noise_wear_rate(ctrl, PAPER, alpha, PAPER.r2 * sens.sigma_wheel)
+    predicted = loop.noise_wear_rate(ctrl, PAPER, alpha, PAPER.r2 * sens.sigma_wheel)
     assert measured == pytest.approx(predicted, rel=0.05)
 
 
@@ -323,11 +327,13 @@ def test_noise_wear_grows_with_the_gain():
     """The reason for the 2 rad/s crossover: noise wear ∝ kp² (a fast loop wears the contact)."""
     from fdlab.estimation.sensors import DEFAULT_SENSORS
 
-    sigma = PAPER.r2 * L.averaged_sensors(DEFAULT_SENSORS, 0.01).sigma_wheel
-    rates = [L.noise_wear_rate(C.design_pi(crossover=w), PAPER, 10.0, sigma) for w in (1, 2, 4, 8)]
+    sigma = PAPER.r2 * loop.averaged_sensors(DEFAULT_SENSORS, 0.01).sigma_wheel
+    rates = [
+        loop.noise_wear_rate(loop.design_pi(crossover=w), PAPER, 10.0, sigma) for w in (1, 2, 4, 8)
+    ]
     assert np.all(np.diff(rates) > 0)
     assert rates[2] / rates[1] == pytest.approx(4.0, rel=0.25)
-    v0 = C.nominal_speed()
-    w1, w2 = model.steady_state(float(C.steady_current(v0, 10.0)), 10.0, PAPER)
+    v0 = loop.nominal_speed()
+    w1, w2 = model.steady_state(float(loop.steady_current(v0, 10.0)), 10.0, PAPER)
     steady = PAPER.c * 10.0 * (PAPER.r1 * w1 - PAPER.r2 * w2) ** 2
     assert rates[1] < 0.02 * steady  # the default design: < 2 % extra wear

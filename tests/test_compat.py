@@ -17,7 +17,7 @@ import pytest
 from fdlab import _compat
 
 EXPECTED = {
-    "fdlab.simulate.METHODS": "fdlab.simulation.METHODS",
+    "fdlab.simulate.METHODS": "fdlab._choices.METHODS",
     "fdlab.simulate.DEFAULT_RTOL": "fdlab.simulation.DEFAULT_RTOL",
     "fdlab.simulate.DEFAULT_ATOL": "fdlab.simulation.DEFAULT_ATOL",
     "fdlab.simulate.DEFAULT_MAX_TIME": "fdlab.simulation.DEFAULT_MAX_TIME",
@@ -30,7 +30,7 @@ EXPECTED = {
     "fdlab.course.energy_balance": "fdlab.analysis.energy_balance",
     "fdlab.course.matched_load_alpha": "fdlab.analysis.matched_load_alpha",
     "fdlab.course.peak_loss_curve": "fdlab.analysis.peak_loss_curve",
-    "fdlab.course.quasi_steady_rate": "fdlab.analysis.quasi_steady_rate",
+    "fdlab.course.quasi_steady_rate": "fdlab._compat.course_quasi_steady_rate",
     "fdlab.course.quasi_steady_life": "fdlab.analysis.quasi_steady_life",
     "fdlab.course.quasi_steady_trajectory": "fdlab.analysis.quasi_steady_trajectory",
     "fdlab.course.single_call_failure_time": "fdlab.analysis.single_call_failure_time",
@@ -38,20 +38,20 @@ EXPECTED = {
     "fdlab.course.wear_budget": "fdlab.analysis.wear_budget",
     "fdlab.course.TimeScales": "fdlab.analysis.TimeScales",
     "fdlab.course.time_scales": "fdlab.analysis.time_scales",
-    "fdlab.lockstep.SquareCycles": "fdlab.fleet.lives.SquareCycles",
-    "fdlab.lockstep.cycle_source": "fdlab.fleet.lives.cycle_source",
+    "fdlab.lockstep.SquareCycles": "fdlab.inputs.DutyCycle",
+    "fdlab.lockstep.cycle_source": "fdlab._compat.lockstep_cycle_source",
     "fdlab.lockstep.supported": "fdlab.fleet.lives.supported",
     "fdlab.lockstep.lives": "fdlab.fleet.lives.full_lives",
-    "fdlab.reduced.quasi_steady_rate": "fdlab.fleet.reduced.quasi_steady_rate",
+    "fdlab.reduced.quasi_steady_rate": "fdlab._compat.reduced_quasi_steady_rate",
     "fdlab.reduced.phi": "fdlab.fleet.reduced.phi",
     "fdlab.reduced.smooth_time": "fdlab.fleet.reduced.smooth_time",
     "fdlab.reduced.alpha_after": "fdlab.fleet.reduced.alpha_after",
     "fdlab.reduced.SharpStageTable": "fdlab.fleet.reduced.SharpStageTable",
     "fdlab.reduced.sharp_stage_table": "fdlab.fleet.reduced.sharp_stage_table",
     "fdlab.reduced.lives": "fdlab.fleet.reduced.reduced_lives",
-    "fdlab.observability.SAMPLE_RATE_HZ": "fdlab.linear.observability.SAMPLE_RATE_HZ",
-    "fdlab.observability.SIGMA_OMEGA_MOTOR": "fdlab.linear.observability.SIGMA_OMEGA_MOTOR",
-    "fdlab.observability.SIGMA_OMEGA_WHEEL": "fdlab.linear.observability.SIGMA_OMEGA_WHEEL",
+    "fdlab.observability.SAMPLE_RATE_HZ": "fdlab.estimation.sensors.DEFAULT_SENSORS.rate",
+    "fdlab.observability.SIGMA_OMEGA_MOTOR": "fdlab.estimation.sensors.DEFAULT_SENSORS.sigma_motor",
+    "fdlab.observability.SIGMA_OMEGA_WHEEL": "fdlab.estimation.sensors.DEFAULT_SENSORS.sigma_wheel",
     "fdlab.observability.MEASURED": "fdlab.linear.observability.MEASURED",
     "fdlab.observability.ObservabilityMatrix": "fdlab.linear.observability.ObservabilityMatrix",
     "fdlab.observability.local_observability": "fdlab.linear.observability.local_observability",
@@ -67,7 +67,7 @@ EXPECTED = {
     "fdlab.sensors.sample_times": "fdlab.estimation.sensors.sample_times",
     "fdlab.sensors.measure": "fdlab.estimation.sensors.measure",
     "fdlab.sensors.corrupt": "fdlab.estimation.sensors.corrupt",
-    "fdlab.discrete.FORMULATIONS": "fdlab.estimation.process.FORMULATIONS",
+    "fdlab.discrete.FORMULATIONS": "fdlab._choices.FORMULATIONS",
     "fdlab.discrete.STATE_NAMES": "fdlab.estimation.process.STATE_NAMES",
     "fdlab.discrete.check_formulation": "fdlab.estimation.process.check_formulation",
     "fdlab.discrete.rhs": "fdlab.estimation.process.rhs",
@@ -96,14 +96,14 @@ EXPECTED = {
     "fdlab.tracking.run_startup": "fdlab.estimation.startup.run_startup",
     "fdlab.tracking.run_life": "fdlab.estimation.life.run_life",
     "fdlab.tracking.truth_in_formulation": "fdlab.estimation.track.truth_in_formulation",
-    "fdlab.sampling.MODES": "fdlab.reliability.sampling.MODES",
-    "fdlab.sampling.NONPOSITIVE_POLICIES": "fdlab.reliability.sampling.NONPOSITIVE_POLICIES",
+    "fdlab.sampling.MODES": "fdlab._choices.MODES",
+    "fdlab.sampling.NONPOSITIVE_POLICIES": "fdlab._choices.NONPOSITIVE_POLICIES",
     "fdlab.sampling.RandomSquare": "fdlab.reliability.sampling.RandomSquare",
     "fdlab.sampling.random_square": "fdlab.reliability.sampling.random_square",
     "fdlab.sampling.internal_distributions": "fdlab.reliability.sampling.internal_distributions",
     "fdlab.sampling.Study": "fdlab.reliability.sampling.Study",
     "fdlab.sampling.paper_study": "fdlab.reliability.sampling.paper_study",
-    "fdlab.montecarlo.MODELS": "fdlab.reliability.montecarlo.MODELS",
+    "fdlab.montecarlo.MODELS": "fdlab._choices.MODELS",
     "fdlab.montecarlo.DEFAULT_GRID": "fdlab.reliability.montecarlo.DEFAULT_GRID",
     "fdlab.montecarlo.MonteCarloResult": "fdlab.reliability.montecarlo.MonteCarloResult",
     "fdlab.montecarlo.run_seed": "fdlab.reliability.montecarlo.run_seed",
@@ -115,9 +115,9 @@ EXPECTED = {
     "fdlab.mcstats.reliability": "fdlab.reliability.stats.reliability",
     "fdlab.mcstats.NormalityReport": "fdlab.reliability.stats.NormalityReport",
     "fdlab.mcstats.normality": "fdlab.reliability.stats.normality",
-    "fdlab.prognosis.USAGES": "fdlab.reliability.rul.USAGES",
-    "fdlab.prognosis.Usage": "fdlab.reliability.rul.Usage",
-    "fdlab.prognosis.FIG10_USAGE": "fdlab.reliability.rul.FIG10_USAGE",
+    "fdlab.prognosis.USAGES": "fdlab._choices.USAGES",
+    "fdlab.prognosis.Usage": "fdlab._compat.prognosis_usage",
+    "fdlab.prognosis.FIG10_USAGE": "fdlab.inputs.FIG10",
     "fdlab.prognosis.RULPrediction": "fdlab.reliability.rul.RULPrediction",
     "fdlab.prognosis.predict_rul": "fdlab.reliability.rul.predict_rul",
     "fdlab.prognosis.rul_samples": "fdlab.reliability.rul.rul_samples",
@@ -126,11 +126,11 @@ EXPECTED = {
     "fdlab.prognosis.alpha_lambda": "fdlab.reliability.metrics.alpha_lambda",
     "fdlab.prognosis.prognostic_horizon": "fdlab.reliability.metrics.prognostic_horizon",
     "fdlab.prognosis.relative_accuracy": "fdlab.reliability.metrics.relative_accuracy",
-    "fdlab.rul.SCENARIOS": "fdlab.reliability.study.SCENARIOS",
+    "fdlab.rul.SCENARIOS": "fdlab._choices.RUL_SCENARIOS",
     "fdlab.rul.RULStudy": "fdlab.reliability.study.RULStudy",
     "fdlab.rul.unit_for": "fdlab.reliability.study.unit_for",
     "fdlab.rul.run_rul": "fdlab.reliability.study.run_rul",
-    "fdlab.controller.ANTI_WINDUP": "fdlab.loop.pi.ANTI_WINDUP",
+    "fdlab.controller.ANTI_WINDUP": "fdlab._choices.ANTI_WINDUP",
     "fdlab.controller.PIController": "fdlab.loop.pi.PIController",
     "fdlab.controller.AdaptivePolicy": "fdlab.loop.policy.AdaptivePolicy",
     "fdlab.controller.OPEN_LOOP_LIKE": "fdlab.loop.policy.OPEN_LOOP_LIKE",
@@ -143,7 +143,7 @@ EXPECTED = {
     "fdlab.controller.loop_margins": "fdlab.loop.pi.loop_margins",
     "fdlab.controller.reference_step_info": "fdlab.loop.pi.reference_step_info",
     "fdlab.controller.DEFAULT_DT": "fdlab.loop.pi.DEFAULT_DT",
-    "fdlab.closedloop.FEEDBACKS": "fdlab.loop.life.FEEDBACKS",
+    "fdlab.closedloop.FEEDBACKS": "fdlab._choices.FEEDBACKS",
     "fdlab.closedloop.LoopState": "fdlab.loop.stages.LoopState",
     "fdlab.closedloop.StageRecord": "fdlab.loop.stages.StageRecord",
     "fdlab.closedloop.LifeResult": "fdlab.loop.life.LifeResult",
@@ -196,7 +196,7 @@ EXPECTED = {
     "fdlab.linear.channel_summary": "fdlab.linear.response.channel_summary",
     "fdlab.linear.StepComparison": "fdlab.linear.response.StepComparison",
     "fdlab.linear.compare_small_steps": "fdlab.linear.response.compare_small_steps",
-    "fdlab.estimation.FILTERS": "fdlab.estimation.filters.FILTERS",
+    "fdlab.estimation.FILTERS": "fdlab._choices.FILTERS",
     "fdlab.estimation.FilterConfig": "fdlab.estimation.filters.FilterConfig",
     "fdlab.estimation.Estimate": "fdlab.estimation.filters.Estimate",
     "fdlab.estimation.DriveEstimator": "fdlab.estimation.filters.DriveEstimator",
@@ -225,8 +225,17 @@ PACKAGES = ("fdlab.linear", "fdlab.estimation", "fdlab.paper")
 
 
 def _obj(dotted: str) -> object:
-    module, _, name = dotted.rpartition(".")
-    return getattr(importlib.import_module(module), name)
+    """The object at a dotted path: the longest importable module, then attributes."""
+    parts = dotted.split(".")
+    for k in range(len(parts) - 1, 0, -1):
+        try:
+            obj: object = importlib.import_module(".".join(parts[:k]))
+        except ModuleNotFoundError:
+            continue
+        for attr in parts[k:]:
+            obj = getattr(obj, attr)
+        return obj
+    raise AssertionError(dotted)
 
 
 def _fresh_import(name: str):
@@ -286,6 +295,28 @@ def test_unknown_old_name_raises_attribute_error_naming_the_new_home():
     with pytest.raises(AttributeError, match="fdlab.loop"):
         module.no_such_name  # noqa: B018
     assert "closed_loop_life" in dir(module)
+
+
+def test_replaced_names_behave_as_before():
+    import numpy as np
+
+    import fdlab as fd
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        course = importlib.import_module("fdlab.course")
+        reduced = importlib.import_module("fdlab.reduced")
+        lockstep = importlib.import_module("fdlab.lockstep")
+        prognosis = importlib.import_module("fdlab.prognosis")
+    d = np.array([0.0, 400.0])
+    rate = fd.model.quasi_steady_wear_rate(20.0, fd.PAPER.alpha(d), fd.PAPER)
+    np.testing.assert_array_equal(course.quasi_steady_rate(d, 20.0), rate)
+    assert reduced.quasi_steady_rate(10.0, 20.0, fd.PAPER) == rate[0]
+    amplitude, source = lockstep.cycle_source(fd.inputs.square(20.0, 100.0, 5.0))
+    assert amplitude == 20.0 and source == fd.inputs.DutyCycle(20.0, 100.0, 5.0)
+    assert lockstep.cycle_source(fd.inputs.ramp(20.0, 1.0)) is None
+    assert prognosis.Usage("stochastic") == fd.inputs.ExponentialSquare(20.0, 10000.0, 10.0)
+    assert prognosis.Usage() == fd.inputs.FIG10
 
 
 def test_packages_keep_the_old_names_without_warning():

@@ -8,16 +8,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fdlab import inputs, model
-from fdlab.loop import pi as C
-from fdlab.loop import stages as L
+from fdlab import inputs, loop, model
 from fdlab.params import PAPER
 from fdlab.simulation import simulate
 
 
 @pytest.fixture(scope="module")
 def ctrl():
-    return C.design_pi()
+    return loop.design_pi()
 
 
 # --- design on the linear model -------------------------------------------------------
@@ -28,7 +26,7 @@ def test_plant_matches_the_model_jacobian():
         alpha = float(PAPER.alpha(d))
         w1, w2 = model.steady_state(20.0, alpha, PAPER)
         a = model.jacobian([w1, w2, d], PAPER)[:2, :2]
-        g = C.plant(dbar)
+        g = loop.plant(dbar)
         assert np.sort(g.poles().real) == pytest.approx(
             np.sort(np.linalg.eigvals(a).real), rel=1e-6
         )
@@ -36,9 +34,9 @@ def test_plant_matches_the_model_jacobian():
 
 
 def test_phase_margin_new_drive_and_over_the_wear_path(ctrl):
-    new = C.loop_margins(ctrl, [0.0])[0]
+    new = loop.loop_margins(ctrl, [0.0])[0]
     assert new["phase_margin_deg"] >= 60.0
-    worn = C.loop_margins(ctrl, np.linspace(0.0, 0.9, 10))
+    worn = loop.loop_margins(ctrl, np.linspace(0.0, 0.9, 10))
     assert min(m["phase_margin_deg"] for m in worn) >= 45.0
     assert min(m["gain_margin"] for m in worn) > 10.0
     # the plant slows down as α falls: the crossover drops along the wear path
@@ -48,14 +46,14 @@ def test_phase_margin_new_drive_and_over_the_wear_path(ctrl):
 
 def test_discrete_margins_close_to_continuous(ctrl):
     """At 100 Hz the sampled loop loses only the ZOH's half-sample delay (≈ ωc·dt/2)."""
-    d = C.loop_margins(ctrl, [0.0], discrete=True)[0]
-    c = C.loop_margins(ctrl, [0.0], discrete=False)[0]
+    d = loop.loop_margins(ctrl, [0.0], discrete=True)[0]
+    c = loop.loop_margins(ctrl, [0.0], discrete=False)[0]
     lag = math.degrees(c["crossover_rad_s"] * ctrl.dt / 2)
     assert c["phase_margin_deg"] - d["phase_margin_deg"] == pytest.approx(lag, abs=0.5)
 
 
 def test_reference_step_no_overshoot_new_drive(ctrl):
-    info = C.reference_step_info(ctrl, 0.0)
+    info = loop.reference_step_info(ctrl, 0.0)
     assert info["Overshoot"] < 1.0
     assert info["SettlingTime"] < 5.0
 
@@ -64,12 +62,12 @@ def test_nominal_speed_is_the_open_loop_steady_speed():
     """Independent: the nonlinear simulator at 20 A with (almost) no wear settles there."""
     p = PAPER.with_values(c=1e-12)
     res = simulate(inputs.step(20.0), p, t_end=30.0)
-    assert C.nominal_speed(20.0) == pytest.approx(p.r2 * res.omega_wheel[-1], rel=1e-6)
+    assert loop.nominal_speed(20.0) == pytest.approx(p.r2 * res.omega_wheel[-1], rel=1e-6)
 
 
 def test_steady_current_holds_the_speed():
     p = PAPER.with_values(c=1e-12, b=4.0)  # a worn contact, frozen
-    i = float(C.steady_current(4.0, p.alpha0, p))
+    i = float(loop.steady_current(4.0, p.alpha0, p))
     res = simulate(inputs.step(i), p, t_end=60.0)
     assert p.r2 * res.omega_wheel[-1] == pytest.approx(4.0, rel=1e-6)
 
@@ -116,8 +114,8 @@ def test_integrator_bounded_in_saturation(ctrl, mode):
 def test_windup_recovery_overshoot(ctrl):
     """Derating event 25 → 15 → 25 A: overshoot after recovery < 1 % with back-calculation
     (stated bound), < 5 % conditional; without anti-windup > 20 % and an integral > 300 A."""
-    demo = L.windup_demo(ctrl)
-    v0 = C.nominal_speed()
+    demo = loop.windup_demo(ctrl)
+    v0 = loop.nominal_speed()
     over = {}
     for mode, r in demo.items():
         after = r.t >= 35.0
@@ -146,8 +144,8 @@ def test_current_slew_limit(ctrl):
     y=st.floats(0.0, 1.0),
 )
 def test_derating_never_raises_the_limit(k, knee, x, y):
-    pol = C.AdaptivePolicy(k_current=k, knee=knee, k_speed=k)
-    und = C.AdaptivePolicy()
+    pol = loop.AdaptivePolicy(k_current=k, knee=knee, k_speed=k)
+    und = loop.AdaptivePolicy()
     assert pol.i_max(x) <= und.i_max(x) == pol.i_max0
     lo, hi = min(x, y), max(x, y)
     assert pol.i_max(hi) <= pol.i_max(lo)
@@ -159,18 +157,18 @@ def test_derated_loop_never_draws_more_current(ctrl, dbar):
     """Closed loop on the plant: with derating, every sample of a start and the smooth
     stage's current stay at or below those of the undegraded law at the same D̄."""
     d = PAPER.deterioration_at(dbar)
-    v0 = C.nominal_speed()
+    v0 = loop.nominal_speed()
     out = {}
     for name, pol in (
-        ("undegraded", L.SOFT_ONLY),
-        ("derated", L.DEFAULT_POLICY.with_values(k_current=0.6)),
+        ("undegraded", loop.SOFT_ONLY),
+        ("derated", loop.DEFAULT_POLICY.with_values(k_current=0.6)),
     ):
-        st0 = L.LoopState(deterioration=d, reference=3.0)
+        st0 = loop.LoopState(deterioration=d, reference=3.0)
         alpha = float(PAPER.alpha(d))
-        i3 = float(C.steady_current(3.0, alpha, PAPER))
+        i3 = float(loop.steady_current(3.0, alpha, PAPER))
         w1, w2 = model.steady_state(i3, alpha, PAPER)
-        st0 = L.LoopState(float(w1), float(w2), d, ctrl.bumpless_integral(i3, 3.0, 3.0), 3.0, i3)
-        st1, rec, _ = L.sharp_stage(
+        st0 = loop.LoopState(float(w1), float(w2), d, ctrl.bumpless_integral(i3, 3.0, 3.0), 3.0, i3)
+        st1, rec, _ = loop.sharp_stage(
             st0,
             ctrl,
             PAPER,
@@ -181,7 +179,7 @@ def test_derated_loop_never_draws_more_current(ctrl, dbar):
             rate_down=1.0,
             record=True,
         )
-        _, _, i_smooth = L.smooth_stage(
+        _, _, i_smooth = loop.smooth_stage(
             st1, ctrl, pol, PAPER, duration=100.0, v_nominal=v0, dbar_feedback=dbar
         )
         out[name] = (rec.current, i_smooth)
@@ -202,7 +200,7 @@ def test_derated_loop_never_draws_more_current(ctrl, dbar):
 )
 def test_bad_controller_raises(kwargs):
     with pytest.raises(ValueError):
-        C.PIController(**kwargs)
+        loop.PIController(**kwargs)
 
 
 @pytest.mark.parametrize(
@@ -211,8 +209,8 @@ def test_bad_controller_raises(kwargs):
 )
 def test_bad_policy_raises(kwargs):
     with pytest.raises(ValueError):
-        C.AdaptivePolicy(**kwargs)
+        loop.AdaptivePolicy(**kwargs)
 
 
 def test_linear_plant_is_python_control():
-    assert isinstance(C.plant(0.2), ct.StateSpace)
+    assert isinstance(loop.plant(0.2), ct.StateSpace)

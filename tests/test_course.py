@@ -61,7 +61,7 @@ def test_peak_loss_curve_is_unimodal_with_its_top_near_5_25() -> None:
 
 def test_quasi_steady_rate_is_the_rhs_at_the_steady_state() -> None:
     d = np.array([0.0, 250.0, 800.0])
-    rate = course.quasi_steady_rate(d, 20.0)
+    rate = model.quasi_steady_wear_rate(20.0, PAPER.alpha(d), PAPER)
     w1, w2 = model.steady_state(20.0, PAPER.alpha(d), PAPER)
     f = model.rhs(np.vstack([w1, w2, d]), 20.0, PAPER)
     np.testing.assert_allclose(f[:2], 0.0, atol=1e-9)
@@ -80,7 +80,8 @@ def test_quasi_steady_life_matches_the_full_step_life() -> None:
     t_with = course.quasi_steady_life(initial_deterioration=d0)
     t_without = course.quasi_steady_life()
     assert t_with == pytest.approx(full, rel=1e-4)
-    assert t_without - t_with == pytest.approx(d0 / course.quasi_steady_rate(0.0, 20.0), rel=0.01)
+    rate0 = model.quasi_steady_wear_rate(20.0, PAPER.alpha0, PAPER)
+    assert t_without - t_with == pytest.approx(d0 / rate0, rel=0.01)
 
 
 def test_quasi_steady_trajectory_ends_at_the_quadrature_life() -> None:

@@ -77,3 +77,66 @@ def test_piece_is_robust_to_round_off_at_switches():
             ramped.current(0.5 * (ta + tb)) + slope * 0.5 * (tb - ta), abs=1e-9
         )
         assert abs(slope) in (0.0, pytest.approx(20.0 / 0.7))
+
+
+# --- the one usage protocol -----------------------------------------------------------
+def test_fig10_is_a_duty_cycle_that_simulates_exactly_like_the_square():
+    from fdlab.simulation import simulate
+
+    sq = inputs.square(20.0, 10000.0, 10.0)
+    assert inputs.FIG10 == inputs.DutyCycle(20.0, 10000.0, 10.0)
+    assert isinstance(inputs.FIG10, inputs.Schedule)
+    assert isinstance(inputs.FIG10, inputs.CycleSource)
+    t = np.array([0.0, 5.0, 10000.0, 10005.0, 10010.0])
+    np.testing.assert_array_equal(inputs.FIG10.current(t), sq.current(t))
+    a = simulate(inputs.FIG10, t_end=3 * 10010.0)
+    b = simulate(sq, t_end=3 * 10010.0)
+    np.testing.assert_array_equal(a.states, b.states)
+
+
+def test_every_cycle_source_has_one_cycles_signature():
+    from fdlab.reliability import random_square
+
+    rng = np.random.default_rng(3)
+    for src in (inputs.FIG10, inputs.usage("step"), random_square(4), inputs.usage("stochastic")):
+        th, tl = src.cycles(2, 5, rng)
+        assert th.shape == tl.shape == (3,)
+        th, tl = src.cycles(0, 4, rng, units=2)
+        assert th.shape == tl.shape == (2, 4)
+        assert np.all(th > 0) and np.all(tl > 0)
+    np.testing.assert_array_equal(inputs.FIG10.cycles(0, 2)[0], [10000.0, 10000.0])
+    assert inputs.usage("step").mean_period == np.inf
+
+
+def test_random_law_draws_only_from_its_rng():
+    law = inputs.ExponentialSquare(20.0, 100.0, 5.0)
+    a = law.cycles(0, 50, np.random.default_rng(1), units=3)
+    b = law.cycles(0, 50, np.random.default_rng(1), units=3)
+    np.testing.assert_array_equal(a[0], b[0])
+    assert not np.array_equal(a[0][0], a[0][1])  # independent rows
+    with pytest.raises(ValueError, match="rng"):
+        law.cycles(0, 5)
+
+
+def test_as_cycle_source_reads_hard_squares_and_steps_only():
+    assert inputs.as_cycle_source(inputs.square(5.0, 3.0, 2.0)) == inputs.DutyCycle(5.0, 3.0, 2.0)
+    assert inputs.as_cycle_source(inputs.step(7.0)).t_high == np.inf
+    assert inputs.as_cycle_source(inputs.square(5.0, 3.0, 2.0, ramp_time=1.0)) is None
+    assert inputs.as_cycle_source(inputs.step(7.0, t_on=1.0)) is None
+    assert inputs.as_cycle_source(inputs.FIG10) is inputs.FIG10
+
+
+@pytest.mark.parametrize(
+    ("make", "word"),
+    [
+        (lambda: inputs.usage("weekly"), "usage kind"),
+        (lambda: inputs.DutyCycle(20.0, 0.0, 10.0), "t_high"),
+        (lambda: inputs.DutyCycle(20.0, float("nan"), 10.0), "t_high"),
+        (lambda: inputs.DutyCycle(-1.0, 10.0, 10.0), "amplitude"),
+        (lambda: inputs.ExponentialSquare(20.0, 10.0, 0.0), "mean_low"),
+        (lambda: inputs.FIG10.cycles(3, 1), "k0"),
+    ],
+)
+def test_usage_bad_input(make, word):
+    with pytest.raises(ValueError, match=word):
+        make()

@@ -39,6 +39,10 @@ CORE = {
     "inputs": (
         "Schedule",
         "PiecewiseSchedule",
+        "CycleSource",
+        "DutyCycle",
+        "FIG10",
+        "ExponentialSquare",
         "step",
         "square",
         "ramp",

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from fdlab import inputs, model
+from fdlab.estimation import DEFAULT_SENSORS, EncoderSpec
 from fdlab.linear import observability as ob
 from fdlab.params import PAPER
 from fdlab.simulation import simulate
@@ -77,7 +78,7 @@ def test_crb_known_speeds_matches_steady_slope_formula():
     """Known speeds, long window: σ ≈ 1/√(N·Σ (∂ω*/∂D̄)²/σ²) (transient ≪ window)."""
     g = ob.steady_gramian(20.0, 0.5, window=20.0)
     slope = _dw_star_ddbar(20.0, 0.5)
-    sig = np.array([ob.SIGMA_OMEGA_MOTOR, ob.SIGMA_OMEGA_WHEEL])
+    sig = np.array([DEFAULT_SENSORS.sigma_motor, DEFAULT_SENSORS.sigma_wheel])
     bound = 1.0 / np.sqrt(g.t.size * np.sum((slope / sig) ** 2))
     assert g.sigma_dbar_known_speeds == pytest.approx(bound, rel=0.05)
 
@@ -90,10 +91,22 @@ def test_crb_improves_with_wear_and_with_more_samples():
     assert four < one / 1.8  # ≈ 1/√N once the transient part is small
 
 
-@pytest.mark.parametrize("bad", [dict(window=0.0), dict(rate=-1.0), dict(window=0.001)])
+@pytest.mark.parametrize(
+    "bad", [dict(window=0.0), dict(window=0.001), dict(sensors=EncoderSpec(rate=1.0))]
+)
 def test_gramian_bad_input(bad):
-    with pytest.raises(ValueError, match="window|rate"):
+    with pytest.raises(ValueError, match="window"):
         ob.steady_gramian(20.0, 0.5, **bad)
+
+
+def test_observability_uses_the_filters_encoder_description():
+    coarse = EncoderSpec(rate=100.0, sigma_motor=1.0, sigma_wheel=0.1)
+    g = ob.steady_gramian(20.0, 0.5, window=2.0, sensors=coarse)
+    assert g.t.size == 200 and g.sigma == (1.0, 0.1)
+    quantised = EncoderSpec(sigma_motor=0.0, sigma_wheel=0.0, quantum_motor=1.0, quantum_wheel=0.1)
+    assert ob.steady_gramian(20.0, 0.5, sensors=quantised).sigma == pytest.approx(
+        (1.0 / np.sqrt(12.0), 0.1 / np.sqrt(12.0)), rel=1e-15
+    )
 
 
 def test_mode_is_validated():

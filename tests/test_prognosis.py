@@ -8,9 +8,10 @@ from fdlab import inputs
 from fdlab.cli import main
 from fdlab.estimation.filters import FilterConfig
 from fdlab.estimation.life import LIFE, run_life
+from fdlab.inputs import usage
 from fdlab.params import PAPER
 from fdlab.reliability.metrics import alpha_lambda, prognostic_horizon, relative_accuracy
-from fdlab.reliability.rul import Usage, WearLawEstimator, contact_energy, predict_rul, rul_samples
+from fdlab.reliability.rul import WearLawEstimator, contact_energy, predict_rul, rul_samples
 from fdlab.simulation import simulate
 
 
@@ -27,8 +28,8 @@ def test_rul_from_mid_life_matches_the_full_simulator():
 def test_steady_usage_rul_scales_as_one_over_m():
     # the quasi-steady flow is dΦ/dt = m·c·K²: at the same α, twice m is half the time
     a = np.array([6.0, 3.0])
-    r1 = rul_samples(a, 10.0, 0.01, Usage("step"))
-    r2 = rul_samples(a, 10.0, 0.02, Usage("step"))
+    r1 = rul_samples(a, 10.0, 0.01, usage("step"))
+    r2 = rul_samples(a, 10.0, 0.02, usage("step"))
     assert r2 == pytest.approx(r1 / 2, rel=1e-9)
     # and a drive that is further worn has less life
     assert r1[1] < r1[0]
@@ -38,27 +39,27 @@ def test_step_rul_close_to_the_simulated_step_life():
     res = simulate(inputs.step(20.0), PAPER, t_end=3600.0)
     alpha = PAPER.alpha(res.deterioration[-1])
     full = simulate(inputs.step(20.0), PAPER).failure_time
-    pred = rul_samples([alpha], 10.0, 0.01, Usage("step"))[0]
+    pred = rul_samples([alpha], 10.0, 0.01, usage("step"))[0]
     assert 3600.0 + pred == pytest.approx(full, rel=0.02)
 
 
 def test_stochastic_usage_is_reproducible_and_plausible():
     s1 = rul_samples(
-        np.full(200, 10.0), 10.0, 0.01, Usage("stochastic"), rng=np.random.default_rng(4)
+        np.full(200, 10.0), 10.0, 0.01, usage("stochastic"), rng=np.random.default_rng(4)
     )
     s2 = rul_samples(
-        np.full(200, 10.0), 10.0, 0.01, Usage("stochastic"), rng=np.random.default_rng(4)
+        np.full(200, 10.0), 10.0, 0.01, usage("stochastic"), rng=np.random.default_rng(4)
     )
     assert np.array_equal(s1, s2)
     assert 80 * 3600 < np.median(s1) < 125 * 3600 and np.std(s1) > 3600
     p = predict_rul(
-        0.0, np.full(200, 10.0), 10.0, 0.01, Usage("stochastic"), rng=np.random.default_rng(4)
+        0.0, np.full(200, 10.0), 10.0, 0.01, usage("stochastic"), rng=np.random.default_rng(4)
     )
     assert p.lo < p.median < p.hi
     with pytest.raises(ValueError, match="usage"):
-        Usage("weekly")
+        usage("weekly")
     with pytest.raises(ValueError, match="rng"):
-        rul_samples([10.0], 10.0, 0.01, Usage("stochastic"))
+        rul_samples([10.0], 10.0, 0.01, usage("stochastic"))
 
 
 def test_wear_law_estimator_recovers_b_and_m_from_noisy_pairs():

@@ -5,6 +5,7 @@ import pytest
 
 from fdlab import inputs
 from fdlab.fleet import reduced
+from fdlab.model import quasi_steady_wear_rate
 from fdlab.params import PAPER
 from fdlab.reliability.montecarlo import run_study
 from fdlab.reliability.sampling import paper_study
@@ -12,7 +13,7 @@ from fdlab.simulation import simulate
 
 
 def test_quasi_steady_slip_is_the_paper_value_and_solves_the_mechanics():
-    rate = reduced.quasi_steady_rate(10.0, 20.0, PAPER)
+    rate = quasi_steady_wear_rate(20.0, 10.0, PAPER)
     assert np.sqrt(rate / 10.0) == pytest.approx(7e-3, rel=0.05)  # "slip ≈ 7 mm/s"
     # over 9980 s of smooth running: ≈ 4.7 of D (MODEL.md / brief)
     assert rate * 9980 == pytest.approx(4.7, rel=0.05)
@@ -22,7 +23,7 @@ def test_closed_form_time_matches_quadrature_of_the_rate():
     from scipy.integrate import quad
 
     a_hi, a_lo = 9.0, 2.0
-    t_quad = quad(lambda a: 1.0 / (PAPER.wear.m * reduced.quasi_steady_rate(a, 20.0, PAPER)),
+    t_quad = quad(lambda a: 1.0 / (PAPER.wear.m * quasi_steady_wear_rate(20.0, a, PAPER)),
                   a_lo, a_hi)[0]
     assert reduced.smooth_time(a_hi, a_lo, 20.0, PAPER) == pytest.approx(t_quad, rel=1e-9)
     assert reduced.alpha_after(a_hi, t_quad, 20.0, PAPER) == pytest.approx(a_lo, rel=1e-9)

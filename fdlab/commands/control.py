@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     policy = _policy(args.derate)
     ctrl = design_pi(crossover=crossover, dt=1.0 / rate)
     if args.scenario == "paper-square":
-        usage = inputs.square(20.0, 10000.0, 10.0)
+        usage = inputs.FIG10
     else:
         from ..reliability.sampling import random_square
 

@@ -64,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
     from ..estimation.startup import BURN_IN, STARTUP, baseline_study, startup_study
+    from ..params import PAPER, alpha_from_dbar
 
     study = startup_study(kind, form, runs, seed, STARTUP)
     s = study.summary(at_time=STARTUP.duration)
@@ -77,8 +78,8 @@ def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> di
         "state_dim": 3,
         "state_names": _names(form),
         "dbar_true_initial": STARTUP.dbar_true,
-        "prior_alpha": 10.0 * (1 - STARTUP.prior_dbar),
-        "prior_sigma_alpha": 10.0 * STARTUP.prior_sigma_dbar,
+        "prior_alpha": float(alpha_from_dbar(STARTUP.prior_dbar, PAPER.alpha0)),
+        "prior_sigma_alpha": PAPER.alpha0 * STARTUP.prior_sigma_dbar,
         "nees_burn_in_s": BURN_IN,
         **s,
         "baseline_eq24": {

@@ -33,8 +33,8 @@ def _pairs(values) -> list[list[float]]:  # noqa: ANN001 - complex array
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from .. import linear
     from ..inputs import check_current
-    from ..linear import system as linear
     from ..params import PAPER
 
     current = check_current("--current", finite_float(args.current, "--current"))

@@ -36,10 +36,10 @@ def run(args: argparse.Namespace) -> int:
     unit_seed = bounded_int(args.unit_seed, "--unit-seed", 0, 2**63 - 1)
     n = bounded_int(args.samples, "--samples", 10, 100000)
 
-    from ..reliability.rul import Usage
+    from ..inputs import usage
     from ..reliability.study import run_rul
 
-    study = run_rul(args.scenario, unit_seed, args.filter, Usage(args.usage), n)
+    study = run_rul(args.scenario, unit_seed, args.filter, usage(args.usage), n)
     if args.plot:
         from ..plots.prognosis import rul_figure
 

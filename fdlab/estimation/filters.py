@@ -3,10 +3,10 @@
 The filters are filterpy's :class:`~filterpy.kalman.ExtendedKalmanFilter` and
 :class:`~filterpy.kalman.UnscentedKalmanFilter` (sigma points:
 :class:`~filterpy.kalman.MerweScaledSigmaPoints`); the transition and its Jacobian come
-from :mod:`fdlab.discrete` (the model's eqs. 4, 5, 14 discretised), the measurement is the
-two encoder speeds ``z = (ω1, ω2)`` (:mod:`fdlab.sensors`).
+from :mod:`fdlab.estimation.process` (the model's eqs. 4, 5, 14 discretised), the measurement is the
+two encoder speeds ``z = (ω1, ω2)`` (:mod:`fdlab.estimation.sensors`).
 
-Two formulations (:data:`fdlab.discrete.FORMULATIONS`):
+Two formulations (:data:`fdlab.estimation.FORMULATIONS`):
 
 * ``"known"`` wear law: ``x = (ω1, ω2, D)``, ``D̄̂ = D̂/Dmax`` (eq. 22).
 * ``"unknown"`` wear law: ``x = (ω1, ω2, α)``, α a random walk whose increment over ``dt``
@@ -39,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.stats import chi2
 
 from .._choices import FILTERS
-from ..params import DriveParams
+from ..params import DriveParams, alpha_from_dbar, dbar_from_alpha
 from . import process as discrete
 from .sensors import DEFAULT_SENSORS, EncoderSpec
 
@@ -74,7 +74,7 @@ class FilterConfig:
     q_motor, q_wheel : float
         Process-noise spectral densities on ω1, ω2 [(rad/s)²/s]; the per-step variance is
         ``q·dt``. Defaults match the torque disturbances of the start-up scenario's truth
-        (:class:`fdlab.tracking.StartupScenario`) and absorb the RK4 modelling error.
+        (:class:`fdlab.estimation.StartupScenario`) and absorb the RK4 modelling error.
     q_third : float or None
         Spectral density of the third state's random walk: D [1/s] (known law) or α
         [(N·s/m)²/s] (unknown law). ``None``: 1e-6 for D (the law is exact, a little noise
@@ -147,7 +147,7 @@ class Estimate:
     t : float
         Time [s].
     x : ndarray (3,)
-        State estimate (see :data:`fdlab.discrete.STATE_NAMES`).
+        State estimate (see :data:`fdlab.estimation.process.STATE_NAMES`).
     P : ndarray (3, 3)
         Its covariance.
     alpha, alpha_sigma : float
@@ -207,14 +207,14 @@ def make_prior(
     if formulation == "known":
         third, s3 = dbar * params.d_max, sigma_dbar * params.d_max
     else:
-        third, s3 = params.alpha0 * (1.0 - dbar), sigma_dbar * params.alpha0
+        third, s3 = float(alpha_from_dbar(dbar, params.alpha0)), sigma_dbar * params.alpha0
     x0 = np.array([omega[0], omega[1], third], dtype=float)
     P0 = np.diag([sigma_omega[0] ** 2, sigma_omega[1] ** 2, s3**2])
     return x0, P0
 
 
 class _DriveEKF(ExtendedKalmanFilter):
-    """filterpy EKF whose prediction is the model's discrete transition (fdlab.discrete)."""
+    """filterpy EKF whose prediction is the discrete transition of :mod:`.process`."""
 
     def __init__(self, params: DriveParams, formulation: str) -> None:
         super().__init__(dim_x=3, dim_z=2)
@@ -344,7 +344,7 @@ class DriveEstimator:
             dbar, dbar_sigma = x[2] / p.d_max, s3 / p.d_max
         else:
             alpha, alpha_sigma = float(x[2]), s3
-            dbar, dbar_sigma = (p.alpha0 - x[2]) / p.alpha0, s3 / p.alpha0
+            dbar, dbar_sigma = dbar_from_alpha(x[2], p.alpha0), s3 / p.alpha0
         return Estimate(
             self.t,
             x,
@@ -364,7 +364,7 @@ class DriveEstimator:
         """Propagate over ``dt`` [s] (default one sample) with the current held [A].
 
         Long intervals (> 20 ms) use the implicit integrator of
-        :func:`fdlab.discrete.propagate`, so coasting through a smooth stage is cheap.
+        :func:`fdlab.estimation.propagate`, so coasting through a smooth stage is cheap.
         ``q_third`` overrides the third state's random-walk density for this prediction.
         """
         dt = self.dt if dt is None else float(dt)

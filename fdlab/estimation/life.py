@@ -25,12 +25,11 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from .. import inputs
-from ..inputs import Schedule
+from ..inputs import FIG10, Schedule
 from ..params import PAPER, DriveParams
 from ..simulation import simulate
 from .filters import DriveEstimator, FilterConfig, make_prior
@@ -47,7 +46,7 @@ class LifeScenario:
     Parameters
     ----------
     schedule : Schedule
-        Current; default Fig. 10's ``square(20, 10000, 10)``.
+        Current; default :data:`fdlab.inputs.FIG10` (20 A, on 10000 s, off 10 s).
     t_end : float or None
         Stop time [s]; None: at failure (D̄ = 0.99).
     window_on_min, window_on_max : float
@@ -67,7 +66,7 @@ class LifeScenario:
     sensors : EncoderSpec
     """
 
-    schedule: Schedule = field(default_factory=lambda: inputs.square(20.0, 10000.0, 10.0))
+    schedule: Schedule = FIG10
     t_end: float | None = None
     window_on_min: float = 1.0
     window_on_max: float = 10.0

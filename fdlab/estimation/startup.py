@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from .. import inputs, model
 from .._choices import FILTERS
-from ..params import PAPER, DriveParams
+from ..params import PAPER, DriveParams, dbar_from_alpha
 from ..simulation import simulate
 from .baseline import direct_alpha
 from .consistency import check_consistency
@@ -96,7 +96,7 @@ def startup_truth(
 
     With the scenario's torque disturbances, the truth is integrated by RK4 on
     :func:`fdlab.model.rhs` with ``truth_substeps`` sub-steps per sample and the disturbance
-    added on every sub-step (all runs at once); without them, by :func:`fdlab.simulate.simulate`.
+    added on every sub-step (all runs at once); without them, by :func:`fdlab.simulate`.
     ``rng``: one generator per run (run i's disturbances come from ``rng[i]`` only, so a
     run does not depend on how many are made), or a single generator for all.
     """
@@ -319,7 +319,7 @@ def baseline_study(
         a_true.append(np.asarray(params.alpha(states[i][idx, 2])))
     a_hat_arr, a_true_arr = np.array(a_hat), np.array(a_true)
     a0 = params.alpha0
-    d_hat, d_true = (a0 - a_hat_arr) / a0, (a0 - a_true_arr) / a0
+    d_hat, d_true = dbar_from_alpha(a_hat_arr, a0), dbar_from_alpha(a_true_arr, a0)
     rel = (a_hat_arr[:, -1] - a_true_arr[:, -1]) / a_true_arr[:, -1]
     return {
         "filter": "eq24-ls",

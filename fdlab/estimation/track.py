@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..params import DriveParams
+from ..params import DriveParams, dbar_from_alpha
 from .filters import DriveEstimator
 
 __all__ = ["RAW", "BLOCK", "NONE", "TrackResult", "truth_in_formulation", "assemble_track"]
@@ -78,7 +78,7 @@ class TrackResult:
         return 1e6 * self.wall_s / max(self.n_updates, 1)
 
     def nees(self) -> Array:
-        """NEES ``(x − x̂)ᵀ P⁻¹ (x − x̂)`` at every instant (see :mod:`fdlab.consistency`)."""
+        """NEES ``(x − x̂)ᵀ P⁻¹ (x − x̂)`` at every instant (:mod:`.consistency`)."""
         e = self.x_true - self.x
         return np.einsum("ni,ni->n", e, np.linalg.solve(self.P, e[..., None])[..., 0])
 
@@ -106,7 +106,7 @@ def _derived(x: Array, P: Array, params: DriveParams, formulation: str) -> tuple
         alpha_sigma = np.abs(np.asarray(params.wear.dalpha_dD(x[:, 2]), dtype=float)) * s3
         return alpha, alpha_sigma, x[:, 2] / params.d_max, s3 / params.d_max
     a0 = params.alpha0
-    return x[:, 2], s3, (a0 - x[:, 2]) / a0, s3 / a0
+    return x[:, 2], s3, np.asarray(dbar_from_alpha(x[:, 2], a0)), s3 / a0
 
 
 def assemble_track(

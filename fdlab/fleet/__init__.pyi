@@ -1,14 +1,16 @@
 """Type stub of ``fdlab.fleet`` (read by lazy_loader at run time)."""
 
-from . import lives, reduced
+from . import lives, propagator, reduced
 from .lives import (
-    SquareCycles,
-    cycle_source,
     supported,
     full_lives,
 )
+from .propagator import (
+    phi_integral,
+    FrozenAlphaPropagator,
+    ZeroOrderHold,
+)
 from .reduced import (
-    quasi_steady_rate,
     phi,
     smooth_time,
     alpha_after,
@@ -18,11 +20,11 @@ from .reduced import (
 )
 
 __all__ = [
-    "SquareCycles",
-    "cycle_source",
     "supported",
     "full_lives",
-    "quasi_steady_rate",
+    "phi_integral",
+    "FrozenAlphaPropagator",
+    "ZeroOrderHold",
     "phi",
     "smooth_time",
     "alpha_after",
@@ -30,5 +32,6 @@ __all__ = [
     "sharp_stage_table",
     "reduced_lives",
     "lives",
+    "propagator",
     "reduced",
 ]

@@ -1,11 +1,9 @@
 """Many lives of the full model at once: exact exponential steps, vectorised over units.
 
 The full model (eqs. 4, 5, 14, 15) is *linear* in the speeds ``x = (ω1, ω2)`` once α is
-frozen: ``ẋ = A(α)·x + B·I``. Over a step of length h with α frozen the speeds are exact,
-``x(s) = x* + e^{A s}(x0 − x*)`` (A is 2×2 with real negative eigenvalues λ1, λ2, so
-``e^{As} = e^{λ1 s}P1 + e^{λ2 s}P2`` with spectral projectors), and the slip
-``Δv(s) = Δv* + g1·e^{λ1 s} + g2·e^{λ2 s}`` gives ``∫Δv² ds`` in closed form, hence the
-deterioration increment ``ΔD = c·α·∫Δv² ds`` (eq. 14). The only approximation is that α
+frozen, so over a step with α frozen the speeds and the deterioration increment
+``ΔD = c·α·∫Δv² ds`` (eq. 14) are exact (:class:`fdlab.fleet.FrozenAlphaPropagator`, the
+propagator the sampled closed loop uses too). The only approximation is that α
 varies within a step: α is taken at the step's predicted midpoint (exponential midpoint
 rule, second order) and the step is chosen so that ``|Δα|/α ≤ eps`` (α floored at
 0.1 % of b, i.e. D̄ > 0.999, where its accuracy no longer matters). Stiffness costs
@@ -13,115 +11,33 @@ nothing, the sharp stage takes a handful of steps and the smooth stage a few per
 
 Every unit advances with its own step, phase and clock; the units only share the numpy
 arrays (elementwise arithmetic), so a unit's result does not depend on which other units
-are in the batch. Supported: the linear wear law and piecewise-constant square usage
-(fixed or :class:`fdlab.sampling.RandomSquare`, a step is a square with th = ∞). Other
-schedules go through :func:`fdlab.simulate.simulate` (see :func:`cycle_source`).
+are in the batch. Supported: the linear wear law and on/off usage (any
+:class:`fdlab.inputs.CycleSource` that is also a schedule: :data:`fdlab.inputs.FIG10`, a
+hard :func:`fdlab.inputs.square` or :func:`fdlab.inputs.step`, a
+:class:`fdlab.reliability.RandomSquare`; see :func:`fdlab.inputs.as_cycle_source`). Other
+schedules go through :func:`fdlab.simulate`.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..inputs import PiecewiseSchedule, Schedule
+from ..inputs import Schedule, as_cycle_source
 from ..params import DRIVE_FIELDS, DriveParams, LinearWear
+from .propagator import FrozenAlphaPropagator
 
-__all__ = ["SquareCycles", "cycle_source", "supported", "full_lives"]
+__all__ = ["supported", "full_lives"]
 
 Array = NDArray[np.float64]
 _BLOCK = 64
 
 
-@dataclass(frozen=True)
-class SquareCycles:
-    """A fixed square current as a cycle source (``th = inf``: a step)."""
-
-    amplitude: float
-    t_high: float
-    t_low: float
-
-    def cycles(self, k0: int, k1: int) -> tuple[Array, Array]:
-        n = k1 - k0
-        return np.full(n, self.t_high), np.full(n, self.t_low)
-
-
-def cycle_source(schedule: Schedule) -> tuple[float, object] | None:
-    """``(amplitude [A], source with .cycles(k0, k1))`` for on/off schedules, else None."""
-    if hasattr(schedule, "cycles") and hasattr(schedule, "amplitude"):
-        return float(schedule.amplitude), schedule
-    if not isinstance(schedule, PiecewiseSchedule) or schedule.interpolation != "previous":
-        return None
-    t, v = schedule.times, schedule.values
-    if schedule.period is None and t.size == 1:
-        return float(v[0]), SquareCycles(float(v[0]), math.inf, 1.0)
-    if schedule.period is not None and t.size == 2 and v[1] == 0.0 and v[0] > 0.0:
-        return float(v[0]), SquareCycles(float(v[0]), float(t[1]), schedule.period - t[1])
-    return None
-
-
 def supported(params: DriveParams, schedule: Schedule) -> bool:
-    """True if :func:`full_lives` can integrate this unit."""
-    return isinstance(params.wear, LinearWear) and cycle_source(schedule) is not None
-
-
-def _phi(lam: Array, h: Array) -> Array:
-    """``∫_0^h e^{λ s} ds = expm1(λh)/λ`` (→ h as λ → 0)."""
-    x = lam * h
-    with np.errstate(invalid="ignore", divide="ignore"):
-        out = np.where(np.abs(x) < 1e-12, h, np.expm1(x) / np.where(lam == 0, 1.0, lam))
-    return out
-
-
-class _Prop:
-    """Exact frozen-α propagation for a set of units (arrays of equal length)."""
-
-    def __init__(self, p: dict[str, Array], alpha: Array, current: Array, w1: Array, w2: Array):
-        r1, r2, J1, J2 = p["r1"], p["r2"], p["J1"], p["J2"]
-        k1 = p["B1"] + alpha * r1 * r1
-        k2 = p["B2"] + alpha * r2 * r2
-        k12 = alpha * r1 * r2
-        det_s = k1 * k2 - k12 * k12
-        self.w1s = k2 * p["Km"] * current / det_s
-        self.w2s = k12 * p["Km"] * current / det_s
-        a11, a12, a21, a22 = -k1 / J1, k12 / J1, k12 / J2, -k2 / J2
-        tr = a11 + a22
-        det = a11 * a22 - a12 * a21
-        disc = np.sqrt(np.maximum(0.25 * tr * tr - det, 0.0))
-        lam2 = 0.5 * tr - disc  # fast mode (most negative)
-        lam1 = det / lam2  # slow mode, without cancellation
-        y1, y2 = w1 - self.w1s, w2 - self.w2s
-        gap = lam1 - lam2
-        u11 = ((a11 - lam2) * y1 + a12 * y2) / gap
-        u12 = (a21 * y1 + (a22 - lam2) * y2) / gap
-        self.u11, self.u12, self.u21, self.u22 = u11, u12, y1 - u11, y2 - u12
-        self.lam1, self.lam2 = lam1, lam2
-        self.dvs = r1 * self.w1s - r2 * self.w2s
-        self.g1 = r1 * u11 - r2 * u12
-        self.g2 = r1 * self.u21 - r2 * self.u22
-        self.ca = p["c"] * alpha
-
-    def dD(self, h: Array) -> Array:
-        """Deterioration gained over ``[0, h]`` (eq. 14 integrated exactly at frozen α)."""
-        l1, l2, g1, g2, dvs = self.lam1, self.lam2, self.g1, self.g2, self.dvs
-        integral = (
-            dvs * dvs * h
-            + 2.0 * dvs * (g1 * _phi(l1, h) + g2 * _phi(l2, h))
-            + g1 * g1 * _phi(2 * l1, h)
-            + 2.0 * g1 * g2 * _phi(l1 + l2, h)
-            + g2 * g2 * _phi(2 * l2, h)
-        )
-        return self.ca * np.maximum(integral, 0.0)
-
-    def slip(self, h: Array) -> Array:
-        return self.dvs + self.g1 * np.exp(self.lam1 * h) + self.g2 * np.exp(self.lam2 * h)
-
-    def speeds(self, h: Array) -> tuple[Array, Array]:
-        e1, e2 = np.exp(self.lam1 * h), np.exp(self.lam2 * h)
-        return self.w1s + e1 * self.u11 + e2 * self.u21, self.w2s + e1 * self.u12 + e2 * self.u22
+    """True if :func:`full_lives` can integrate this unit (linear law, on/off usage)."""
+    return isinstance(params.wear, LinearWear) and as_cycle_source(schedule) is not None
 
 
 def _param_arrays(params: Sequence[DriveParams]) -> dict[str, Array]:
@@ -181,12 +97,13 @@ def full_lives(
         raise ValueError("params and schedules must have the same length")
     grid = np.zeros(0) if grid is None else np.asarray(grid, dtype=float)
     p = _param_arrays(params)
-    src = [cycle_source(s) for s in schedules]
-    if any(s is None for s in src) or not all(isinstance(q.wear, LinearWear) for q in params):
+    found = [as_cycle_source(s) for s in schedules]
+    if any(s is None for s in found) or not all(isinstance(q.wear, LinearWear) for q in params):
         raise ValueError(
             "full_lives() supports the linear wear law and on/off square schedules only"
         )
-    amp = np.array([a for a, _ in src], dtype=float)
+    src = [s for s in found if s is not None]
+    amp = np.array([s.amplitude for s in src], dtype=float)
     d_max = p["b"] / p["m"]
     d_fail = threshold * d_max
     th = np.zeros((n, 0))
@@ -196,7 +113,7 @@ def full_lives(
         nonlocal th, tl
         while th.shape[1] <= k:
             k0 = th.shape[1]
-            blocks = [s.cycles(k0, k0 + _BLOCK) for _, s in src]
+            blocks = [s.cycles(k0, k0 + _BLOCK) for s in src]
             th = np.hstack([th, np.array([b[0] for b in blocks])])
             tl = np.hstack([tl, np.array([b[1] for b in blocks])])
 
@@ -222,11 +139,11 @@ def full_lives(
         left = t_end_phase[a] - t_a
         hh = np.minimum(np.minimum(h[a], left), horizon[a] - t_a)
         alpha0 = np.maximum(pa["b"] - pa["m"] * D_a, 0.0)
-        p1 = _Prop(pa, alpha0, cur, w1[a], w2[a])
-        dd1 = p1.dD(hh)
+        p1 = FrozenAlphaPropagator(pa, alpha0, cur, w1[a], w2[a])
+        dd1 = p1.deterioration(hh)
         alpha_m = np.maximum(pa["b"] - pa["m"] * (D_a + 0.5 * dd1), 0.0)
-        p2 = _Prop(pa, alpha_m, cur, w1[a], w2[a])
-        dd2 = p2.dD(hh)
+        p2 = FrozenAlphaPropagator(pa, alpha_m, cur, w1[a], w2[a])
+        dd2 = p2.deterioration(hh)
         # relative change of α; below 0.1 % of b (D̄ > 0.999) its accuracy no longer matters
         rel = pa["m"] * dd2 / np.maximum(alpha0, 1e-3 * pa["b"])
         reject = (rel > 2.0 * eps) & (hh > 1e-9)
@@ -277,15 +194,18 @@ def full_lives(
 
 
 def _crossing(
-    pr: _Prop, j: NDArray[np.intp], d0: Array, d_fail: Array, h: Array, dd: Array
+    pr: FrozenAlphaPropagator,
+    j: NDArray[np.intp],
+    d0: Array,
+    d_fail: Array,
+    h: Array,
+    dd: Array,
 ) -> Array:
     """Time within the step where D reaches ``d_fail`` (Newton on the exact D(s))."""
-    sub = _Prop.__new__(_Prop)
-    for name in ("w1s", "w2s", "u11", "u12", "u21", "u22", "lam1", "lam2", "dvs", "g1", "g2", "ca"):
-        setattr(sub, name, getattr(pr, name)[j])
+    sub = pr.take(j)
     s = h * np.clip((d_fail - d0) / np.maximum(dd, 1e-300), 0.0, 1.0)
     for _ in range(30):
-        f = d0 + sub.dD(s) - d_fail
+        f = d0 + sub.deterioration(s) - d_fail
         fp = sub.ca * sub.slip(s) ** 2
         step = f / np.maximum(fp, 1e-300)
         s = np.clip(s - step, 0.0, h)

@@ -38,13 +38,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import inputs, model
-from ..params import DRIVE_FIELDS, PAPER, DriveParams, LinearWear
+from ..inputs import DutyCycle, as_cycle_source
+from ..params import DRIVE_FIELDS, PAPER, DriveParams, LinearWear, dbar_from_alpha
 from ..simulation import DEFAULT_MAX_TIME
 from . import lives as lockstep
-from .lives import SquareCycles, cycle_source
 
 __all__ = [
-    "quasi_steady_rate",
     "phi",
     "smooth_time",
     "alpha_after",
@@ -62,14 +61,6 @@ REST_GRID = np.array([1e-3, 0.01, 0.02, 0.04, 0.07, 0.12, 0.2, 0.35, 0.6, 1.0, 2
 M_REF = 0.01
 """Wear slope used to tabulate the sharp stage (the increments depend on m only at
 second order: α changes by m·ΔD ≈ 0.6 % during a start)."""
-
-
-def quasi_steady_rate(alpha: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
-    """Smooth-stage wear rate ``Ḋ = c·α·Δv*²`` [1/s] on the slow manifold (eq. 14).
-
-    :func:`fdlab.model.quasi_steady_wear_rate` with the reduced model's argument order.
-    """
-    return model.quasi_steady_wear_rate(current, alpha, params)
 
 
 def _coeffs(p: dict[str, Array] | DriveParams, current: ArrayLike) -> tuple[Array, Array, Array]:
@@ -188,7 +179,7 @@ def sharp_stage_table(params: DriveParams = PAPER, current: float = 20.0,
     """Tabulate the sharp-stage increments with the full model (cached per drive).
 
     All cases run as one vectorised full-model integration (:func:`fdlab.fleet.full_lives`,
-    validated against :func:`fdlab.simulate.simulate`); it takes about a second.
+    validated against :func:`fdlab.simulate`); it takes about a second.
     """
     key = tuple(getattr(params, k) for k in DRIVE_FIELDS)
     alphas_t = tuple(np.asarray(alphas, float))
@@ -201,7 +192,7 @@ def _table(key: tuple, current: float, alphas: tuple, rests: tuple) -> SharpStag
     # every (α, rest) case is one unit of a single vectorised full-model run (lockstep):
     # column 0 starts from rest, column j ≥ 1 from the slow manifold, off for rests[j-1]
     units, x0, off, horizon, settle = [], [], [], [], []
-    on_forever = SquareCycles(current, math.inf, 1.0)
+    on_forever = DutyCycle(current, math.inf, 1.0)
     for a in alphas:
         p = base.with_values(b=a, m=M_REF)
         ts = _settle_time(a, current, p)
@@ -243,13 +234,13 @@ def reduced_lives(
     db = np.full((n, grid.size), np.nan)
     groups: dict[tuple, list[int]] = {}
     for i, (p, s) in enumerate(zip(params, schedules, strict=True)):
-        src = cycle_source(s)
+        src = as_cycle_source(s)
         if src is None or not isinstance(p.wear, LinearWear):
             raise ValueError(
                 "the reduced model needs the linear wear law and an on/off square current "
                 "(fixed or random); use model='full' for ramps and other schedules"
             )
-        groups.setdefault((tuple(getattr(p, k) for k in DRIVE_FIELDS), src[0]), []).append(i)
+        groups.setdefault((tuple(getattr(p, k) for k in DRIVE_FIELDS), src.amplitude), []).append(i)
     for (key, amp), idx in groups.items():
         table = _table(key, amp, tuple(ALPHA_GRID), tuple(REST_GRID))
         f, d = _group(table, [params[i] for i in idx], [schedules[i] for i in idx],
@@ -266,7 +257,7 @@ def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001,
     beta, s, k = _coeffs(p0, table.current)
     rate = m * p0.c * k * k  # dΦ/dt
     a_fail = b * (1.0 - threshold)
-    srcs = [cycle_source(sc)[1] for sc in schedules]
+    srcs = [as_cycle_source(sc) for sc in schedules]
     t = np.zeros(n)
     alpha = b.copy()
     prev_tl = np.full(n, np.inf)
@@ -301,7 +292,7 @@ def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001,
         t_off_end = t[a] + th + tl
         # D̄ constant during the rest
         _record_const(db, grid, a[~fails], (t[a] + th)[~fails], t_off_end[~fails],
-                      ((b[a] - alpha[a]) / b[a])[~fails])
+                      dbar_from_alpha(alpha[a], b[a])[~fails])
         t[a] = t_off_end
         prev_tl[a] = tl
         keep = ~fails & (t[a] < horizon)
@@ -321,7 +312,7 @@ def _record(db, grid, a, t0, t1, alpha_before, alpha_on, phi_on, rate, b, m, bet
     rows, cols = _ranges(lo, cnt)
     tau = grid[cols] - t0[rows]
     al = _alpha_from_phi(phi_on[rows] - rate[rows] * tau, alpha_on[rows], beta, s)
-    db[a[rows], cols] = (b[rows] - al) / b[rows]
+    db[a[rows], cols] = dbar_from_alpha(al, b[rows])
 
 
 def _record_const(db, grid, a, t0, t1, value):  # noqa: ANN001, ANN202

@@ -2,9 +2,6 @@
 
 from . import observability, response, system
 from .observability import (
-    SAMPLE_RATE_HZ,
-    SIGMA_OMEGA_MOTOR,
-    SIGMA_OMEGA_WHEEL,
     MEASURED,
     ObservabilityMatrix,
     local_observability,
@@ -46,9 +43,6 @@ from .system import (
 )
 
 __all__ = [
-    "SAMPLE_RATE_HZ",
-    "SIGMA_OMEGA_MOTOR",
-    "SIGMA_OMEGA_WHEEL",
     "MEASURED",
     "ObservabilityMatrix",
     "local_observability",

@@ -14,8 +14,9 @@ Two measures, from coarse to quantitative:
    moves the measured speeds by less than one noise σ per time unit".
 2. **Sensitivity-based (empirical) observability Gramian** over a sampling window,
    ``W = Σ_k S_kᵀ R⁻¹ S_k`` with ``S_k = ∂y(t_k)/∂θ``, ``θ = (ω1(0), ω2(0), D̄(0))`` and the
-   sensor noise ``R = diag(σ1², σ2²)`` of the estimation issue (1 kHz, σ1 = 0.5 rad/s,
-   σ2 = 0.05 rad/s). The sensitivities come from the variational equation
+   sensor noise ``R = diag(σ1², σ2²)`` of the encoders the filters use
+   (:data:`fdlab.estimation.DEFAULT_SENSORS`: 1 kHz, σ1 = 0.5 rad/s, σ2 = 0.05 rad/s). The
+   sensitivities come from the variational equation
    ``Φ̇ = J(x(t))·Φ`` along the *nonlinear* trajectory (:func:`fdlab.model.jacobian`);
    W is then the Fisher information of θ and ``W⁻¹`` the Cramér–Rao bound: no unbiased
    estimator of D̄ from that window can have a smaller variance than ``[W⁻¹]_D̄D̄``.
@@ -39,14 +40,12 @@ from scipy.integrate import solve_ivp
 
 from .. import model
 from .._choices import OBSERVABILITY_MODES
+from ..estimation.sensors import DEFAULT_SENSORS, EncoderSpec
 from ..inputs import check_current
 from ..params import PAPER, DriveParams, check_positive
 from .system import check_dbar, operating_point
 
 __all__ = [
-    "SAMPLE_RATE_HZ",
-    "SIGMA_OMEGA_MOTOR",
-    "SIGMA_OMEGA_WHEEL",
     "MEASURED",
     "ObservabilityMatrix",
     "local_observability",
@@ -60,16 +59,18 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-SAMPLE_RATE_HZ = 1000.0
-"""Encoder sampling rate of the estimation issue [Hz]."""
-SIGMA_OMEGA_MOTOR = 0.5
-"""Noise standard deviation on measured ω1 [rad/s]."""
-SIGMA_OMEGA_WHEEL = 0.05
-"""Noise standard deviation on measured ω2 [rad/s]."""
 MEASURED = ("omega_motor", "omega_wheel")
 """What a realistic sensor measures (the paper's C = I3 is not realistic)."""
 
 _C = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+
+
+def _sigma(sensors: EncoderSpec) -> tuple[float, float]:
+    """Noise σ of the measured ω1, ω2 [rad/s], quantisation included (√ of diag R)."""
+    return (
+        math.hypot(sensors.sigma_motor, sensors.quantum_motor / math.sqrt(12.0)),
+        math.hypot(sensors.sigma_wheel, sensors.quantum_wheel / math.sqrt(12.0)),
+    )
 
 
 @dataclass(frozen=True)
@@ -101,7 +102,7 @@ def local_observability(
     state: ArrayLike,
     params: DriveParams = PAPER,
     *,
-    sigma: tuple[float, float] = (SIGMA_OMEGA_MOTOR, SIGMA_OMEGA_WHEEL),
+    sensors: EncoderSpec = DEFAULT_SENSORS,
     dbar_resolution: float = 0.01,
     time_scale: float | None = None,
 ) -> ObservabilityMatrix:
@@ -113,8 +114,9 @@ def local_observability(
         (ω1 [rad/s], ω2 [rad/s], D [–]); any state (steady or transient): ``A`` is
         :func:`fdlab.model.jacobian` there (the current does not enter ``A``).
     params : DriveParams
-    sigma : (float, float)
-        Sensor noise of ω1, ω2 [rad/s]: the unit of the scaled speeds and outputs.
+    sensors : EncoderSpec
+        The encoders; their noise σ of ω1, ω2 [rad/s] (quantisation included) is the unit
+        of the scaled speeds and outputs.
     dbar_resolution : float
         The unit of the scaled D, as a fraction of Dmax [–] (default 0.01).
     time_scale : float, optional
@@ -129,6 +131,7 @@ def local_observability(
     why the scaling is stated. At rest with no current (Δv = 0) the rank drops to 2.
     """
     x = np.asarray(state, dtype=float)
+    sigma = _sigma(sensors)
     a = model.jacobian(x, params)
     s = np.diag(
         [sigma[0], sigma[1], check_positive("dbar_resolution", dbar_resolution) * params.d_max]
@@ -249,8 +252,7 @@ def observability_gramian(
     params: DriveParams = PAPER,
     *,
     window: float = 2.0,
-    rate: float = SAMPLE_RATE_HZ,
-    sigma: tuple[float, float] = (SIGMA_OMEGA_MOTOR, SIGMA_OMEGA_WHEEL),
+    sensors: EncoderSpec = DEFAULT_SENSORS,
 ) -> Gramian:
     """Fisher information of ``θ = (ω1(0), ω2(0), D̄(0))`` from sampled (ω1, ω2).
 
@@ -262,10 +264,9 @@ def observability_gramian(
         Constant current over the window [A].
     window : float
         Length [s]; samples at ``k/rate`` for k = 1 … ``round(window·rate)``.
-    rate : float
-        Sampling rate [Hz].
-    sigma : (float, float)
-        White measurement noise on ω1, ω2 [rad/s] (independent samples).
+    sensors : EncoderSpec
+        The encoders: sampling rate [Hz] and white measurement noise on ω1, ω2 [rad/s]
+        (independent samples, quantisation included).
 
     Notes
     -----
@@ -274,7 +275,8 @@ def observability_gramian(
     """
     i = check_current("current", current)
     window = check_positive("window", window)
-    rate = check_positive("rate", rate)
+    rate = sensors.rate
+    sigma = _sigma(sensors)
     n = int(round(window * rate))
     if n < 3:
         raise ValueError(f"window·rate must give ≥ 3 samples, got {n}")

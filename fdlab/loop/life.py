@@ -20,14 +20,14 @@ from numpy.typing import NDArray
 
 from .._choices import FEEDBACKS
 from ..estimation.sensors import EncoderSpec
-from ..inputs import Schedule
+from ..fleet.propagator import ZeroOrderHold
+from ..inputs import CycleSource, Schedule, as_cycle_source
 from ..params import PAPER, DriveParams
 from .pi import PIController
 from .policy import AdaptivePolicy, nominal_speed
 from .stages import (
     LoopState,
     StageRecord,
-    _Discretiser,
     _Totals,
     averaged_sensors,
     sharp_stage,
@@ -108,25 +108,14 @@ class LifeResult:
         }
 
 
-def _cycle_source(
-    usage: Schedule,
-) -> tuple[float, Callable[[int, int], tuple[Array, Array]], float]:
-    from ..fleet.lives import cycle_source
-
-    src = cycle_source(usage)
+def _cycle_source(usage: Schedule) -> CycleSource:
+    src = as_cycle_source(usage)
     if src is None:
         raise ValueError(
-            "usage must be an on/off square current (fdlab.inputs.square or "
-            "fdlab.sampling.random_square)"
+            "usage must be an on/off current (fdlab.inputs.FIG10, fdlab.inputs.DutyCycle, a "
+            "hard fdlab.inputs.square or fdlab.reliability.random_square)"
         )
-    amplitude, source = src
-    mean = getattr(source, "mean_high", None)
-    if mean is not None:
-        period = float(source.mean_high + source.mean_low)
-    else:
-        th, tl = source.cycles(0, 1)
-        period = float(th[0] + tl[0])
-    return amplitude, source.cycles, period
+    return src
 
 
 def closed_loop_life(
@@ -155,7 +144,8 @@ def closed_loop_life(
     Parameters
     ----------
     usage : Schedule
-        An on/off current (``inputs.square(20, th, tl)`` or ``sampling.random_square``);
+        An on/off current (:data:`fdlab.inputs.FIG10`, ``inputs.square(20, th, tl)`` or
+        :func:`fdlab.reliability.random_square`);
         only its timing is used: "on" asks for ``v_nominal``, "off" for 0.
     ctrl : PIController
     policy : AdaptivePolicy
@@ -164,7 +154,7 @@ def closed_loop_life(
         The D̄ the adaptation uses: the true state, or the estimate of ``estimator``.
     v_nominal : float, optional
         Speed asked for while on [m/s]; default the open loop's steady v2 of a new drive
-        at the usage's amplitude (:func:`fdlab.controller.nominal_speed`).
+        at the usage's amplitude (:func:`fdlab.loop.nominal_speed`).
     estimator : callable, optional
         For ``feedback="estimated"``: ``estimator(record, current_estimate, rng) -> D̄̂``
         called after each start stage with its samples; default :func:`ukf_feedback`.
@@ -188,8 +178,9 @@ def closed_loop_life(
     if feedback not in FEEDBACKS:
         raise ValueError(f"feedback must be one of {FEEDBACKS}, got {feedback!r}")
     wall0 = time.perf_counter()
-    amplitude, cycles, period = _cycle_source(usage)
-    v0 = nominal_speed(amplitude, params) if v_nominal is None else float(v_nominal)
+    src = _cycle_source(usage)
+    period = float(src.mean_period)
+    v0 = nominal_speed(src.amplitude, params) if v_nominal is None else float(v_nominal)
     rng = np.random.default_rng(seed)
     if feedback == "estimated":
         from ..estimation.sensors import DEFAULT_SENSORS
@@ -201,7 +192,7 @@ def closed_loop_life(
     d_fail = threshold * params.d_max
     horizon = max_time_h * 3600.0
     tot = _Totals()
-    disc = _Discretiser(params, ctrl.dt)
+    disc = ZeroOrderHold(params, ctrl.dt)
     state = LoopState()
     dbar_hat = 0.0
     hist: dict[str, list[float]] = {
@@ -212,7 +203,7 @@ def closed_loop_life(
     k0 = 0
     decel = policy.decel_limit(v0, params)
     while fail_t is None and state.t < horizon:
-        ths, tls = cycles(k0, k0 + 64)
+        ths, tls = src.cycles(k0, k0 + 64)
         k0 += 64
         for th, tl in zip(ths, tls, strict=True):
             n_cyc += 1
@@ -349,8 +340,9 @@ def open_loop_life(
     from ..simulation import simulate
 
     wall0 = time.perf_counter()
-    amplitude, _, period = _cycle_source(usage)
-    v0 = nominal_speed(amplitude, params)
+    src = _cycle_source(usage)
+    period = float(src.mean_period)
+    v0 = nominal_speed(src.amplitude, params)
     res = simulate(usage, params, threshold=threshold)
     # The simulator saves every segment end and the current is piecewise constant, so on
     # each saved interval the current is its value at the midpoint (the value at a switch

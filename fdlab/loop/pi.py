@@ -246,7 +246,7 @@ def design_pi(
 
     Why 2 rad/s and not faster: encoder noise on the measured speed reaches the current
     through ``kp`` and makes the slip fluctuate, and the wear is quadratic in the slip
-    (:func:`fdlab.closedloop.noise_wear_rate`): the extra wear grows ≈ as ``kp²`` — 0.4 %,
+    (:func:`fdlab.loop.noise_wear_rate`): the extra wear grows ≈ as ``kp²`` — 0.4 %,
     1.5 %, 6 % and 26 % of the new drive's steady wear at 1, 2, 4 and 8 rad/s with the
     default 1-kHz encoder averaged to 100 Hz.
     """

@@ -9,13 +9,14 @@ two time scales (MODEL.md), and so does this simulator (≈ 1 s per life):
   order hold) and α is frozen at its value at the sample start, so the mechanics (eqs.
   4–5) are linear and are advanced *exactly* with a matrix exponential, and the wear of
   the sample, ``ΔD = c·α·∫Δv² dt`` (eqs. 13–14), the distance ``r2·∫ω2 dt`` and the energy
-  ``Km·I·∫ω1 dt`` are exact quadratic/linear integrals of the same exponential (Van
-  Loan's method). α is re-discretised whenever it moved by more than ``1e-4`` relative.
+  ``Km·I·∫ω1 dt`` are exact quadratic/linear integrals of the same exponential
+  (:class:`fdlab.fleet.ZeroOrderHold`, the fleet integrator's propagator). α is
+  re-discretised whenever it moved by more than ``1e-4`` relative.
   The only nonlinearity, α(D), is thus followed sample by sample; tests replay the
-  controller's current through :func:`fdlab.simulate.simulate` (solve_ivp) to confirm it.
+  controller's current through :func:`fdlab.simulate` (solve_ivp) to confirm it.
 * **Smooth stage** (the rest of each on phase, hours): once the loop has settled, v2
   sits on its reference, so the mechanics are quasi-steady and the current is the one
-  that holds the reference (:func:`fdlab.controller.steady_current`, the inverse of
+  that holds the reference (:func:`fdlab.loop.steady_current`, the inverse of
   :func:`fdlab.model.steady_state`), capped by ``I_max(D̄)``. Then only D (plus distance,
   energy and tracking error) is integrated, a 4-state smooth ODE (solve_ivp, LSODA). A
   test checks this shortcut against a fully sampled simulation of whole cycles.
@@ -35,6 +36,7 @@ from scipy.linalg import solve_discrete_lyapunov
 
 from .. import model
 from ..estimation.sensors import EncoderSpec
+from ..fleet.propagator import ZeroOrderHold
 from ..params import DriveParams
 from .pi import PIController
 from .policy import AdaptivePolicy, steady_current
@@ -95,57 +97,6 @@ class StageRecord:
     integral: Array
 
 
-class _Discretiser:
-    """Exact ZOH discretisation of the mechanics at frozen α, cached by α."""
-
-    def __init__(self, params: DriveParams, dt: float, rel_tol: float = 1e-4) -> None:
-        self.p, self.dt, self.rel_tol = params, dt, rel_tol
-        self.alpha = math.nan
-        self.n_builds = 0
-
-    def get(self, alpha: float) -> tuple:
-        if not abs(alpha - self.alpha) <= self.rel_tol * max(self.alpha, 1e-12):
-            self._build(alpha)
-        return self.coeffs
-
-    def matrix(self, alpha: float) -> Array:
-        """``F`` of ``ż = F·z`` for ``z = (ω1, ω2, I)`` with the current held (İ = 0)."""
-        p = self.p
-        F = np.zeros((3, 3))
-        F[0, 0] = -(p.B1 + alpha * p.r1**2) / p.J1
-        F[0, 1] = alpha * p.r1 * p.r2 / p.J1
-        F[1, 0] = alpha * p.r1 * p.r2 / p.J2
-        F[1, 1] = -(p.B2 + alpha * p.r2**2) / p.J2
-        F[0, 2] = p.Km / p.J1
-        return F
-
-    def _build(self, alpha: float) -> None:
-        # F has the two real, distinct mechanical poles and 0 (the held current), so it is
-        # diagonalisable: e^{Fs} = V·diag(e^{λs})·V⁻¹. Then, with φ(λ, h) = ∫₀ʰ e^{λs} ds,
-        #   Φ = e^{Fh},  S = ∫₀ʰ e^{Fs} ds = V·diag(φ(λ))·V⁻¹,
-        #   W = ∫₀ʰ e^{Fᵀs}·Q·e^{Fs} ds = V⁻ᵀ·[(VᵀQV)ᵢⱼ·φ(λᵢ+λⱼ)]·V⁻¹   (Q = q·qᵀ, Δv = q·z).
-        # Closed form instead of scipy.linalg.expm (Van Loan), which gives the same numbers
-        # (tested) but costs 10–20 ms per call on a loaded machine (threaded BLAS).
-        p, h = self.p, self.dt
-        lam, V = np.linalg.eig(self.matrix(alpha))
-        lam, V = lam.real, V.real
-        Vi = np.linalg.inv(V)
-
-        def phi(x: Array) -> Array:
-            small = np.abs(x * h) < 1e-8
-            safe = np.where(small, 1.0, x)
-            return np.where(small, h + 0.5 * x * h * h, np.expm1(safe * h) / safe)
-
-        Phi = (V * np.exp(lam * h)) @ Vi
-        S = (V * phi(lam)) @ Vi
-        qv = np.array([p.r1, -p.r2, 0.0]) @ V
-        W = Vi.T @ (np.outer(qv, qv) * phi(lam[:, None] + lam[None, :])) @ Vi
-        W = 0.5 * (W + W.T)
-        self.alpha = alpha
-        self.n_builds += 1
-        self.coeffs = (tuple(Phi[0]), tuple(Phi[1]), tuple(W.ravel()), tuple(S[0]), tuple(S[1]))
-
-
 def averaged_sensors(spec: EncoderSpec, dt: float) -> EncoderSpec:
     """The encoder as the controller sees it: ``spec.rate`` samples averaged over ``dt``.
 
@@ -178,7 +129,7 @@ def sharp_stage(
     sensors: EncoderSpec | None = None,
     rng: np.random.Generator | None = None,
     record: bool = False,
-    disc: _Discretiser | None = None,
+    disc: ZeroOrderHold | None = None,
     _totals: _Totals | None = None,
 ) -> tuple[LoopState, StageRecord | None, float | None]:
     """Run the sampled loop for ``duration`` [s] (or until settled / failed).
@@ -217,7 +168,7 @@ def sharp_stage(
     """
     p = params
     dt = ctrl.dt
-    disc = disc or _Discretiser(p, dt)
+    disc = disc or ZeroOrderHold(p, dt)
     tot = _totals if _totals is not None else _Totals()
     n_max = int(round(duration / dt))
     sig_w2 = 0.0
@@ -329,7 +280,7 @@ def noise_wear_rate(
     if sigma_speed <= 0.0:
         return 0.0
     p, dt, kp, ki = params, ctrl.dt, ctrl.kp, ctrl.ki
-    phi0, phi1, W, _, _ = _Discretiser(p, dt).get(alpha)
+    phi0, phi1, W, _, _ = ZeroOrderHold(p, dt).get(alpha)
     Phi = np.array([phi0, phi1])  # (2, 3): [Φ | Γ] acting on (ω1, ω2, I)
     # u = −kp·(r2·ω2 + n) + x_I (β·r is constant), x_I⁺ = x_I − dt·ki·(r2·ω2 + n)
     T = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -kp * p.r2, 1.0]])  # s → z

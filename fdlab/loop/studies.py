@@ -96,7 +96,7 @@ def compare(
     """
     ol = open_loop if open_loop is not None else open_loop_life(usage, params)
     ad = closed_loop_life(usage, ctrl, policy, params, feedback=feedback, seed=seed)
-    return comparison(ol, ad, nominal_speed(_cycle_source(usage)[0], params))
+    return comparison(ol, ad, nominal_speed(_cycle_source(usage).amplitude, params))
 
 
 def comparison(open_loop: LifeResult, adaptive: LifeResult, reference: float) -> dict[str, object]:
@@ -162,7 +162,7 @@ def random_usage_study(
 ) -> dict[str, Array]:
     """The comparison under the paper's external randomness (th ~ Exp(10000 s), tl ~ Exp(10 s)).
 
-    Unit ``j`` uses :func:`fdlab.sampling.random_square` with the ``j``-th child of
+    Unit ``j`` uses :func:`fdlab.reliability.random_square` with the ``j``-th child of
     ``SeedSequence(seed)``; open and closed loop see the same cycles. Returns per-unit
     arrays ``open_life_h, adaptive_life_h, life_ratio, distance_ratio``.
     """

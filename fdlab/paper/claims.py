@@ -17,6 +17,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from .. import inputs
+from ..inputs import FIG10
 from ..params import PAPER, DriveParams
 from ..simulation import SimulationResult, simulate
 
@@ -165,12 +166,13 @@ def step_life(
 def square_life(
     params: DriveParams = PAPER,
     *,
-    current: float = 20.0,
-    t_high: float = 10_000.0,
-    t_low: float = 10.0,
+    current: float = FIG10.amplitude,
+    t_high: float = FIG10.t_high,
+    t_low: float = FIG10.t_low,
     **kwargs: Any,
 ) -> SimulationResult:
-    """Fig. 10: the square duty cycle (20 A, th = 10000 s, tl = 10 s) until failure."""
+    """Fig. 10: the square duty cycle (:data:`fdlab.inputs.FIG10`: 20 A, th = 10000 s,
+    tl = 10 s by default) until failure."""
     return simulate(inputs.square(current, t_high, t_low), params, **kwargs)
 
 

@@ -11,6 +11,7 @@ from concurrent.futures import Executor
 import numpy as np
 
 from .. import inputs
+from ..inputs import FIG10
 from ..params import PAPER
 from ..reliability.montecarlo import MonteCarloResult, run_study
 from ..reliability.sampling import paper_study
@@ -32,7 +33,7 @@ FIGURES = {"internal": "fig12", "external": "fig13"}
 def reference_run() -> dict:
     """The fixed-parameter life drawn on top of the fans: Fig. 10's square 20 A,
     th = 10000 s, tl = 10 s, m = 0.01, b = 10 (≈ 96.5 h)."""
-    res = simulate(inputs.square(20.0, 10000.0, 10.0), PAPER, max_points_per_segment=20)
+    res = simulate(FIG10, PAPER, max_points_per_segment=20)
     return {"t": res.t, "dbar": res.dbar, "failure_time": res.failure_time}
 
 
@@ -62,11 +63,11 @@ def delta_method_estimate(
 ) -> dict[str, float]:
     """Independent estimate of Fig. 12's failure-time mean and std [h] (delta method).
 
-    Seven deterministic lives ``T(m, b)`` (:func:`fdlab.simulate.simulate`) give the
+    Seven deterministic lives ``T(m, b)`` (:func:`fdlab.simulate`) give the
     gradient and the diagonal curvature at (0.01, 10); for independent normal m, b:
     ``std ≈ sqrt((∂T/∂m·σm)² + (∂T/∂b·σb)²)``, ``mean ≈ T0 + ½(∂²T/∂m²·σm² + ∂²T/∂b²·σb²)``.
     """
-    sched = schedule or inputs.square(20.0, 10000.0, 10.0)
+    sched = schedule or FIG10
     m0, b0 = PAPER.wear.m, PAPER.wear.b
 
     def life_h(m: float, b: float) -> float:
@@ -90,7 +91,7 @@ def delta_method_estimate(
 
 
 def renewal_estimate(
-    mean_high: float = 10000.0, mean_low: float = 10.0, current: float = 20.0
+    mean_high: float = FIG10.t_high, mean_low: float = FIG10.t_low, current: float = FIG10.amplitude
 ) -> dict[str, float]:
     """Independent estimate of Fig. 13's mean and std [h] by a renewal-reward argument.
 
@@ -105,10 +106,12 @@ def renewal_estimate(
     """
     from scipy.integrate import trapezoid  # (numpy.trapezoid needs numpy >= 2)
 
+    from .. import model
     from ..fleet import reduced
 
     table = reduced.sharp_stage_table(PAPER, current)
-    c0 = 10000.0 + 10.0
+    th0, tl0 = FIG10.t_high, FIG10.t_low  # the deterministic cycle followed
+    c0 = th0 + tl0
     alpha = PAPER.alpha0
     a_fail = PAPER.alpha0 * 0.01
     # E over tl ~ Exp(mean_low) by the trapezoid rule on a fine grid (a(tl) is tabulated)
@@ -118,9 +121,9 @@ def renewal_estimate(
     mean_s = var_s = 0.0
     first = True
     while alpha > a_fail:
-        a10 = float(table.start_increment(alpha) if first else table.cycle_increment(alpha, 10.0))
-        r = float(reduced.quasi_steady_rate(alpha, current, PAPER))
-        d = a10 + r * 1e4
+        a10 = float(table.start_increment(alpha) if first else table.cycle_increment(alpha, tl0))
+        r = float(model.quasi_steady_wear_rate(current, alpha, PAPER))
+        d = a10 + r * th0
         a_tl = table.cycle_increment(alpha, np.maximum(x, 1e-3))
         e_a = a10 if first else float(trapezoid(a_tl * w, x))
         g = (e_a + r * mean_high) / d
@@ -139,10 +142,10 @@ def renewal_estimate(
         alpha = alpha - PAPER.wear.m * a10
         if alpha <= a_fail:
             break
-        alpha_next = float(reduced.alpha_after(alpha, 1e4, current, PAPER))
+        alpha_next = float(reduced.alpha_after(alpha, th0, current, PAPER))
         if alpha_next <= a_fail:
             mean_s -= (
-                c0 / g * (1.0 - float(reduced.smooth_time(alpha, a_fail, current, PAPER)) / 1e4)
+                c0 / g * (1.0 - float(reduced.smooth_time(alpha, a_fail, current, PAPER)) / th0)
             )
             break
         alpha = alpha_next

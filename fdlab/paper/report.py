@@ -100,7 +100,7 @@ def monte_carlo_figure(
 
     The numbers are ``{"failure_time_h": {mean, std, p5, p50, p95, runs}, "failed_runs",
     "reference_failure_time_h", "reference_inside_5_95"}``; the full model is used (the
-    reduced model is validated against it in :mod:`fdlab.reduced`).
+    reduced model is validated against it in :mod:`fdlab.fleet.reduced`).
     """
     from ..plots.montecarlo import fan_figure
     from . import montecarlo as mcpaper

@@ -1,6 +1,6 @@
 """Figures of the notebook series beyond the paper's own (those are in :mod:`.paper`).
 
-Each function takes results or numbers from :mod:`fdlab.paper` / :mod:`fdlab.course` and
+Each function takes results or numbers from :mod:`fdlab.paper` / :mod:`fdlab.analysis` and
 returns a matplotlib ``Figure`` (no pyplot state, no ``show``).
 """
 

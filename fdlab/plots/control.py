@@ -1,4 +1,4 @@
-"""Figures of the reliability-adaptive speed loop (fdlab.controller, fdlab.closedloop)."""
+"""Figures of the reliability-adaptive speed loop (fdlab.loop)."""
 
 from __future__ import annotations
 

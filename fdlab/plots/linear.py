@@ -1,6 +1,6 @@
 """Figures of the linear analysis (notebook 04): poles, Bode, linear vs nonlinear, observability.
 
-Each function takes results of :mod:`fdlab.linear` / :mod:`fdlab.observability` and returns
+Each function takes results of :mod:`fdlab.linear` / :mod:`fdlab.linear.observability` and returns
 a matplotlib ``Figure`` (object API, no pyplot state). Bode plots are drawn by
 python-control's own :func:`control.bode_plot` into our axes.
 """
@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..params import alpha_from_dbar, dbar_from_alpha
 from .core import new_figure
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -40,7 +41,8 @@ _TITLES = {"omega_wheel": "I → ω2", "v2": "I → v2", "slip_speed": "I → Δ
 
 def _alpha_axis(ax, alpha0: float) -> None:
     sec = ax.secondary_xaxis(
-        "top", functions=(lambda d: alpha0 * (1 - d), lambda a: 1 - a / alpha0)
+        "top",
+        functions=(lambda d: alpha_from_dbar(d, alpha0), lambda a: dbar_from_alpha(a, alpha0)),
     )
     sec.set_xlabel("α [N·s/m]")
 

@@ -15,9 +15,6 @@ from .montecarlo import (
     load,
 )
 from .rul import (
-    USAGES,
-    Usage,
-    FIG10_USAGE,
     RULPrediction,
     predict_rul,
     rul_samples,
@@ -58,9 +55,6 @@ __all__ = [
     "run_seed",
     "run_study",
     "load",
-    "USAGES",
-    "Usage",
-    "FIG10_USAGE",
     "RULPrediction",
     "predict_rul",
     "rul_samples",

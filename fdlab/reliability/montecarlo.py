@@ -12,10 +12,10 @@ local ``ProcessPoolExecutor`` over the cores, or anything the caller passes, e.g
 (bad draw, solver error, non-finite state) is recorded with its seed and reason; the
 others go on. A chunk whose task dies as a whole records all its runs as errors.
 
-Models. ``"full"``: the full model integrated by :mod:`fdlab.lockstep` (exact
+Models. ``"full"``: the full model integrated by :mod:`fdlab.fleet.lives` (exact
 exponential steps, vectorised over the chunk; schedules it cannot handle go through
-:func:`fdlab.simulate.simulate`); ``"ivp"``: :func:`fdlab.simulate.simulate` for every
-run (the reference); ``"reduced"``: the two-time-scale model of :mod:`fdlab.reduced`.
+:func:`fdlab.simulate`); ``"ivp"``: :func:`fdlab.simulate` for every
+run (the reference); ``"reduced"``: the two-time-scale model of :mod:`fdlab.fleet.reduced`.
 """
 
 from __future__ import annotations
@@ -268,7 +268,7 @@ def run_study(
 
     Parameters
     ----------
-    study : fdlab.sampling.Study
+    study : fdlab.reliability.Study
         What varies from unit to unit.
     runs : int
         Number of lives, ≥ 1.

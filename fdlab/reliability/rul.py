@@ -2,12 +2,12 @@
 
 **Propagation.** From the filter's estimate at time t (α̂ or D̂ and its variance) the RUL
 is a distribution: samples of the state (and of the wear law, when it is unknown) are
-propagated through the two-time-scale reduced model of :mod:`fdlab.reduced` under an
-assumed future usage (:class:`Usage`: a step, the Fig. 10 square, or the stochastic square
-of Section 2.4) until D̄ = 0.99. Each smooth stage uses the closed-form quasi-steady flow
-(:func:`fdlab.reduced.alpha_after`, :func:`fdlab.reduced.smooth_time`), each stop + rest +
-restart the tabulated sharp-stage increment
-(:meth:`fdlab.reduced.SharpStageTable.cycle_increment`). The wear slope m only scales time
+propagated through the two-time-scale reduced model of :mod:`fdlab.fleet.reduced` under
+an assumed future usage (a :class:`fdlab.inputs.CycleSource`, e.g. :func:`fdlab.inputs.usage`:
+a step, the Fig. 10 square or the stochastic square of Section 2.4) until D̄ = 0.99. Each
+smooth stage uses the closed-form quasi-steady flow (:func:`fdlab.fleet.alpha_after`,
+:func:`fdlab.fleet.smooth_time`), each stop + rest + restart the tabulated sharp-stage
+increment (:meth:`fdlab.fleet.SharpStageTable.cycle_increment`). The wear slope m only scales time
 in the quasi-steady flow (``dΦ/dt = m·c·K²``), so different m per sample are handled by
 scaling durations. Point estimate: the median; interval: the 5–95 % quantiles.
 
@@ -18,7 +18,6 @@ prior = the population's internal distribution ``b ~ N(10, 1²)``, ``m ~ N(0.01,
 and, after each start-up, the measurement ``α̂ = b − m·c·Êc`` (eq. 15 with D = c·Ec,
 eq. 13), where Êc is the contact energy integrated along the filter's own estimates
 (:func:`contact_energy`).
-
 
 The prognostic metrics are in :mod:`fdlab.reliability.metrics`.
 """
@@ -32,14 +31,11 @@ import numpy as np
 from filterpy.kalman import KalmanFilter
 from numpy.typing import ArrayLike, NDArray
 
-from .._choices import USAGES
 from ..fleet import reduced
+from ..inputs import FIG10, CycleSource, ExponentialSquare
 from ..params import PAPER, DriveParams
 
 __all__ = [
-    "USAGES",
-    "Usage",
-    "FIG10_USAGE",
     "RULPrediction",
     "predict_rul",
     "rul_samples",
@@ -48,50 +44,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class Usage:
-    """Assumed future usage.
-
-    Parameters
-    ----------
-    kind : {"step", "square", "stochastic"}
-        Constant current; Fig. 10's square (``t_high``, ``t_low``); or Section 2.4's
-        square with ``th ~ Exp(t_high)``, ``tl ~ Exp(t_low)`` drawn per cycle (the same law
-        as :class:`fdlab.sampling.RandomSquare`).
-    amplitude : float
-        Current while on [A].
-    t_high, t_low : float
-        On and off durations, or their means for ``"stochastic"`` [s].
-    """
-
-    kind: str = "square"
-    amplitude: float = 20.0
-    t_high: float = 10000.0
-    t_low: float = 10.0
-
-    def __post_init__(self) -> None:
-        if self.kind not in USAGES:
-            raise ValueError(f"usage kind must be one of {USAGES}, got {self.kind!r}")
-        for name in ("amplitude", "t_high", "t_low"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"{name} must be finite and > 0, got {v!r}")
-
-    def cycles(self, n: int, k: int, rng: np.random.Generator | None) -> tuple[Array, Array]:
-        """On and off durations (n, k) of the next k cycles for n samples [s]."""
-        if self.kind == "step":
-            return np.full((n, k), np.inf), np.zeros((n, k))
-        if self.kind == "square":
-            return np.full((n, k), self.t_high), np.full((n, k), self.t_low)
-        if rng is None:
-            raise ValueError("rng is required for the stochastic usage")
-        return rng.exponential(self.t_high, (n, k)), rng.exponential(self.t_low, (n, k))
-
-
-FIG10_USAGE = Usage()
-"""Fig. 10's square: 20 A, on 10000 s, off 10 s."""
 
 
 @dataclass(frozen=True)
@@ -128,7 +80,7 @@ def rul_samples(
     alpha: ArrayLike,
     b: ArrayLike,
     m: ArrayLike,
-    usage: Usage = FIG10_USAGE,
+    usage: CycleSource = FIG10,
     params: DriveParams = PAPER,
     on_remaining: float | None = None,
     rng: np.random.Generator | None = None,
@@ -141,7 +93,8 @@ def rul_samples(
     ----------
     alpha, b, m : array_like (n,)
         Current α [N·s/m] and the linear law's b [N·s/m] and m of each sample.
-    usage : Usage
+    usage : CycleSource
+        Assumed future usage (:func:`fdlab.inputs.usage`; default :data:`~fdlab.inputs.FIG10`).
     params : DriveParams
         Drive fields (B1 … c) of the reduced model.
     on_remaining : float, optional
@@ -169,19 +122,21 @@ def rul_samples(
     ttf = np.full(n, np.inf)
     done = a <= a_fail
     ttf[done] = 0.0
-    table = reduced.sharp_stage_table(params, current) if usage.kind != "step" else None
+    constant = math.isinf(usage.mean_period)  # one on phase that never ends
+    table = None if constant else reduced.sharp_stage_table(params, current)
+    memoryless = isinstance(usage, ExponentialSquare)  # exponential on-times
     block = 64
     th = tl = np.zeros((n, 0))
     k = 0
     first = True
     while not done.all():
         if k >= th.shape[1]:
-            h, low = usage.cycles(n, block, rng)
+            h, low = usage.cycles(k, k + block, rng, units=n)
             th, tl = np.hstack([th, h]), np.hstack([tl, low])
         live = ~done
         on = th[:, k].copy()
-        if first and on_remaining is not None and usage.kind != "stochastic":
-            on[:] = on_remaining  # (stochastic: the exponential on-time is memoryless)
+        if first and on_remaining is not None and not (constant or memoryless):
+            on[:] = on_remaining
         first = False
         aa = a[live]
         t_fail = reduced.smooth_time(aa, a_fail[live], current, p_ref) / scale[live]
@@ -193,7 +148,7 @@ def rul_samples(
         if go.size:
             a[go] = reduced.alpha_after(a[go], on[go] * scale[go], current, p_ref)
             t[go] += on[go] + tl[go, k]
-            assert table is not None  # the step usage always fails in its single on-stage
+            assert table is not None  # a constant current always fails in its single on-stage
             inc = table.cycle_increment(a[go], np.maximum(tl[go, k], 1e-3))
             a[go] = a[go] - m[go] * inc
             fail_now = a[go] <= a_fail[go]
@@ -210,7 +165,7 @@ def predict_rul(
     alpha: ArrayLike,
     b: ArrayLike,
     m: ArrayLike,
-    usage: Usage = FIG10_USAGE,
+    usage: CycleSource = FIG10,
     params: DriveParams = PAPER,
     on_remaining: float | None = None,
     rng: np.random.Generator | None = None,
@@ -244,7 +199,7 @@ def contact_energy(
     from the filter's speeds. Over a longer (coasting) interval the model is run from the
     filter's state at its start: eq. 14 integrated with the law ``α = α̂ − m·D`` (``m``:
     the nominal slope of ``params``; it only bends α within the interval) by
-    :func:`fdlab.discrete.propagate`. This matters after a switch-off: the wheel runs
+    :func:`fdlab.estimation.propagate`. This matters after a switch-off: the wheel runs
     down for tens of seconds with the roller stopped, dissipating its kinetic energy in
     the contact (≈ 2 J per 10 s rest that a 0.5 s full-rate window does not see), and in
     the smooth stage, where the estimated speeds are too noisy to square (0.1 rad/s on

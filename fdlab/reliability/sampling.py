@@ -62,7 +62,9 @@ def _as_seedseq(seed: int | np.random.SeedSequence) -> np.random.SeedSequence:
 class RandomSquare:
     """Square current with th, tl drawn afresh for every cycle (external randomness).
 
-    Satisfies :class:`fdlab.inputs.Schedule`. Cycle ``k`` is on for ``th_k`` then off for
+    One seeded realisation of :class:`fdlab.inputs.ExponentialSquare`: a
+    :class:`fdlab.inputs.Schedule` and a :class:`fdlab.inputs.CycleSource`. Cycle ``k`` is
+    on for ``th_k`` then off for
     ``tl_k``; cycles come in blocks of ``block``, block ``j`` drawn from its own
     ``SeedSequence(entropy, spawn_key + (j,))``, so the schedule is unbounded, generated
     lazily and deterministic: the same seed gives the same cycles in any order of access.
@@ -127,14 +129,28 @@ class RandomSquare:
                 return
             self._ensure((len(self._blocks) + 1) * self.block)
 
-    def cycles(self, k0: int, k1: int) -> tuple[Array, Array]:
-        """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1``."""
+    @property
+    def mean_period(self) -> float:
+        """Mean on + off duration of a cycle [s]."""
+        return self.mean_high + self.mean_low
+
+    def cycles(
+        self, k0: int, k1: int, rng: np.random.Generator | None = None, units: int | None = None
+    ) -> tuple[Array, Array]:
+        """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1``.
+
+        The :class:`fdlab.inputs.CycleSource` signature. The cycles come from this
+        realisation's own seed (``rng`` is not used); with ``units`` the same cycles are
+        repeated on ``units`` rows.
+        """
         if not 0 <= k0 <= k1:
             raise ValueError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
         self._ensure(k1)
-        th = np.concatenate([b[1] for b in self._blocks])
-        tl = np.concatenate([b[2] for b in self._blocks])
-        return th[k0:k1].copy(), tl[k0:k1].copy()
+        th = np.concatenate([b[1] for b in self._blocks])[k0:k1].copy()
+        tl = np.concatenate([b[2] for b in self._blocks])[k0:k1].copy()
+        if units is not None:
+            th, tl = (np.broadcast_to(x, (int(units), x.size)).copy() for x in (th, tl))
+        return th, tl
 
     def _arrays(self) -> tuple[Array, Array]:
         starts = np.concatenate([b[0] for b in self._blocks])
@@ -261,8 +277,8 @@ class Study:
         return self.mode in ("external", "both")
 
     def fixed_schedule(self) -> Schedule:
-        """The deterministic schedule (Fig. 10's square unless given)."""
-        return self.schedule if self.schedule is not None else inputs.square(20.0, 10000.0, 10.0)
+        """The deterministic schedule (:data:`fdlab.inputs.FIG10` unless given)."""
+        return self.schedule if self.schedule is not None else inputs.FIG10
 
     def draw_values(self, rng: np.random.Generator) -> dict[str, float]:
         """Draw every random parameter once, applying the non-positive policy."""

@@ -24,7 +24,7 @@ Array = NDArray[np.float64]
 
 
 def failure_times_h(result_or_times: object) -> Array:
-    """Failure times [h] of a :class:`~fdlab.montecarlo.MonteCarloResult` or an array [h]."""
+    """Failure times [h] of a :class:`~fdlab.reliability.MonteCarloResult` or an array [h]."""
     if hasattr(result_or_times, "failure_time_h"):
         x = np.asarray(result_or_times.failure_time_h, dtype=float)
     else:

@@ -7,12 +7,12 @@ Scenarios (:data:`SCENARIOS`):
     the filter tracks ``(ω1, ω2, D)`` and the RUL samples are drawn from ``N(D̂, P_DD)``.
 ``internal``
     A unit drawn from the internal randomness (``m ~ N(0.01, 0.001²)``, ``b ~ N(10, 1²)``,
-    :func:`fdlab.sampling.paper_study`) whose m and b the estimator does not know: the
-    filter tracks ``(ω1, ω2, α)`` and :class:`fdlab.prognosis.WearLawEstimator` learns
+    :func:`fdlab.reliability.paper_study`) whose m and b the estimator does not know: the
+    filter tracks ``(ω1, ω2, α)`` and :class:`fdlab.reliability.WearLawEstimator` learns
     (b, m) from α̂ against the estimated contact energy after every start-up.
 
 One prediction is made at the end of every start-up window (once per duty cycle), with the
-future usage assumed to be the same square (or another :class:`~fdlab.prognosis.Usage`).
+future usage assumed to be the same square (or another :class:`fdlab.inputs.CycleSource`).
 """
 
 from __future__ import annotations
@@ -27,9 +27,10 @@ from .._choices import RUL_SCENARIOS as SCENARIOS
 from ..estimation.filters import FilterConfig
 from ..estimation.life import LIFE, run_life
 from ..estimation.track import TrackResult
+from ..inputs import FIG10, CycleSource, ExponentialSquare
 from ..params import PAPER, DriveParams
 from .metrics import alpha_lambda, prognostic_horizon, relative_accuracy
-from .rul import FIG10_USAGE, RULPrediction, Usage, WearLawEstimator, contact_energy, predict_rul
+from .rul import RULPrediction, WearLawEstimator, contact_energy, predict_rul
 
 __all__ = ["SCENARIOS", "RULStudy", "unit_for", "run_rul"]
 
@@ -91,7 +92,7 @@ def run_rul(
     scenario: str = "internal",
     unit_seed: int = 0,
     kind: str = "ekf",
-    usage: Usage = FIG10_USAGE,
+    usage: CycleSource = FIG10,
     n_samples: int = 400,
     seed: int | None = None,
 ) -> RULStudy:
@@ -118,11 +119,14 @@ def run_rul(
     law = WearLawEstimator(c=PAPER.c)
     preds: list[RULPrediction] = []
     laws: list[tuple[float, float, float, float]] = []
-    th = usage.t_high
+    random_law = isinstance(usage, ExponentialSquare)  # on-times memoryless: no remainder
     for j, k in enumerate(track.startup_ends):
         t_k = float(track.t[k])
         t_on = float(track.switch_on_times[j]) if j < track.switch_on_times.size else t_k
-        remaining = max(t_on + th - t_k, 0.0)
+        remaining = None
+        if not random_law:  # what is left of the assumed usage's current on phase
+            th = float(usage.cycles(j, j + 1)[0][0])
+            remaining = max(t_on + th - t_k, 0.0)
         if known:
             d = rng.normal(track.x[k, 2], np.sqrt(track.P[k, 2, 2]), n_samples)
             b = np.full(n_samples, PAPER.wear.b)

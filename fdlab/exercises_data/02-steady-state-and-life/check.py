@@ -14,7 +14,7 @@ from fdlab.simulation import simulate
 FORBIDDEN = (
     "fdlab.model.steady_state",
     "fdlab.analysis.quasi_steady_life",
-    "fdlab.analysis.quasi_steady_rate",
+    "fdlab.model.quasi_steady_wear_rate",
 )
 N = 10
 
