@@ -1,4 +1,4 @@
-"""Tests of the Monte Carlo runner and of the lockstep full-model integrator."""
+"""Tests of the Monte Carlo runner and of the vectorised full-model integrator."""
 
 from concurrent.futures import ThreadPoolExecutor
 

@@ -1,4 +1,4 @@
-"""Tests of fdlab.mcstats against distributions with known answers."""
+"""Tests of fdlab.reliability.stats against distributions with known answers."""
 
 import numpy as np
 import pytest

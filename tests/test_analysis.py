@@ -1,4 +1,4 @@
-"""Physics checks of the notebook-series studies in :mod:`fdlab.course`."""
+"""Physics checks of the studies in :mod:`fdlab.analysis`."""
 
 from __future__ import annotations
 
