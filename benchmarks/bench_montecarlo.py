@@ -69,8 +69,10 @@ def main() -> None:
     ref = np.array([simulate(s, p, rtol=1e-11, atol=1e-11).failure_time for p, s in units])
     lock = lockstep.full_lives([u[0] for u in units], [u[1] for u in units])[0]
     base = np.array([plain_lsoda_life(s, p) for p, s in units])
-    print(f"max |rel. error| vs rtol=1e-11 reference: lockstep {np.max(np.abs(lock/ref-1)):.2e}, "
-          f"baseline LSODA rtol={BASE_RTOL:g} {np.max(np.abs(base/ref-1)):.2e}")
+    print(
+        f"max |rel. error| vs rtol=1e-11 reference: lockstep {np.max(np.abs(lock / ref - 1)):.2e}, "
+        f"baseline LSODA rtol={BASE_RTOL:g} {np.max(np.abs(base / ref - 1)):.2e}"
+    )
 
     t0 = time.perf_counter()
     full = run_study(study, args.runs, args.seed)
@@ -81,8 +83,10 @@ def main() -> None:
     t_base = time.perf_counter() - t0
     print(f"{args.runs} full-model lives (run_study, {os.cpu_count()} workers): {t_full:.2f} s")
     print(f"{args.runs} plain solve_ivp(LSODA) lives, sequential:     {t_base:.2f} s")
-    print(f"ratio full/baseline: {t_full / t_base:.4f} (target <= 0.25); max |rel. diff| "
-          f"of failure times: {np.max(np.abs(full.failure_time / base_ft - 1)):.2e}")
+    print(
+        f"ratio full/baseline: {t_full / t_base:.4f} (target <= 0.25); max |rel. diff| "
+        f"of failure times: {np.max(np.abs(full.failure_time / base_ft - 1)):.2e}"
+    )
 
     t0 = time.perf_counter()
     red = run_study(study, args.fleet, args.seed, model="reduced", jobs=1)
@@ -92,11 +96,15 @@ def main() -> None:
     t_fullf = time.perf_counter() - t0
     m_red, m_full = red.failure_time_h.mean(), fullf.failure_time_h.mean()
     err = np.abs(red.failure_time / fullf.failure_time - 1)
-    print(f"{args.fleet} reduced lives: {t_red:.2f} s (target <= 20 s, incl. the one-off "
-          f"sharp-stage table); same units, full model: {t_fullf:.2f} s")
-    print(f"mean failure time: reduced {m_red:.3f} h, full {m_full:.3f} h, "
-          f"rel. diff {m_red / m_full - 1:+.2e} (target within 1%); per-unit max |rel. diff| "
-          f"{err.max():.2e}, p99 {np.percentile(err, 99):.2e}")
+    print(
+        f"{args.fleet} reduced lives: {t_red:.2f} s (target <= 20 s, incl. the one-off "
+        f"sharp-stage table); same units, full model: {t_fullf:.2f} s"
+    )
+    print(
+        f"mean failure time: reduced {m_red:.3f} h, full {m_full:.3f} h, "
+        f"rel. diff {m_red / m_full - 1:+.2e} (target within 1%); per-unit max |rel. diff| "
+        f"{err.max():.2e}, p99 {np.percentile(err, 99):.2e}"
+    )
 
 
 if __name__ == "__main__":

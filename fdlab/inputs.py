@@ -50,7 +50,6 @@ __all__ = [
 Array = NDArray[np.float64]
 
 
-
 def check_current(name: str, value: float) -> float:
     """Return ``value`` if it is a finite current ≥ 0 [A], else raise ValueError."""
     try:
@@ -257,7 +256,6 @@ def from_arrays(
     return PiecewiseSchedule(
         np.asarray(times, dtype=float), np.asarray(values, dtype=float), interpolation, period
     )
-
 
 
 # --- usage: on/off duty cycles as cycle sources ---------------------------------------

@@ -1,4 +1,4 @@
-"""The code base stays lint-clean (ruff, configured in pyproject.toml)."""
+"""The code base stays lint-clean and formatted (ruff, configured in pyproject.toml)."""
 
 import importlib.util
 import subprocess
@@ -30,3 +30,24 @@ def test_ruff_check_is_clean():
         text=True,
     )
     assert proc.returncode == 0, proc.stdout[-3000:]
+
+
+@pytest.mark.skipif(importlib.util.find_spec("ruff") is None, reason="ruff is not installed")
+def test_ruff_format_is_clean():
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ruff",
+            "format",
+            "--check",
+            "fdlab",
+            "tests",
+            "benchmarks",
+            "exercises",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]

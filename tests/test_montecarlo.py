@@ -42,8 +42,9 @@ def test_serial_and_parallel_give_identical_failure_times():
     for k in serial.params:
         np.testing.assert_array_equal(serial.params[k], parallel.params[k])
     # chunking only regroups elementwise arithmetic
-    np.testing.assert_allclose(run_study(st, 12, 5, jobs=1, chunk_size=12).failure_time,
-                               serial.failure_time, rtol=1e-12)
+    np.testing.assert_allclose(
+        run_study(st, 12, 5, jobs=1, chunk_size=12).failure_time, serial.failure_time, rtol=1e-12
+    )
 
 
 def test_a_run_that_raises_in_a_worker_is_reported_and_others_finish():
@@ -91,17 +92,20 @@ def test_bad_input():
     with pytest.raises(ValueError, match="seed"):
         run_study(paper_study("internal"), 2, -1)
     with pytest.raises(ValueError, match="J2"):
-        run_study(Study("fixed", distributions={"J2": stats.norm(0.2, 0.01)}), 2, 1,
-                  model="reduced")
+        run_study(
+            Study("fixed", distributions={"J2": stats.norm(0.2, 0.01)}), 2, 1, model="reduced"
+        )
 
 
 def test_dask_local_cluster():
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
-        res = run_study(paper_study("external"), 4, 9, executor=client.get_executor(),
-                        chunk_size=2)
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        res = run_study(paper_study("external"), 4, 9, executor=client.get_executor(), chunk_size=2)
     ref = run_study(paper_study("external"), 4, 9, jobs=1, chunk_size=2)
     np.testing.assert_array_equal(res.failure_time, ref.failure_time)
 
@@ -111,8 +115,25 @@ def test_cli_json_has_the_keys_and_no_progress_bar(capsys, tmp_path):
 
     from fdlab.cli import main
 
-    assert main(["mc", "--mode", "external", "--runs", "6", "--seed", "1", "--jobs", "1",
-                 "--json", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "mc",
+                "--mode",
+                "external",
+                "--runs",
+                "6",
+                "--seed",
+                "1",
+                "--jobs",
+                "1",
+                "--json",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     captured = capsys.readouterr()
     data = json.loads(captured.out)
     assert captured.err == ""  # no tqdm bar in --json mode
@@ -126,8 +147,13 @@ def test_cli_json_has_the_keys_and_no_progress_bar(capsys, tmp_path):
 
 @pytest.mark.parametrize(
     ("args", "word"),
-    [(["--mode", "random"], "--mode"), (["--runs", "0"], "--runs"), (["--model", "x"], "--model"),
-     (["--seed", "-2"], "--seed"), (["--jobs", "0"], "--jobs")],
+    [
+        (["--mode", "random"], "--mode"),
+        (["--runs", "0"], "--runs"),
+        (["--model", "x"], "--model"),
+        (["--seed", "-2"], "--seed"),
+        (["--jobs", "0"], "--jobs"),
+    ],
 )
 def test_cli_bad_input_exits_2(args, word, capsys):
     from fdlab.cli import main

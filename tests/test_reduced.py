@@ -23,8 +23,9 @@ def test_closed_form_time_matches_quadrature_of_the_rate():
     from scipy.integrate import quad
 
     a_hi, a_lo = 9.0, 2.0
-    t_quad = quad(lambda a: 1.0 / (PAPER.wear.m * quasi_steady_wear_rate(20.0, a, PAPER)),
-                  a_lo, a_hi)[0]
+    t_quad = quad(
+        lambda a: 1.0 / (PAPER.wear.m * quasi_steady_wear_rate(20.0, a, PAPER)), a_lo, a_hi
+    )[0]
     assert reduced.smooth_time(a_hi, a_lo, 20.0, PAPER) == pytest.approx(t_quad, rel=1e-9)
     assert reduced.alpha_after(a_hi, t_quad, 20.0, PAPER) == pytest.approx(a_lo, rel=1e-9)
 

@@ -9,8 +9,14 @@ from fdlab.reliability import stats as mcstats
 def test_summary_of_a_known_sample():
     x = np.arange(1.0, 102.0)  # 1..101
     s = mcstats.summary(x)
-    assert s == {"mean": 51.0, "std": pytest.approx(np.sqrt(101 * 102 / 12)), "p5": 6.0,
-                 "p50": 51.0, "p95": 96.0, "runs": 101}
+    assert s == {
+        "mean": 51.0,
+        "std": pytest.approx(np.sqrt(101 * 102 / 12)),
+        "p5": 6.0,
+        "p50": 51.0,
+        "p95": 96.0,
+        "runs": 101,
+    }
 
 
 def test_reliability_band_covers_the_truth():

@@ -9,7 +9,6 @@ from .._choices import MODELS, PAPER_MODES
 HELP = "Monte Carlo lives with random m, b (internal) and/or random usage (external)"
 
 
-
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--mode",

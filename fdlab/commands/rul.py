@@ -11,9 +11,7 @@ HELP = "predict the remaining useful life along a tracked life (α-λ, prognosti
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--scenario", default="internal", choices=RUL_SCENARIOS, help="default internal"
-    )
+    p.add_argument("--scenario", default="internal", choices=RUL_SCENARIOS, help="default internal")
     p.add_argument(
         "--unit-seed",
         default="0",

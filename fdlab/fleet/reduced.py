@@ -55,8 +55,29 @@ __all__ = [
 Array = NDArray[np.float64]
 ALPHA_GRID = np.geomspace(0.05, 20.0, 22)
 """α at which the sharp stage is tabulated [N·s/m] (clamped outside)."""
-REST_GRID = np.array([1e-3, 0.01, 0.02, 0.04, 0.07, 0.12, 0.2, 0.35, 0.6, 1.0, 2.0, 4.0, 7.0,
-                      10.0, 15.0, 25.0, 50.0, 100.0, 1000.0])
+REST_GRID = np.array(
+    [
+        1e-3,
+        0.01,
+        0.02,
+        0.04,
+        0.07,
+        0.12,
+        0.2,
+        0.35,
+        0.6,
+        1.0,
+        2.0,
+        4.0,
+        7.0,
+        10.0,
+        15.0,
+        25.0,
+        50.0,
+        100.0,
+        1000.0,
+    ]
+)
 """Rest times at which the stop + rest + restart increment is tabulated [s]."""
 M_REF = 0.01
 """Wear slope used to tabulate the sharp stage (the increments depend on m only at
@@ -77,8 +98,9 @@ def phi(alpha: ArrayLike, beta: ArrayLike, s: ArrayLike) -> Array:
     return beta * beta * np.log(a) + 2.0 * beta * s * a + 0.5 * s * s * a * a
 
 
-def smooth_time(alpha_a: ArrayLike, alpha_b: ArrayLike, current: ArrayLike,
-                params: DriveParams) -> Array:
+def smooth_time(
+    alpha_a: ArrayLike, alpha_b: ArrayLike, current: ArrayLike, params: DriveParams
+) -> Array:
     """Time [s] the quasi-steady flow takes from α_a down to α_b (linear law, closed form)."""
     beta, s, k = _coeffs(params, current)
     m = params.wear.m
@@ -97,8 +119,9 @@ def _alpha_from_phi(target: Array, start: Array, beta: Array, s: Array) -> Array
     return np.exp(u)
 
 
-def alpha_after(alpha: ArrayLike, duration: ArrayLike, current: ArrayLike,
-                params: DriveParams) -> Array:
+def alpha_after(
+    alpha: ArrayLike, duration: ArrayLike, current: ArrayLike, params: DriveParams
+) -> Array:
     """α after ``duration`` [s] of quasi-steady running at ``current`` from ``alpha``."""
     beta, s, k = _coeffs(params, current)
     a0 = np.asarray(alpha, dtype=float)
@@ -143,15 +166,23 @@ class SharpStageTable:
         fa = (la - ga[i]) / (ga[i + 1] - ga[i])
         fr = (lr - gr[j]) / (gr[j + 1] - gr[j])
         c = self.cycle
-        return ((1 - fa) * (1 - fr) * c[i, j] + fa * (1 - fr) * c[i + 1, j]
-                + (1 - fa) * fr * c[i, j + 1] + fa * fr * c[i + 1, j + 1])
+        return (
+            (1 - fa) * (1 - fr) * c[i, j]
+            + fa * (1 - fr) * c[i + 1, j]
+            + (1 - fa) * fr * c[i, j + 1]
+            + fa * fr * c[i + 1, j + 1]
+        )
 
 
 def _settle_time(alpha: float, current: float, params: DriveParams) -> float:
     a = alpha
     p = params
-    A = np.array([[-(p.B1 + a * p.r1**2) / p.J1, a * p.r1 * p.r2 / p.J1],
-                  [a * p.r1 * p.r2 / p.J2, -(p.B2 + a * p.r2**2) / p.J2]])
+    A = np.array(
+        [
+            [-(p.B1 + a * p.r1**2) / p.J1, a * p.r1 * p.r2 / p.J1],
+            [a * p.r1 * p.r2 / p.J2, -(p.B2 + a * p.r2**2) / p.J2],
+        ]
+    )
     slow = float(np.max(np.linalg.eigvals(A).real))
     # long enough for the boundary layer to die out, short enough that α is not worn away
     halving = float(smooth_time(alpha, 0.5 * alpha, current, params))
@@ -173,9 +204,12 @@ def _shift(alpha: float, d_end: float, t_settle: float, current: float, p: Drive
     return (alpha - float(a)) / M_REF
 
 
-def sharp_stage_table(params: DriveParams = PAPER, current: float = 20.0,
-                      alphas: ArrayLike = ALPHA_GRID,
-                      rests: ArrayLike = REST_GRID) -> SharpStageTable:
+def sharp_stage_table(
+    params: DriveParams = PAPER,
+    current: float = 20.0,
+    alphas: ArrayLike = ALPHA_GRID,
+    rests: ArrayLike = REST_GRID,
+) -> SharpStageTable:
     """Tabulate the sharp-stage increments with the full model (cached per drive).
 
     All cases run as one vectorised full-model integration (:func:`fdlab.fleet.full_lives`,
@@ -204,15 +238,22 @@ def _table(key: tuple, current: float, alphas: tuple, rests: tuple) -> SharpStag
             horizon.append(tl + ts)
             settle.append(ts)
     end: dict[str, Array] = {}
-    lockstep.full_lives(units, [on_forever] * len(units), threshold=1.0 - 1e-12,
-                   horizon=np.array(horizon), initial_state=np.array(x0),
-                   first_off=np.array(off), final_state=end)
-    shifts = np.array([
-        _shift(p.wear.b, d, ts, current, p)
-        for p, d, ts in zip(units, end["deterioration"], settle, strict=True)
-    ]).reshape(len(alphas), len(rests) + 1)
-    return SharpStageTable(current, np.array(alphas), np.array(rests), shifts[:, 0],
-                           shifts[:, 1:])
+    lockstep.full_lives(
+        units,
+        [on_forever] * len(units),
+        threshold=1.0 - 1e-12,
+        horizon=np.array(horizon),
+        initial_state=np.array(x0),
+        first_off=np.array(off),
+        final_state=end,
+    )
+    shifts = np.array(
+        [
+            _shift(p.wear.b, d, ts, current, p)
+            for p, d, ts in zip(units, end["deterioration"], settle, strict=True)
+        ]
+    ).reshape(len(alphas), len(rests) + 1)
+    return SharpStageTable(current, np.array(alphas), np.array(rests), shifts[:, 0], shifts[:, 1:])
 
 
 def reduced_lives(
@@ -243,8 +284,9 @@ def reduced_lives(
         groups.setdefault((tuple(getattr(p, k) for k in DRIVE_FIELDS), src.amplitude), []).append(i)
     for (key, amp), idx in groups.items():
         table = _table(key, amp, tuple(ALPHA_GRID), tuple(REST_GRID))
-        f, d = _group(table, [params[i] for i in idx], [schedules[i] for i in idx],
-                      threshold, horizon, grid)
+        f, d = _group(
+            table, [params[i] for i in idx], [schedules[i] for i in idx], threshold, horizon, grid
+        )
         ft[idx], db[idx] = f, d
     return ft, db
 
@@ -274,8 +316,11 @@ def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001,
         a = active
         th, tl = th_all[a, kc], tl_all[a, kc]
         first = np.isinf(prev_tl[a])
-        inc = np.where(first, table.start_increment(alpha[a]),
-                       table.cycle_increment(alpha[a], np.where(first, 1.0, prev_tl[a])))
+        inc = np.where(
+            first,
+            table.start_increment(alpha[a]),
+            table.cycle_increment(alpha[a], np.where(first, 1.0, prev_tl[a])),
+        )
         # D̄ on the grid during the previous rest: constant (the stop is booked at restart)
         alpha_on = np.maximum(alpha[a] - m[a] * inc, a_fail[a] * 0.5)
         failed_now = alpha_on <= a_fail[a]
@@ -291,8 +336,14 @@ def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001,
         alpha[a] = np.where(fails, a_fail[a], alpha_end)
         t_off_end = t[a] + th + tl
         # D̄ constant during the rest
-        _record_const(db, grid, a[~fails], (t[a] + th)[~fails], t_off_end[~fails],
-                      dbar_from_alpha(alpha[a], b[a])[~fails])
+        _record_const(
+            db,
+            grid,
+            a[~fails],
+            (t[a] + th)[~fails],
+            t_off_end[~fails],
+            dbar_from_alpha(alpha[a], b[a])[~fails],
+        )
         t[a] = t_off_end
         prev_tl[a] = tl
         keep = ~fails & (t[a] < horizon)
@@ -332,5 +383,3 @@ def _ranges(
     starts = np.cumsum(cnt) - cnt
     cols = np.repeat(lo, cnt) + np.arange(rows.size) - np.repeat(starts, cnt)
     return rows, cols
-
-

@@ -468,5 +468,3 @@ def steady_state_slopes(
 
     slope = (ys(i_hi) - ys(i_lo)) / (i_hi - i_lo)
     return dict(zip(MECH_OUTPUT_NAMES, (float(v) for v in slope), strict=True))
-
-

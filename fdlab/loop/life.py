@@ -45,7 +45,6 @@ __all__ = [
 Array = NDArray[np.float64]
 
 
-
 @dataclass(frozen=True)
 class LifeResult:
     """One life of the drive under a usage, open or closed loop.

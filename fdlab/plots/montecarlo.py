@@ -51,13 +51,25 @@ def reliability_figure(rel: Reliability, normal: tuple[float, float] | None = No
     """Empirical R(t) with its confidence band; optionally the fitted normal's 1 − Φ."""
     fig, ax = new_figure(1, 1, figsize=(6.0, 3.2))
     ax.step(rel.t_h, rel.r, where="post", color="C0", label="empirical R(t)")
-    ax.fill_between(rel.t_h, rel.low, rel.high, step="post", color="C0", alpha=0.2,
-                    label=f"{rel.confidence:.0%} band (DKW)")
+    ax.fill_between(
+        rel.t_h,
+        rel.low,
+        rel.high,
+        step="post",
+        color="C0",
+        alpha=0.2,
+        label=f"{rel.confidence:.0%} band (DKW)",
+    )
     if normal is not None:
         from scipy import stats
 
-        ax.plot(rel.t_h, stats.norm.sf(rel.t_h, *normal), color="C3", ls="--",
-                label=f"normal fit μ={normal[0]:.1f} h, σ={normal[1]:.1f} h")
+        ax.plot(
+            rel.t_h,
+            stats.norm.sf(rel.t_h, *normal),
+            color="C3",
+            ls="--",
+            label=f"normal fit μ={normal[0]:.1f} h, σ={normal[1]:.1f} h",
+        )
     ax.set_xlabel("time [h]")
     ax.set_ylabel("R(t) [–]")
     ax.legend(loc="lower left")

@@ -107,8 +107,14 @@ class MonteCarloResult:
 
     def with_reference(self, reference: dict[str, Any]) -> MonteCarloResult:
         return MonteCarloResult(
-            self.failure_time, self.status, self.params, self.grid, self.dbar, self.errors,
-            self.meta, reference,
+            self.failure_time,
+            self.status,
+            self.params,
+            self.grid,
+            self.dbar,
+            self.errors,
+            self.meta,
+            reference,
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
@@ -188,8 +194,11 @@ def _integrate(model: str, units: list, threshold: float, horizon: float, grid: 
     fast = [i for i in range(n) if model == "full" and lockstep.supported(params[i], schedules[i])]
     if fast:
         f, d = lockstep.full_lives(
-            [params[i] for i in fast], [schedules[i] for i in fast],
-            threshold=threshold, horizon=horizon, grid=grid,
+            [params[i] for i in fast],
+            [schedules[i] for i in fast],
+            threshold=threshold,
+            horizon=horizon,
+            grid=grid,
         )
         ft[fast], db[fast] = f, d
     for i in sorted(set(range(n)) - set(fast)):
@@ -198,8 +207,13 @@ def _integrate(model: str, units: list, threshold: float, horizon: float, grid: 
 
 
 def _run_chunk(
-    study: Study, model: str, seed: int, runs: Sequence[int], threshold: float,
-    horizon: float, grid: Array,
+    study: Study,
+    model: str,
+    seed: int,
+    runs: Sequence[int],
+    threshold: float,
+    horizon: float,
+    grid: Array,
 ) -> dict[str, Any]:
     """Draw and integrate the runs ``runs``; every failure is caught and described."""
     names = list(study.all_distributions())
@@ -350,9 +364,21 @@ def run_study(
                     ex.shutdown(wait=True)
     finally:
         bar.close()
-    return _assemble(parts, study, model, int(seed), runs, threshold, horizon, grid, {
-        "wall_s": time.perf_counter() - wall0, "workers": n_workers, "chunk_size": size,
-    })
+    return _assemble(
+        parts,
+        study,
+        model,
+        int(seed),
+        runs,
+        threshold,
+        horizon,
+        grid,
+        {
+            "wall_s": time.perf_counter() - wall0,
+            "workers": n_workers,
+            "chunk_size": size,
+        },
+    )
 
 
 def _dead_chunk(study: Study, runs: list[int], grid: Array, reason: str) -> dict[str, Any]:
@@ -388,7 +414,12 @@ def _assemble(parts, study, model, seed, runs, threshold, horizon, grid, extra):
         status[e["run"]] = "error"
     errors.sort(key=lambda e: e["run"])
     meta = {
-        "mode": study.mode, "model": model, "seed": seed, "runs": runs,
-        "threshold": threshold, "horizon_s": float(horizon), **extra,
+        "mode": study.mode,
+        "model": model,
+        "seed": seed,
+        "runs": runs,
+        "threshold": threshold,
+        "horizon_s": float(horizon),
+        **extra,
     }
     return MonteCarloResult(ft, status, params, grid.copy(), db, tuple(errors), meta)

@@ -292,5 +292,3 @@ class WearLawEstimator:
         s[:, 0] = np.maximum(s[:, 0], 1e-3)
         s[:, 1] = np.maximum(s[:, 1], 1e-6)
         return s[:, 0], s[:, 1]
-
-

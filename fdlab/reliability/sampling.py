@@ -116,8 +116,13 @@ class RandomSquare:
         while len(self._blocks) * self.block < n_cycles:
             j = len(self._blocks)
             th, tl = self._draw_block(j)
-            t0 = 0.0 if j == 0 else float(self._blocks[-1][0][-1] + self._blocks[-1][1][-1]
-                                          + self._blocks[-1][2][-1])
+            t0 = (
+                0.0
+                if j == 0
+                else float(
+                    self._blocks[-1][0][-1] + self._blocks[-1][1][-1] + self._blocks[-1][2][-1]
+                )
+            )
             starts = t0 + np.concatenate(([0.0], np.cumsum(th + tl)[:-1]))
             self._blocks.append((starts, th, tl))
 
@@ -324,8 +329,7 @@ class Study:
 def _children(ss: np.random.SeedSequence) -> list[np.random.SeedSequence]:
     """The first two children of ``ss`` regardless of how many were spawned before."""
     return [
-        np.random.SeedSequence(ss.entropy, spawn_key=tuple(ss.spawn_key) + (i,))
-        for i in range(2)
+        np.random.SeedSequence(ss.entropy, spawn_key=tuple(ss.spawn_key) + (i,)) for i in range(2)
     ]
 
 
