@@ -11,7 +11,7 @@ from fdlab import inputs, loop
 from fdlab.params import PAPER
 
 
-def timed(label: str, fn, repeat: int = 1):  # noqa: ANN001, ANN201
+def timed(label: str, fn, repeat: int = 1):
     best = float("inf")
     out = None
     for _ in range(repeat):

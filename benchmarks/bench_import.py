@@ -1,4 +1,4 @@
-"""Start-up cost of the public face. Run: python benchmarks/bench_import.py
+"""Start-up cost of the public face (run: ``python benchmarks/bench_import.py``).
 
 Measures, each in fresh interpreters (best of ``REPEATS``, interleaved so that machine
 load hits every variant alike):
@@ -30,6 +30,7 @@ OUT = Path(__file__).resolve().parent / "results" / "import.json"
 
 
 def wall(cmd: list[str]) -> float:
+    """Wall time of one process running ``cmd`` [s]."""
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, capture_output=True)
     return time.perf_counter() - t0
@@ -48,6 +49,7 @@ def importtime_us() -> int:
 
 
 def main() -> None:
+    """Measure, check the heavy modules stay unloaded, write the result file."""
     import fdlab
 
     compileall.compile_dir(Path(fdlab.__file__).parent, quiet=1)

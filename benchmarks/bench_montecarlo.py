@@ -33,11 +33,11 @@ BASE_RTOL = 1e-6
 BASE_ATOL = (1e-6, 1e-7, 1e-6)
 
 
-def plain_lsoda_life(schedule, params, rtol=BASE_RTOL, atol=BASE_ATOL, threshold=0.99):  # noqa: ANN001, ANN201
+def plain_lsoda_life(schedule, params, rtol=BASE_RTOL, atol=BASE_ATOL, threshold=0.99):
     """Baseline life: segment-wise solve_ivp(LSODA), event on every segment, no Jacobian."""
     d_fail = threshold * params.d_max
 
-    def event(t, x):  # noqa: ANN001, ANN202
+    def event(_t, x):
         return x[2] - d_fail
 
     event.terminal, event.direction = True, 1.0

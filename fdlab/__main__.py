@@ -1,3 +1,5 @@
+"""``python -m fdlab``: the command line (:mod:`fdlab.cli`)."""
+
 import sys
 
 from .cli import main

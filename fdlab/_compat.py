@@ -103,7 +103,7 @@ SHADOWED = frozenset({"simulate"})
 
 
 def resolve(old_module: str, name: str) -> object:
-    """The new object behind ``old_module.name`` (AttributeError if there is none)."""
+    """Return the new object behind ``old_module.name`` (AttributeError if there is none)."""
     new_module, renamed = TABLE[old_module]
     target = renamed.get(name)
     if target is not None:
@@ -164,7 +164,7 @@ class _Finder:
     """Meta-path finder and loader for the paths in :data:`TABLE`."""
 
     def find_spec(
-        self, fullname: str, path: object = None, target: object = None
+        self, fullname: str, _path: object = None, _target: object = None
     ) -> ModuleSpec | None:
         return ModuleSpec(fullname, self) if fullname in TABLE else None
 
@@ -216,16 +216,20 @@ def course_quasi_steady_rate(
 def reduced_quasi_steady_rate(
     alpha: ArrayLike, current: ArrayLike, params: DriveParams
 ) -> NDArray[np.float64]:
-    """``fdlab.reduced.quasi_steady_rate(α, I, params)``: now
-    ``fdlab.model.quasi_steady_wear_rate(I, α, params)`` (current first)."""
+    """Stand in for ``fdlab.reduced.quasi_steady_rate(α, I, params)``.
+
+    Now ``fdlab.model.quasi_steady_wear_rate(I, α, params)`` (current first).
+    """
     from .model import quasi_steady_wear_rate
 
     return quasi_steady_wear_rate(current, alpha, params)
 
 
 def lockstep_cycle_source(schedule: object) -> tuple[float, CycleSource] | None:
-    """``fdlab.lockstep.cycle_source(s)`` → ``(amplitude, source)``; now
-    ``fdlab.inputs.as_cycle_source(s)``, which returns the source (it has ``amplitude``)."""
+    """Stand in for ``fdlab.lockstep.cycle_source(s)`` → ``(amplitude, source)``.
+
+    Now ``fdlab.inputs.as_cycle_source(s)``, which returns the source (it has ``amplitude``).
+    """
     from .inputs import as_cycle_source
 
     src = as_cycle_source(schedule)

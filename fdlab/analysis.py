@@ -182,7 +182,7 @@ def single_call_failure_time(
     threshold = check_threshold(threshold)
     d_fail = threshold * params.d_max
 
-    def event(t: float, x: Array) -> float:
+    def event(_t: float, x: Array) -> float:
         return x[2] - d_fail
 
     event.terminal = True  # type: ignore[attr-defined]
@@ -191,7 +191,7 @@ def single_call_failure_time(
         (0.0, check_positive("t_end", t_end)),
         [0.0, 0.0, 0.0],
         method=method,
-        jac=lambda t, x: model.jacobian(x, params),
+        jac=lambda _t, x: model.jacobian(x, params),
         rtol=1e-7,
         atol=(1e-6, 1e-7, 1e-6),
         events=event,

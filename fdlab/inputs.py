@@ -163,6 +163,7 @@ class PiecewiseSchedule:
         return float(out) if out.ndim == 0 else out
 
     def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
+        """Knot instants strictly inside ``(t_start, t_stop)``, every period [s]."""
         knots_t, _ = self._knots()
         if self.period is None:
             bp = knots_t
@@ -174,6 +175,7 @@ class PiecewiseSchedule:
         return np.unique(bp[(bp > t_start) & (bp < t_stop)])
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
+        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no knot inside."""
         # Evaluate strictly inside the piece: at the breakpoint itself, round-off in
         # ``t mod period`` can put t_start on the wrong side of a switch.
         width = t_stop - t_start
@@ -191,7 +193,7 @@ class PiecewiseSchedule:
 
 
 def step(amplitude: float, t_on: float = 0.0) -> PiecewiseSchedule:
-    """A current step of ``amplitude`` [A] at ``t_on`` [s] (Figs. 5–9: 20 A at 0 s)."""
+    """Step the current to ``amplitude`` [A] at ``t_on`` [s] (Figs. 5–9: 20 A at 0 s)."""
     amplitude = check_current("amplitude", amplitude)
     if t_on == 0.0:
         return PiecewiseSchedule(np.array([0.0]), np.array([amplitude]))
@@ -252,7 +254,7 @@ def from_arrays(
     interpolation: Interpolation = "previous",
     period: float | None = None,
 ) -> PiecewiseSchedule:
-    """A schedule from arrays of knot times [s] and currents [A]; see PiecewiseSchedule."""
+    """Build a schedule from arrays of knot times [s] and currents [A] (PiecewiseSchedule)."""
     return PiecewiseSchedule(
         np.asarray(times, dtype=float), np.asarray(values, dtype=float), interpolation, period
     )
@@ -338,7 +340,11 @@ class DutyCycle:
         return self.t_high + self.t_low
 
     def cycles(
-        self, k0: int, k1: int, rng: np.random.Generator | None = None, units: int | None = None
+        self,
+        k0: int,
+        k1: int,
+        rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
+        units: int | None = None,
     ) -> tuple[Array, Array]:
         """``(th, tl)`` [s] of cycles ``k0 .. k1-1``: all equal (``rng`` is not used)."""
         _check_cycle_range(k0, k1)
@@ -414,9 +420,11 @@ def usage(
     t_high: float = FIG10.t_high,
     t_low: float = FIG10.t_low,
 ) -> CycleSource:
-    """A usage by name: ``"square"`` (a :class:`DutyCycle`, default :data:`FIG10`),
-    ``"step"`` (constant ``amplitude``) or ``"stochastic"`` (:class:`ExponentialSquare`
-    with means ``t_high``, ``t_low``).
+    """Build a usage by name.
+
+    ``"square"`` is a :class:`DutyCycle` (default :data:`FIG10`), ``"step"`` a constant
+    ``amplitude``, ``"stochastic"`` an :class:`ExponentialSquare` with means ``t_high``,
+    ``t_low``.
 
     Parameters
     ----------

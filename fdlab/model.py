@@ -339,7 +339,7 @@ def make_rhs(
         current = i_start + slope * (t - t_start)
         return [(Km * current - r1 * fc - B1 * w1) / J1, (r2 * fc - B2 * w2) / J2, c * fc * dv]
 
-    def jac(t: float, x: Array) -> Array:
+    def jac(_t: float, x: Array) -> Array:
         w1, w2, d = x
         alpha, da = alpha_and_slope(d)
         dv = r1 * w1 - r2 * w2

@@ -170,7 +170,7 @@ def _check_method(method: str) -> str:
     return method
 
 
-def _solve_segment(f, jac, ta, tb, x, *, event, method, rtol, atol, t_eval):  # noqa: ANN001, ANN202
+def _solve_segment(f, jac, ta, tb, x, *, event, method, rtol, atol, t_eval):
     """One solve_ivp call on a piece with no breakpoint inside; solver failure is an error."""
     sol = solve_ivp(
         f,
@@ -257,7 +257,7 @@ def simulate(
     failure_time = t_start if x0[2] >= d_fail else None
     n_steps = nfev = njev = nlu = n_segments = 0
 
-    def event(t: float, x: Array) -> float:
+    def event(_t: float, x: Array) -> float:
         return x[2] - d_fail
 
     event.terminal = stop_at_failure  # type: ignore[attr-defined]

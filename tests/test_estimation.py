@@ -177,7 +177,7 @@ def _steady_run(kind, n, z_fn, gate=0.9999):
 
 @pytest.mark.parametrize("kind", ["ekf", "ukf"])
 def test_covariance_stays_symmetric_positive_definite_over_a_long_run(kind):
-    est = _steady_run(kind, 3000, lambda k, z: z)
+    est = _steady_run(kind, 3000, lambda _k, z: z)
     assert est.estimate().alpha == pytest.approx(5.0, abs=1.0)
 
 
@@ -186,7 +186,7 @@ def test_outlier_is_gated_and_does_not_derail_the_filter(kind):
     def spike(k, z):
         return z + (np.array([80.0, 5.0]) if k == 500 else 0.0)
 
-    clean = _steady_run(kind, 800, lambda k, z: z)
+    clean = _steady_run(kind, 800, lambda _k, z: z)
     gated = _steady_run(kind, 800, spike)
     assert gated.n_gated >= 1
     assert gated.estimate().alpha == pytest.approx(clean.estimate().alpha, abs=0.05)

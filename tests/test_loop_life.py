@@ -179,7 +179,7 @@ def test_quasi_steady_shortcut_matches_full_sampling(ctrl):
     assert short[2] == pytest.approx(full[2], rel=1e-3)
 
 
-def test_controller_rate_does_not_change_the_soft_start_wear(ctrl):
+def test_controller_rate_does_not_change_the_soft_start_wear():
     v0 = loop.nominal_speed()
     wear = []
     for dt in (0.01, 0.001):

@@ -95,7 +95,7 @@ def test_steady_state_is_where_a_frozen_alpha_simulation_settles():
     alpha = 4.0
     p = PAPER.with_values(b=alpha, m=alpha * 1e-12)  # α frozen
     sol = solve_ivp(
-        lambda t, x: model.rhs(x, 20.0, p),
+        lambda _t, x: model.rhs(x, 20.0, p),
         (0, 60),
         [0, 0, 0],
         method="Radau",

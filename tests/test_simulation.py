@@ -14,7 +14,7 @@ HOUR = 3600.0
 def _augmented(params, current):
     """Drive + energy accumulators, integrated independently of fdlab.simulate."""
 
-    def f(t, y):
+    def f(_t, y):
         w1, w2, d = y[:3]
         dx = model.rhs(y[:3], current, params)
         return np.concatenate(

@@ -48,7 +48,7 @@ class _Hide(importlib.abc.MetaPathFinder):
     def __init__(self, pending: dict) -> None:
         self.pending = pending
 
-    def find_spec(self, name, path, target=None):  # noqa: ANN001, ANN201
+    def find_spec(self, name, path, target=None):
         if name not in self.pending:
             return None
         spec = importlib.machinery.PathFinder.find_spec(name, path)
@@ -56,7 +56,7 @@ class _Hide(importlib.abc.MetaPathFinder):
             return spec
         attrs, run = self.pending.pop(name), spec.loader.exec_module
 
-        def exec_module(module) -> None:  # noqa: ANN001
+        def exec_module(module) -> None:
             run(module)
             for attr in attrs:
                 setattr(module, attr, _stub(f"{name}.{attr}"))

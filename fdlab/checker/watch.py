@@ -45,7 +45,7 @@ class FileWatcher:
                 watcher = self
 
                 class Handler(FileSystemEventHandler):  # type: ignore[misc]
-                    def on_any_event(self, event):  # noqa: ANN001
+                    def on_any_event(self, event):
                         watcher._event.set()
 
                 self._observer = Observer()

@@ -44,7 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="FILE", help="save D̄ over life, open vs closed loop (PNG)")
 
 
-def _policy(spec: str):  # noqa: ANN202 - AdaptivePolicy, imported lazily
+def _policy(spec: str):
     import math
 
     from ..loop.policy import DEFAULT_POLICY, OPEN_LOOP_LIKE, SOFT_ONLY

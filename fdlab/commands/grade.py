@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--out must name a .csv file, got {args.out!r}")
     json_dir = out_csv.with_suffix("")
 
-    def progress(student: str, r) -> None:  # noqa: ANN001
+    def progress(student: str, r) -> None:
         if not args.json:
             print(
                 f"{student:<20} {r.name:<28} {r.status:<8} {r.score:g}/{r.max_score:g}"

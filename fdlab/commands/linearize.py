@@ -26,7 +26,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--bode", metavar="FILE", help="save Bode plots of I→ω2, I→v2, I→Δv (PNG)")
 
 
-def _pairs(values) -> list[list[float]]:  # noqa: ANN001 - complex array
+def _pairs(values) -> list[list[float]]:
     return [[float(v.real), float(v.imag)] for v in values]
 
 

@@ -233,7 +233,7 @@ class _DriveEKF(ExtendedKalmanFilter):
 class _DriveUKF(UnscentedKalmanFilter):
     """filterpy UKF with all sigma points propagated in one vectorised model call."""
 
-    def compute_process_sigmas(self, dt, fx=None, **fx_args):  # noqa: ANN001, ANN201
+    def compute_process_sigmas(self, dt, fx=None, **fx_args):
         sigmas = self.points_fn.sigma_points(self.x, self.P)
         self.sigmas_f = (fx or self.fx)(sigmas, dt, **fx_args)
 
@@ -399,7 +399,7 @@ class DriveEstimator:
         x_prior, P_prior = self.x, self.P
         R = self.R if R is None else np.asarray(R, dtype=float)
         if self.config.kind == "ekf":
-            f.update(z.reshape(2, 1), HJacobian=lambda x: _H, Hx=lambda x: _H @ x, R=R)
+            f.update(z.reshape(2, 1), HJacobian=lambda _x: _H, Hx=lambda x: _H @ x, R=R)
             y = np.asarray(f.y, dtype=float).reshape(2)
         else:
             f.update(z, R=R)

@@ -260,7 +260,7 @@ def propagate(
         return transition(x0, cur, dt, p, formulation), None
     m = 12 if with_jacobian else 3
 
-    def f(t: float, y: Array) -> Array:
+    def f(_t: float, y: Array) -> Array:
         y = y.reshape(n, m)
         x = y[:, :3]
         out = np.empty_like(y)
@@ -269,7 +269,7 @@ def propagate(
             out[:, 3:] = (jacobian(x, p, formulation) @ y[:, 3:].reshape(n, 3, 3)).reshape(n, 9)
         return out.ravel()
 
-    def jac(t: float, y: Array) -> Array:
+    def jac(_t: float, y: Array) -> Array:
         # block-diagonal Newton matrix: J for x and kron(J, I3) for the row-major Φ; the
         # Hessian coupling ∂(JΦ)/∂x is left out (it only slows Newton, not the accuracy)
         y = y.reshape(n, m)

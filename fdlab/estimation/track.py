@@ -92,7 +92,7 @@ class TrackResult:
 
 
 def truth_in_formulation(states: Array, params: DriveParams, formulation: str) -> Array:
-    """True states ``(ω1, ω2, D)`` mapped to the filter's state (third entry α for "unknown")."""
+    """Map true states ``(ω1, ω2, D)`` to the filter's state (third entry α for "unknown")."""
     x = np.array(states, dtype=float, copy=True)
     if formulation == "unknown":
         x[:, 2] = np.asarray(params.alpha(x[:, 2]), dtype=float)
@@ -122,6 +122,7 @@ def assemble_track(
     n_updates: int,
     **extra: object,
 ) -> TrackResult:
+    """Stack what a filter run recorded, sample by sample, into a :class:`TrackResult`."""
     form = est.config.formulation
     x = np.array(xs)
     P = np.array(Ps)

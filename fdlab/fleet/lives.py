@@ -36,7 +36,7 @@ _BLOCK = 64
 
 
 def supported(params: DriveParams, schedule: Schedule) -> bool:
-    """True if :func:`full_lives` can integrate this unit (linear law, on/off usage)."""
+    """Tell whether :func:`full_lives` can integrate this unit (linear law, on/off usage)."""
     return isinstance(params.wear, LinearWear) and as_cycle_source(schedule) is not None
 
 

@@ -110,7 +110,7 @@ class FrozenAlphaPropagator:
         self.ca = p["c"] * alpha
 
     def take(self, index: NDArray[np.intp]) -> FrozenAlphaPropagator:
-        """The propagator of the units ``index`` only."""
+        """Restrict the propagator to the units ``index``."""
         sub = FrozenAlphaPropagator.__new__(FrozenAlphaPropagator)
         for name in _FIELDS:
             setattr(sub, name, getattr(self, name)[index])
@@ -150,7 +150,7 @@ class FrozenAlphaPropagator:
 
 
 def _drive_fields(params: DriveParams) -> dict[str, float]:
-    """The fields of ``params`` a :class:`FrozenAlphaPropagator` reads."""
+    """Pick the fields of ``params`` a :class:`FrozenAlphaPropagator` reads."""
     return {k: float(getattr(params, k)) for k in ("B1", "B2", "J1", "J2", "r1", "r2", "Km", "c")}
 
 
@@ -179,7 +179,7 @@ class ZeroOrderHold:
         self._fields = _drive_fields(params)
 
     def get(self, alpha: float) -> tuple[tuple[float, ...], ...]:
-        """The coefficients at ``alpha`` [N·s/m] (rebuilt if α moved by more than rel_tol)."""
+        """Return the coefficients at ``alpha`` [N·s/m] (rebuilt if α moved > rel_tol)."""
         if not abs(alpha - self.alpha) <= self.rel_tol * max(self.alpha, 1e-12):
             self._build(alpha)
         return self.coeffs

@@ -291,7 +291,7 @@ def reduced_lives(
     return ft, db
 
 
-def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001, ANN202
+def _group(table, params, schedules, threshold, horizon, grid):
     n = len(params)
     p0 = params[0]
     b = np.array([p.wear.b for p in params])
@@ -331,7 +331,7 @@ def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001,
         ft[a[fails]] = t[a][fails] + np.where(failed_now[fails], 0.0, t_fail[fails])
         # grid points inside this on-phase
         t_stop = np.where(fails, ft[a], t[a] + dur)
-        _record(db, grid, a, t[a], t_stop, alpha[a], alpha_on, phi_on, rate[a], b[a], m[a], beta, s)
+        _record(db, grid, a, t[a], t_stop, alpha_on, phi_on, rate[a], b[a], beta, s)
         alpha_end = _alpha_from_phi(phi_on - rate[a] * np.where(fails, 0.0, dur), alpha_on, beta, s)
         alpha[a] = np.where(fails, a_fail[a], alpha_end)
         t_off_end = t[a] + th + tl
@@ -352,7 +352,7 @@ def _group(table, params, schedules, threshold, horizon, grid):  # noqa: ANN001,
     return ft, db
 
 
-def _record(db, grid, a, t0, t1, alpha_before, alpha_on, phi_on, rate, b, m, beta, s):  # noqa: ANN001, ANN202
+def _record(db, grid, a, t0, t1, alpha_on, phi_on, rate, b, beta, s):
     if grid.size == 0:
         return
     lo = np.searchsorted(grid, t0, side="left")
@@ -366,7 +366,7 @@ def _record(db, grid, a, t0, t1, alpha_before, alpha_on, phi_on, rate, b, m, bet
     db[a[rows], cols] = dbar_from_alpha(al, b[rows])
 
 
-def _record_const(db, grid, a, t0, t1, value):  # noqa: ANN001, ANN202
+def _record_const(db, grid, a, t0, t1, value):
     if grid.size == 0 or a.size == 0:
         return
     lo = np.searchsorted(grid, t0, side="right")

@@ -118,10 +118,10 @@ def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.Nonl
     """
     p = params
 
-    def update(t: float, x: Array, u: Array, prm: dict) -> Array:
+    def update(_t: float, x: Array, u: Array, _prm: dict) -> Array:
         return model.rhs(x, u[0], p)
 
-    def output(t: float, x: Array, u: Array, prm: dict) -> Array:
+    def output(_t: float, x: Array, _u: Array, _prm: dict) -> Array:
         return _outputs(x, p, True)
 
     return ct.nlsys(
@@ -148,11 +148,11 @@ def mechanical_system(
     """
     p = params
 
-    def update(t: float, x: Array, u: Array, prm: dict) -> Array:
+    def update(_t: float, x: Array, u: Array, prm: dict) -> Array:
         d = prm.get("deterioration", deterioration)
         return model.rhs((x[0], x[1], d), u[0], p)[:2]
 
-    def output(t: float, x: Array, u: Array, prm: dict) -> Array:
+    def output(_t: float, x: Array, _u: Array, _prm: dict) -> Array:
         return _outputs(x, p, False)
 
     return ct.nlsys(

@@ -85,7 +85,8 @@ class _Totals:
 class StageRecord:
     """Samples of one sharp stage (``record=True``): times [s], ω1, ω2 [rad/s], D [–],
     current held on ``[t_k, t_k+1)`` [A], slew-limited reference and measured v2 [m/s],
-    PI integral [A]."""
+    PI integral [A].
+    """
 
     t: Array
     omega_motor: Array
@@ -327,7 +328,7 @@ def smooth_stage(
         w1, w2 = model.steady_state(i, alpha, p)
         return float(w1), float(w2), i, alpha, v_ref
 
-    def f(t: float, y: Array) -> list[float]:
+    def f(_t: float, y: Array) -> list[float]:
         w1, w2, i, alpha, v_ref = operating(y[0])
         dv = p.r1 * w1 - p.r2 * w2
         dd = c * alpha * dv * dv
@@ -335,7 +336,7 @@ def smooth_stage(
             dd += noise_wear_rate(ctrl, p, alpha, sigma_speed)
         return [dd, p.r2 * w2, p.Km * i * w1, (v_nominal - p.r2 * w2) ** 2, i]
 
-    def event(t: float, y: Array) -> float:
+    def event(_t: float, y: Array) -> float:
         return y[0] - d_fail
 
     event.terminal = True  # type: ignore[attr-defined]

@@ -172,7 +172,8 @@ def square_life(
     **kwargs: Any,
 ) -> SimulationResult:
     """Fig. 10: the square duty cycle (:data:`fdlab.inputs.FIG10`: 20 A, th = 10000 s,
-    tl = 10 s by default) until failure."""
+    tl = 10 s by default) until failure.
+    """
     return simulate(inputs.square(current, t_high, t_low), params, **kwargs)
 
 

@@ -32,7 +32,8 @@ FIGURES = {"internal": "fig12", "external": "fig13"}
 
 def reference_run() -> dict:
     """The fixed-parameter life drawn on top of the fans: Fig. 10's square 20 A,
-    th = 10000 s, tl = 10 s, m = 0.01, b = 10 (≈ 96.5 h)."""
+    th = 10000 s, tl = 10 s, m = 0.01, b = 10 (≈ 96.5 h).
+    """
     res = simulate(FIG10, PAPER, max_points_per_segment=20)
     return {"t": res.t, "dbar": res.dbar, "failure_time": res.failure_time}
 
@@ -49,7 +50,8 @@ def paper_fan_study(
     """Fig. 12 (``mode="internal"``: Fig. 10's square input, m ~ N(0.01, 0.001²),
     b ~ N(10, 1²)) or Fig. 13 (``"external"``: th ~ Exp(10000 s), tl ~ Exp(10 s) per
     cycle, b = 10, m = 0.01); ``"both"`` combines them. The result carries the
-    fixed-parameter run as ``result.reference``."""
+    fixed-parameter run as ``result.reference``.
+    """
     if mode not in ("internal", "external", "both"):
         raise ValueError(f"mode must be 'internal', 'external' or 'both', got {mode!r}")
     res = run_study(

@@ -168,7 +168,7 @@ def load(path: str | os.PathLike[str]) -> MonteCarloResult:
 
 
 # --- work done in the workers -------------------------------------------------------
-def _one_ivp(params, schedule, threshold, horizon, grid):  # noqa: ANN001, ANN202
+def _one_ivp(params, schedule, threshold, horizon, grid):
     from ..simulation import simulate
 
     res = simulate(schedule, params, t_end=horizon, threshold=threshold)
@@ -176,7 +176,7 @@ def _one_ivp(params, schedule, threshold, horizon, grid):  # noqa: ANN001, ANN20
     return (np.nan if res.failure_time is None else res.failure_time), d
 
 
-def _integrate(model: str, units: list, threshold: float, horizon: float, grid: Array):  # noqa: ANN202
+def _integrate(model: str, units: list, threshold: float, horizon: float, grid: Array):
     """Failure times and D̄ on the grid for a list of (params, schedule); may raise."""
     from ..fleet import lives as lockstep
 
@@ -392,7 +392,7 @@ def _dead_chunk(study: Study, runs: list[int], grid: Array, reason: str) -> dict
     }
 
 
-def _assemble(parts, study, model, seed, runs, threshold, horizon, grid, extra):  # noqa: ANN001, ANN202
+def _assemble(parts, study, model, seed, runs, threshold, horizon, grid, extra):
     ft = np.full(runs, np.nan)
     db = np.full((runs, grid.size), np.nan)
     names = [k for k in SETTABLE_FIELDS if k in study.all_distributions()]

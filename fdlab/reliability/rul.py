@@ -287,7 +287,7 @@ class WearLawEstimator:
         return self.kf.P.copy()
 
     def sample(self, n: int, rng: np.random.Generator) -> tuple[Array, Array]:
-        """n samples of (b, m), truncated to positive values."""
+        """N samples of (b, m), truncated to positive values."""
         s = rng.multivariate_normal(self.mean, self.cov, size=n)
         s[:, 0] = np.maximum(s[:, 0], 1e-3)
         s[:, 1] = np.maximum(s[:, 1], 1e-6)

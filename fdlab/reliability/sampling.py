@@ -140,7 +140,11 @@ class RandomSquare:
         return self.mean_high + self.mean_low
 
     def cycles(
-        self, k0: int, k1: int, rng: np.random.Generator | None = None, units: int | None = None
+        self,
+        k0: int,
+        k1: int,
+        rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
+        units: int | None = None,
     ) -> tuple[Array, Array]:
         """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1``.
 
@@ -335,7 +339,8 @@ def _children(ss: np.random.SeedSequence) -> list[np.random.SeedSequence]:
 
 def paper_study(mode: str) -> Study:
     """Study of Fig. 12 (``"internal"``: Fig. 10's square, m, b random), Fig. 13
-    (``"external"``: random th, tl, b = 10, m = 0.01) or ``"both"``."""
+    (``"external"``: random th, tl, b = 10, m = 0.01) or ``"both"``.
+    """
     if mode not in ("internal", "external", "both"):
         raise ValueError(f"mode must be 'internal', 'external' or 'both', got {mode!r}")
     return Study(mode=mode)
