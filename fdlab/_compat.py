@@ -21,9 +21,12 @@ import sys
 import types
 import warnings
 from importlib.machinery import ModuleSpec
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 if TYPE_CHECKING:  # pragma: no cover - annotations only (this module stays stdlib-only)
+    from importlib.abc import Loader
+    from types import FrameType
+
     import numpy as np
     from numpy.typing import ArrayLike, NDArray
 
@@ -147,7 +150,7 @@ def _caller_stacklevel() -> int:
 
     Counts like :func:`warnings.warn`, which skips the import system's own frames.
     """
-    frame = sys._getframe(2)  # the caller of exec_module
+    frame: FrameType | None = sys._getframe(2)  # the caller of exec_module
     level = 2
     while frame is not None:
         name = frame.f_code.co_filename
@@ -166,7 +169,7 @@ class _Finder:
     def find_spec(
         self, fullname: str, _path: object = None, _target: object = None
     ) -> ModuleSpec | None:
-        return ModuleSpec(fullname, self) if fullname in TABLE else None
+        return ModuleSpec(fullname, cast("Loader", self)) if fullname in TABLE else None
 
     def create_module(self, spec: ModuleSpec) -> types.ModuleType:
         new_module, _ = TABLE[spec.name]

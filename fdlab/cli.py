@@ -41,7 +41,7 @@ class OneLineErrorParser(argparse.ArgumentParser):
 
 
 def _available() -> dict[str, object]:
-    mods = {}
+    mods: dict[str, object] = {}
     for name, path in COMMANDS.items():
         try:
             mods[name] = importlib.import_module(path)

@@ -51,3 +51,15 @@ def test_ruff_format_is_clean():
         text=True,
     )
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(importlib.util.find_spec("mypy") is None, reason="mypy is not installed")
+def test_mypy_is_clean():
+    proc = subprocess.run(
+        [sys.executable, "-m", "mypy", "--no-error-summary"],  # files and options: pyproject
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]

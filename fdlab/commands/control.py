@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 from .._choices import CONTROL_SCENARIOS, FEEDBACKS
 from ._common import emit_json, finite_float
@@ -91,6 +92,7 @@ def run(args: argparse.Namespace) -> int:
     seed = int(seed_f)
     policy = _policy(args.derate)
     ctrl = design_pi(crossover=crossover, dt=1.0 / rate)
+    usage: inputs.Schedule
     if args.scenario == "paper-square":
         usage = inputs.FIG10
     else:
@@ -99,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
         usage = random_square(seed)
     ol = open_loop_life(usage)
     ad = closed_loop_life(usage, ctrl, policy, feedback=args.feedback, seed=seed)
-    out = comparison(ol, ad, nominal_speed(20.0))
+    out: dict[str, Any] = comparison(ol, ad, nominal_speed(20.0))
     if args.feedback == "estimated":
         true_run = closed_loop_life(usage, ctrl, policy, feedback="true", seed=seed)
         true_ratio = true_run.life_h / ol.life_h if true_run.life_h and ol.life_h else None

@@ -21,6 +21,7 @@ schedules go through :func:`fdlab.simulate`.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,8 +43,9 @@ def supported(params: DriveParams, schedule: Schedule) -> bool:
 
 def _param_arrays(params: Sequence[DriveParams]) -> dict[str, Array]:
     out = {k: np.array([getattr(p, k) for p in params], dtype=float) for k in DRIVE_FIELDS}
-    out["b"] = np.array([p.wear.b for p in params], dtype=float)
-    out["m"] = np.array([p.wear.m for p in params], dtype=float)
+    laws = [cast(LinearWear, p.wear) for p in params]  # full_lives checked the law
+    out["b"] = np.array([w.b for w in laws], dtype=float)
+    out["m"] = np.array([w.m for w in laws], dtype=float)
     return out
 
 
@@ -125,7 +127,7 @@ def full_lives(
     on = off0 <= 0.0
     k = np.where(on, 0, -1)
     t_end_phase = np.where(on, th[:, 0], off0)
-    horizon = np.broadcast_to(np.asarray(horizon, dtype=float), (n,))
+    horizon_at = np.broadcast_to(np.asarray(horizon, dtype=float), (n,))
     h = np.full(n, h_init)
     failure = np.full(n, np.nan)
     dbar = np.full((n, grid.size), np.nan)
@@ -137,7 +139,7 @@ def full_lives(
         cur = np.where(on[a], amp[a], 0.0)
         t_a, D_a = t[a], D[a]
         left = t_end_phase[a] - t_a
-        hh = np.minimum(np.minimum(h[a], left), horizon[a] - t_a)
+        hh = np.minimum(np.minimum(h[a], left), horizon_at[a] - t_a)
         alpha0 = np.maximum(pa["b"] - pa["m"] * D_a, 0.0)
         p1 = FrozenAlphaPropagator(pa, alpha0, cur, w1[a], w2[a])
         dd1 = p1.deterioration(hh)
@@ -186,7 +188,7 @@ def full_lives(
             t_end_phase[on_units] += th[on_units, k[on_units]]
             on[ie] = ~on[ie]
             h[ie] = h_init
-        done = ~np.isnan(failure[a]) | (t[a] >= horizon[a] * (1 - 1e-15))
+        done = ~np.isnan(failure[a]) | (t[a] >= horizon_at[a] * (1 - 1e-15))
         active = a[~done]
     if final_state is not None:
         final_state.update(t=t, omega_motor=w1, omega_wheel=w2, deterioration=D)

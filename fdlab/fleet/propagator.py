@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -77,7 +78,7 @@ class FrozenAlphaPropagator:
 
     def __init__(
         self,
-        p: Mapping[str, ArrayLike],
+        p: Mapping[str, Any],
         alpha: ArrayLike,
         current: ArrayLike,
         w1: ArrayLike,
@@ -86,6 +87,7 @@ class FrozenAlphaPropagator:
         r1, r2, J1, J2 = p["r1"], p["r2"], p["J1"], p["J2"]
         alpha = np.asarray(alpha, dtype=float)
         current = np.asarray(current, dtype=float)
+        w1, w2 = np.asarray(w1, dtype=float), np.asarray(w2, dtype=float)
         k1 = p["B1"] + alpha * r1 * r1
         k2 = p["B2"] + alpha * r2 * r2
         k12 = alpha * r1 * r2

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import control as ct
 import numpy as np
@@ -227,7 +228,7 @@ class Gramian:
     @property
     def crb(self) -> Array:
         """Cramér–Rao bound ``W⁻¹`` on the covariance of θ̂ (3, 3)."""
-        return np.linalg.inv(self.information)
+        return np.asarray(np.linalg.inv(self.information), dtype=np.float64)
 
     @property
     def sigma_dbar(self) -> float:
@@ -306,18 +307,14 @@ def observability_gramian(
     )
 
 
-def steady_gramian(
-    current: float, dbar: float, params: DriveParams = PAPER, **kw: float
-) -> Gramian:
+def steady_gramian(current: float, dbar: float, params: DriveParams = PAPER, **kw: Any) -> Gramian:
     """:func:`observability_gramian` starting at the quasi-steady point (I, D̄)."""
     return observability_gramian(
         operating_point(current, dbar, params).states, current, params, **kw
     )
 
 
-def startup_gramian(
-    current: float, dbar: float, params: DriveParams = PAPER, **kw: float
-) -> Gramian:
+def startup_gramian(current: float, dbar: float, params: DriveParams = PAPER, **kw: Any) -> Gramian:
     """:func:`observability_gramian` of a start-up: I switched on from rest at D̄."""
     d = params.deterioration_at(check_dbar("dbar", dbar))
     return observability_gramian((0.0, 0.0, d), current, params, **kw)

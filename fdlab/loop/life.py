@@ -237,7 +237,7 @@ def closed_loop_life(
             if fail_t is not None:
                 break
             if feedback == "estimated" and rec is not None:
-                dbar_hat = float(estimator(rec, dbar_hat, rng))  # type: ignore[misc]
+                dbar_hat = float(estimator(rec, dbar_hat, rng))  # type: ignore[misc, arg-type]
             remaining = min(t_on_end, horizon) - state.t
             if remaining > 1e-9:
                 xs = None if feedback == "true" else dbar_hat
