@@ -1,11 +1,13 @@
-"""Computations behind the notebook series (notebooks 01 and 02): no plotting here.
+"""Analyses of the drive around the paper's figures: energy, wear budget, time scales.
 
-The paper's scenarios themselves live in :mod:`fdlab.paper`; this module adds the small
-studies the notebooks teach around them, so that a notebook cell is one line: the energy
-balance of Table 2, the peak contact loss as a function of α and its matched-load
-estimate (Fig. 6), the quasi-steady (slow-manifold) life as a quadrature (MODEL.md, "Two
-time scales"), the split of the wear between sharp and smooth stages of a duty cycle, the
-two time scales themselves and the one-call integration trap the simulator avoids.
+The paper's scenarios themselves live in :mod:`fdlab.paper`; this module holds the small
+studies around them: the energy balance of Table 2 (:func:`energy_balance`), the peak
+contact loss as a function of α and its matched-load estimate (Fig. 6), the quasi-steady
+(slow-manifold) life as a quadrature of the one quasi-steady wear rate
+(:func:`fdlab.model.quasi_steady_wear_rate`), the split of the wear between sharp and
+smooth stages of a duty cycle (:func:`wear_budget`), the two time scales themselves
+(:func:`time_scales`) and the one-call integration trap the simulator avoids. No plotting
+here (the figures are in :mod:`fdlab.plots.analysis`).
 
 SI inside: time [s], speeds [rad/s] or [m/s], power [W], energy [J]; ``*_h`` is hours.
 """
