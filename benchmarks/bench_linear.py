@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from fdlab import linear
-from fdlab import observability as obs
+from fdlab.linear import observability as obs
 
 
 def best_of(fn, repeats: int = 5) -> float:

@@ -143,7 +143,7 @@ def rhs_at_alpha(
     """Eqs. 4, 5 and 14 for a given contact coefficient α, stacked on the last axis.
 
     The one place the drive's equations are written (vectorised): :func:`rhs` supplies
-    α = α(D) clipped to the physical range, the filters (:mod:`fdlab.discrete`) supply the
+    α = α(D) clipped to the physical range, the filters (:mod:`fdlab.estimation.process`) supply the
     unclipped law or α as a state.
 
     Returns
@@ -339,7 +339,7 @@ def make_rhs(
         current = i_start + slope * (t - t_start)
         return [(Km * current - r1 * fc - B1 * w1) / J1, (r2 * fc - B2 * w2) / J2, c * fc * dv]
 
-    def jac(t: float, x: Array) -> Array:
+    def jac(_t: float, x: Array) -> Array:
         w1, w2, d = x
         alpha, da = alpha_and_slope(d)
         dv = r1 * w1 - r2 * w2

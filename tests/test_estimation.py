@@ -1,18 +1,14 @@
 import numpy as np
 import pytest
 
-from fdlab import discrete, inputs, model
-from fdlab.estimation import (
-    DriveEstimator,
-    FilterConfig,
-    check_covariance,
-    direct_alpha,
-    make_prior,
-)
+from fdlab import inputs, model
+from fdlab.estimation import process as discrete
+from fdlab.estimation.baseline import direct_alpha
+from fdlab.estimation.filters import DriveEstimator, FilterConfig, check_covariance, make_prior
+from fdlab.estimation.sensors import DEFAULT_SENSORS, corrupt, sample_times
+from fdlab.estimation.startup import STARTUP, run_startup, startup_truth
 from fdlab.params import PAPER
-from fdlab.sensors import DEFAULT_SENSORS, corrupt, sample_times
-from fdlab.simulate import simulate
-from fdlab.tracking import STARTUP, run_startup, startup_truth
+from fdlab.simulation import simulate
 
 RNG_STATES = np.random.default_rng(0)
 
@@ -181,7 +177,7 @@ def _steady_run(kind, n, z_fn, gate=0.9999):
 
 @pytest.mark.parametrize("kind", ["ekf", "ukf"])
 def test_covariance_stays_symmetric_positive_definite_over_a_long_run(kind):
-    est = _steady_run(kind, 3000, lambda k, z: z)
+    est = _steady_run(kind, 3000, lambda _k, z: z)
     assert est.estimate().alpha == pytest.approx(5.0, abs=1.0)
 
 
@@ -190,7 +186,7 @@ def test_outlier_is_gated_and_does_not_derail_the_filter(kind):
     def spike(k, z):
         return z + (np.array([80.0, 5.0]) if k == 500 else 0.0)
 
-    clean = _steady_run(kind, 800, lambda k, z: z)
+    clean = _steady_run(kind, 800, lambda _k, z: z)
     gated = _steady_run(kind, 800, spike)
     assert gated.n_gated >= 1
     assert gated.estimate().alpha == pytest.approx(clean.estimate().alpha, abs=0.05)
@@ -223,7 +219,7 @@ def test_check_covariance_accepts_a_covariance():
 def test_life_tracking_over_five_duty_cycles(kind):
     from dataclasses import replace
 
-    from fdlab.tracking import LIFE, run_life
+    from fdlab.estimation.life import LIFE, run_life
 
     sc = replace(LIFE, t_end=5 * 10010.0 + 5.0)
     tr = run_life(FilterConfig(kind, "known"), sc, np.random.default_rng(1))

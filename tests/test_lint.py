@@ -1,4 +1,4 @@
-"""The code base stays lint-clean (ruff, configured in pyproject.toml)."""
+"""The code base stays lint-clean and formatted (ruff, configured in pyproject.toml)."""
 
 import importlib.util
 import subprocess
@@ -30,3 +30,36 @@ def test_ruff_check_is_clean():
         text=True,
     )
     assert proc.returncode == 0, proc.stdout[-3000:]
+
+
+@pytest.mark.skipif(importlib.util.find_spec("ruff") is None, reason="ruff is not installed")
+def test_ruff_format_is_clean():
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ruff",
+            "format",
+            "--check",
+            "fdlab",
+            "tests",
+            "benchmarks",
+            "exercises",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(importlib.util.find_spec("mypy") is None, reason="mypy is not installed")
+def test_mypy_is_clean():
+    proc = subprocess.run(
+        [sys.executable, "-m", "mypy", "--no-error-summary"],  # files and options: pyproject
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]

@@ -1,4 +1,4 @@
-"""Tests of the Monte Carlo runner and of the lockstep full-model integrator."""
+"""Tests of the Monte Carlo runner and of the vectorised full-model integrator."""
 
 from concurrent.futures import ThreadPoolExecutor
 
@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from fdlab import inputs, lockstep
-from fdlab.montecarlo import load, run_seed, run_study
+from fdlab import inputs
+from fdlab.fleet import lives as lockstep
 from fdlab.params import PAPER
-from fdlab.sampling import Study, paper_study
-from fdlab.simulate import simulate
+from fdlab.reliability.montecarlo import load, run_seed, run_study
+from fdlab.reliability.sampling import Study, paper_study
+from fdlab.simulation import simulate
 
 
 @pytest.mark.parametrize(
@@ -18,7 +19,7 @@ from fdlab.simulate import simulate
 )
 def test_lockstep_matches_the_segmentwise_solver(schedule, expected_h):
     ref = simulate(schedule, PAPER, rtol=1e-10, atol=1e-10).failure_time
-    ft, _ = lockstep.lives([PAPER], [schedule])
+    ft, _ = lockstep.full_lives([PAPER], [schedule])
     assert ft[0] == pytest.approx(ref, rel=5e-5)
     assert ft[0] / 3600 == pytest.approx(expected_h, rel=3e-3)
 
@@ -26,7 +27,7 @@ def test_lockstep_matches_the_segmentwise_solver(schedule, expected_h):
 def test_lockstep_random_units_match_simulate():
     st = paper_study("both")
     units = [st.draw(run_seed(3, i)) for i in range(6)]
-    ft, _ = lockstep.lives([u[0] for u in units], [u[1] for u in units])
+    ft, _ = lockstep.full_lives([u[0] for u in units], [u[1] for u in units])
     ref = [simulate(u[1], u[0]).failure_time for u in units]
     np.testing.assert_allclose(ft, ref, rtol=5e-5)
 
@@ -41,8 +42,9 @@ def test_serial_and_parallel_give_identical_failure_times():
     for k in serial.params:
         np.testing.assert_array_equal(serial.params[k], parallel.params[k])
     # chunking only regroups elementwise arithmetic
-    np.testing.assert_allclose(run_study(st, 12, 5, jobs=1, chunk_size=12).failure_time,
-                               serial.failure_time, rtol=1e-12)
+    np.testing.assert_allclose(
+        run_study(st, 12, 5, jobs=1, chunk_size=12).failure_time, serial.failure_time, rtol=1e-12
+    )
 
 
 def test_a_run_that_raises_in_a_worker_is_reported_and_others_finish():
@@ -90,17 +92,20 @@ def test_bad_input():
     with pytest.raises(ValueError, match="seed"):
         run_study(paper_study("internal"), 2, -1)
     with pytest.raises(ValueError, match="J2"):
-        run_study(Study("fixed", distributions={"J2": stats.norm(0.2, 0.01)}), 2, 1,
-                  model="reduced")
+        run_study(
+            Study("fixed", distributions={"J2": stats.norm(0.2, 0.01)}), 2, 1, model="reduced"
+        )
 
 
 def test_dask_local_cluster():
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
-        res = run_study(paper_study("external"), 4, 9, executor=client.get_executor(),
-                        chunk_size=2)
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        res = run_study(paper_study("external"), 4, 9, executor=client.get_executor(), chunk_size=2)
     ref = run_study(paper_study("external"), 4, 9, jobs=1, chunk_size=2)
     np.testing.assert_array_equal(res.failure_time, ref.failure_time)
 
@@ -110,8 +115,25 @@ def test_cli_json_has_the_keys_and_no_progress_bar(capsys, tmp_path):
 
     from fdlab.cli import main
 
-    assert main(["mc", "--mode", "external", "--runs", "6", "--seed", "1", "--jobs", "1",
-                 "--json", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "mc",
+                "--mode",
+                "external",
+                "--runs",
+                "6",
+                "--seed",
+                "1",
+                "--jobs",
+                "1",
+                "--json",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     captured = capsys.readouterr()
     data = json.loads(captured.out)
     assert captured.err == ""  # no tqdm bar in --json mode
@@ -125,8 +147,13 @@ def test_cli_json_has_the_keys_and_no_progress_bar(capsys, tmp_path):
 
 @pytest.mark.parametrize(
     ("args", "word"),
-    [(["--mode", "random"], "--mode"), (["--runs", "0"], "--runs"), (["--model", "x"], "--model"),
-     (["--seed", "-2"], "--seed"), (["--jobs", "0"], "--jobs")],
+    [
+        (["--mode", "random"], "--mode"),
+        (["--runs", "0"], "--runs"),
+        (["--model", "x"], "--model"),
+        (["--seed", "-2"], "--seed"),
+        (["--jobs", "0"], "--jobs"),
+    ],
 )
 def test_cli_bad_input_exits_2(args, word, capsys):
     from fdlab.cli import main
@@ -137,7 +164,7 @@ def test_cli_bad_input_exits_2(args, word, capsys):
 
 
 def test_fan_figure_draws_every_run_and_the_reference():
-    from fdlab.mcpaper import paper_fan_study
+    from fdlab.paper.montecarlo import paper_fan_study
     from fdlab.plots.montecarlo import fan_figure
 
     res = paper_fan_study("internal", 4, 0, progress=False, jobs=1)

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
+from .._choices import CONTROL_SCENARIOS, FEEDBACKS
 from ._common import emit_json, finite_float
 
 HELP = "reliability-adaptive PI speed loop: life and distance against the open loop"
 
-SCENARIOS = ("paper-square", "external")
 POLICY_KNOBS = ("k_speed", "k_current", "knee", "i_max0", "i_floor", "accel", "decel")
 
 
@@ -16,12 +17,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--scenario",
         default="paper-square",
+        choices=CONTROL_SCENARIOS,
         help="paper-square (Fig. 10: 20 A on 10000 s, off 10 s; default) or external "
         "(th ~ Exp(10000 s), tl ~ Exp(10 s), seeded by --seed)",
     )
     p.add_argument(
         "--feedback",
         default="true",
+        choices=FEEDBACKS,
         help="D̄ the adaptation uses: true (state feedback, exact speeds) or estimated "
         "(filterpy UKF on noisy 1-kHz encoders)",
     )
@@ -42,11 +45,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="FILE", help="save D̄ over life, open vs closed loop (PNG)")
 
 
-def _policy(spec: str):  # noqa: ANN202 - AdaptivePolicy, imported lazily
+def _policy(spec: str):
     import math
 
-    from ..closedloop import DEFAULT_POLICY, SOFT_ONLY
-    from ..controller import OPEN_LOOP_LIKE
+    from ..loop.policy import DEFAULT_POLICY, OPEN_LOOP_LIKE, SOFT_ONLY
 
     spec = spec.strip()
     named = {"default": DEFAULT_POLICY, "soft": SOFT_ONLY, "none": OPEN_LOOP_LIKE}
@@ -73,13 +75,11 @@ def _policy(spec: str):  # noqa: ANN202 - AdaptivePolicy, imported lazily
 
 def run(args: argparse.Namespace) -> int:
     from .. import inputs
-    from ..closedloop import FEEDBACKS, closed_loop_life, comparison, open_loop_life
-    from ..controller import design_pi, loop_margins, nominal_speed
+    from ..loop.life import closed_loop_life, open_loop_life
+    from ..loop.pi import design_pi, loop_margins
+    from ..loop.policy import nominal_speed
+    from ..loop.studies import comparison
 
-    if args.scenario not in SCENARIOS:
-        raise ValueError(f"--scenario must be one of {SCENARIOS}, got {args.scenario!r}")
-    if args.feedback not in FEEDBACKS:
-        raise ValueError(f"--feedback must be one of {FEEDBACKS}, got {args.feedback!r}")
     rate = finite_float(args.rate, "--rate")
     if not 10.0 <= rate <= 10000.0:
         raise ValueError(f"--rate must be in [10, 10000] Hz, got {args.rate!r}")
@@ -92,15 +92,16 @@ def run(args: argparse.Namespace) -> int:
     seed = int(seed_f)
     policy = _policy(args.derate)
     ctrl = design_pi(crossover=crossover, dt=1.0 / rate)
+    usage: inputs.Schedule
     if args.scenario == "paper-square":
-        usage = inputs.square(20.0, 10000.0, 10.0)
+        usage = inputs.FIG10
     else:
-        from ..sampling import random_square
+        from ..reliability.sampling import random_square
 
         usage = random_square(seed)
     ol = open_loop_life(usage)
     ad = closed_loop_life(usage, ctrl, policy, feedback=args.feedback, seed=seed)
-    out = comparison(ol, ad, nominal_speed(20.0))
+    out: dict[str, Any] = comparison(ol, ad, nominal_speed(20.0))
     if args.feedback == "estimated":
         true_run = closed_loop_life(usage, ctrl, policy, feedback="true", seed=seed)
         true_ratio = true_run.life_h / ol.life_h if true_run.life_h and ol.life_h else None
@@ -122,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
     }
     if args.plot:
         from ..plots.control import life_comparison_figure
-        from ..simulate import simulate
+        from ..simulation import simulate
 
         life_comparison_figure(simulate(usage), ad).savefig(args.plot, dpi=120)
         out["plot"] = args.plot

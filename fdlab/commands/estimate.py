@@ -4,21 +4,21 @@ from __future__ import annotations
 
 import argparse
 
+from .._choices import ESTIMATION_SCENARIOS, FILTERS, FORMULATIONS
 from ._common import bounded_int, emit_json
 
 HELP = "estimate α and D̄ with a filterpy EKF or UKF (start-up, whole life, or a drive log)"
 
-SCENARIOS = ("startup", "life")
-FILTER_CHOICES = ("ekf", "ukf")
-FORMULATIONS = ("known", "unknown")
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--filter", default="ukf", help="ekf or ukf (default ukf)")
-    p.add_argument("--scenario", default="startup", help="startup (default) or life")
+    p.add_argument("--filter", default="ukf", choices=FILTERS, help="default ukf")
+    p.add_argument(
+        "--scenario", default="startup", choices=ESTIMATION_SCENARIOS, help="default startup"
+    )
     p.add_argument(
         "--formulation",
         default=None,
+        choices=FORMULATIONS,
         help="known (state D) or unknown (state α, random walk) wear law; "
         "default: unknown for startup, known for life",
     )
@@ -39,19 +39,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def _choice(value: str, name: str, allowed: tuple[str, ...]) -> str:
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
-    return value
-
-
 def run(args: argparse.Namespace) -> int:
-    kind = _choice(args.filter, "--filter", FILTER_CHOICES)
+    kind, scenario = args.filter, args.scenario
     if args.data is not None:
         return _data(args, kind)
-    scenario = _choice(args.scenario, "--scenario", SCENARIOS)
     form = args.formulation or ("unknown" if scenario == "startup" else "known")
-    form = _choice(form, "--formulation", FORMULATIONS)
     seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
     if scenario == "startup":
         runs = bounded_int(args.runs or "50", "--runs", 1, 10000)
@@ -117,8 +109,8 @@ def _data(args: argparse.Namespace, kind: str) -> int:
 
 
 def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
-    from ..consistency import BURN_IN, baseline_study, startup_study
-    from ..tracking import STARTUP
+    from ..estimation.startup import BURN_IN, STARTUP, baseline_study, startup_study
+    from ..params import PAPER, alpha_from_dbar
 
     study = startup_study(kind, form, runs, seed, STARTUP)
     s = study.summary(at_time=STARTUP.duration)
@@ -132,8 +124,8 @@ def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> di
         "state_dim": 3,
         "state_names": _names(form),
         "dbar_true_initial": STARTUP.dbar_true,
-        "prior_alpha": 10.0 * (1 - STARTUP.prior_dbar),
-        "prior_sigma_alpha": 10.0 * STARTUP.prior_sigma_dbar,
+        "prior_alpha": float(alpha_from_dbar(STARTUP.prior_dbar, PAPER.alpha0)),
+        "prior_sigma_alpha": PAPER.alpha0 * STARTUP.prior_sigma_dbar,
         "nees_burn_in_s": BURN_IN,
         **s,
         "baseline_eq24": {
@@ -143,7 +135,7 @@ def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> di
 
 
 def _names(form: str) -> list[str]:
-    from ..discrete import STATE_NAMES
+    from ..estimation.process import STATE_NAMES
 
     return list(STATE_NAMES[form])
 
@@ -153,8 +145,8 @@ def _life(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
 
     import numpy as np
 
-    from ..estimation import FilterConfig
-    from ..tracking import LIFE, run_life
+    from ..estimation.filters import FilterConfig
+    from ..estimation.life import LIFE, run_life
 
     sc = LIFE
     if form == "unknown":

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from .._choices import METHODS
 from ._common import bounded_int, emit_json, finite_float, parse_set
 
 HELP = "simulate the drive under a step or square current, until failure or a time"
@@ -21,7 +22,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--threshold", default="0.99", metavar="X", help="failure at D̄ ≥ X (0 < X < 1)")
     p.add_argument("--t-end-h", metavar="H", help="stop after H hours (default: at failure)")
-    p.add_argument("--method", default="LSODA", help="LSODA (default), BDF or Radau")
+    p.add_argument(
+        "--method", default="LSODA", choices=METHODS, help="solve_ivp method (default LSODA)"
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="save a D̄, v1, v2 plot (PNG)")
     g = p.add_argument_group(
@@ -51,7 +54,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from .. import inputs
     from ..params import PAPER
-    from ..simulate import check_threshold, simulate
+    from ..simulation import check_threshold, simulate
 
     amplitude = inputs.check_current("--current", finite_float(args.current, "--current"))
     params = PAPER.with_values(**parse_set(args.set))

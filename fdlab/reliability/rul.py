@@ -1,0 +1,294 @@
+"""Remaining useful life (RUL) as a distribution, and learning the wear law on the way.
+
+**Propagation.** From the filter's estimate at time t (α̂ or D̂ and its variance) the RUL
+is a distribution: samples of the state (and of the wear law, when it is unknown) are
+propagated through the two-time-scale reduced model of :mod:`fdlab.fleet.reduced` under
+an assumed future usage (a :class:`fdlab.inputs.CycleSource`, e.g. :func:`fdlab.inputs.usage`:
+a step, the Fig. 10 square or the stochastic square of Section 2.4) until D̄ = 0.99. Each
+smooth stage uses the closed-form quasi-steady flow (:func:`fdlab.fleet.alpha_after`,
+:func:`fdlab.fleet.smooth_time`), each stop + rest + restart the tabulated sharp-stage
+increment (:meth:`fdlab.fleet.SharpStageTable.cycle_increment`). The wear slope m only scales time
+in the quasi-steady flow (``dΦ/dt = m·c·K²``), so different m per sample are handled by
+scaling durations. Point estimate: the median; interval: the 5–95 % quantiles.
+
+**Unknown wear law.** With the α-state filter the unit's b and m are unknown.
+:class:`WearLawEstimator` learns them jointly, the wear-rate-as-state pattern of ProgPy:
+a filterpy :class:`~filterpy.kalman.KalmanFilter` with state ``(b, m)`` (a random walk,
+prior = the population's internal distribution ``b ~ N(10, 1²)``, ``m ~ N(0.01, 0.001²)``)
+and, after each start-up, the measurement ``α̂ = b − m·c·Êc`` (eq. 15 with D = c·Ec,
+eq. 13), where Êc is the contact energy integrated along the filter's own estimates
+(:func:`contact_energy`).
+
+The prognostic metrics are in :mod:`fdlab.reliability.metrics`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from filterpy.kalman import KalmanFilter
+from numpy.typing import ArrayLike, NDArray
+
+from ..fleet import reduced
+from ..inputs import FIG10, CycleSource, ExponentialSquare
+from ..params import PAPER, DriveParams
+
+__all__ = [
+    "RULPrediction",
+    "predict_rul",
+    "rul_samples",
+    "contact_energy",
+    "WearLawEstimator",
+]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class RULPrediction:
+    """RUL distribution predicted at time ``t``.
+
+    Attributes
+    ----------
+    t : float
+        Prediction time [s].
+    samples : ndarray
+        RUL samples [s] (inf where no failure within the horizon).
+    median, lo, hi : float
+        Point estimate and the 5 % / 95 % quantiles [s].
+    """
+
+    t: float
+    samples: Array = field(repr=False)
+    median: float
+    lo: float
+    hi: float
+
+    @property
+    def as_hours(self) -> dict[str, float]:
+        return {
+            "t_h": self.t / 3600.0,
+            "rul_h": self.median / 3600.0,
+            "rul_lo_h": self.lo / 3600.0,
+            "rul_hi_h": self.hi / 3600.0,
+        }
+
+
+def rul_samples(
+    alpha: ArrayLike,
+    b: ArrayLike,
+    m: ArrayLike,
+    usage: CycleSource = FIG10,
+    params: DriveParams = PAPER,
+    on_remaining: float | None = None,
+    rng: np.random.Generator | None = None,
+    threshold: float = 0.99,
+    horizon: float = 2e7,
+) -> Array:
+    """Time to failure [s] of units at contact coefficient ``alpha`` with wear laws (b, m).
+
+    Parameters
+    ----------
+    alpha, b, m : array_like (n,)
+        Current α [N·s/m] and the linear law's b [N·s/m] and m of each sample.
+    usage : CycleSource
+        Assumed future usage (:func:`fdlab.inputs.usage`; default :data:`~fdlab.inputs.FIG10`).
+    params : DriveParams
+        Drive fields (B1 … c) of the reduced model.
+    on_remaining : float, optional
+        Remaining on-time of the current cycle [s] (the prediction is made just after a
+        start-up); default a full ``usage`` cycle starts now, sharp stage already passed.
+    rng : numpy.random.Generator, optional
+        For the stochastic usage.
+    threshold : float
+        Failure at D̄ = threshold, i.e. ``α = (1 − threshold)·b``.
+    horizon : float
+        Give up after this time [s] (inf returned).
+    """
+    a = np.array(alpha, dtype=float, ndmin=1)
+    b = np.broadcast_to(np.asarray(b, dtype=float), a.shape)
+    m = np.broadcast_to(np.asarray(m, dtype=float), a.shape)
+    if np.any(m <= 0) or np.any(b <= 0):
+        raise ValueError("b and m samples must be > 0")
+    current = usage.amplitude
+    p_ref = params.with_values(m=PAPER.wear.m, b=PAPER.wear.b)
+    m_ref = p_ref.wear.m
+    scale = m / m_ref  # time runs m/m_ref faster for slope m
+    a_fail = (1.0 - threshold) * b
+    n = a.size
+    t = np.zeros(n)
+    ttf = np.full(n, np.inf)
+    done = a <= a_fail
+    ttf[done] = 0.0
+    constant = math.isinf(usage.mean_period)  # one on phase that never ends
+    table = None if constant else reduced.sharp_stage_table(params, current)
+    memoryless = isinstance(usage, ExponentialSquare)  # exponential on-times
+    block = 64
+    th = tl = np.zeros((n, 0))
+    k = 0
+    first = True
+    while not done.all():
+        if k >= th.shape[1]:
+            h, low = usage.cycles(k, k + block, rng, units=n)
+            th, tl = np.hstack([th, h]), np.hstack([tl, low])
+        live = ~done
+        on = th[:, k].copy()
+        if first and on_remaining is not None and not (constant or memoryless):
+            on[:] = on_remaining
+        first = False
+        aa = a[live]
+        t_fail = reduced.smooth_time(aa, a_fail[live], current, p_ref) / scale[live]
+        hit = t_fail <= on[live]
+        idx = np.nonzero(live)[0]
+        ttf[idx[hit]] = t[idx[hit]] + t_fail[hit]
+        done[idx[hit]] = True
+        go = idx[~hit]
+        if go.size:
+            a[go] = reduced.alpha_after(a[go], on[go] * scale[go], current, p_ref)
+            t[go] += on[go] + tl[go, k]
+            assert table is not None  # a constant current always fails in its single on-stage
+            inc = table.cycle_increment(a[go], np.maximum(tl[go, k], 1e-3))
+            a[go] = a[go] - m[go] * inc
+            fail_now = a[go] <= a_fail[go]
+            ttf[go[fail_now]] = t[go[fail_now]]
+            done[go[fail_now]] = True
+            over = t[go] > horizon
+            done[go[over]] = True
+        k += 1
+    return ttf
+
+
+def predict_rul(
+    t: float,
+    alpha: ArrayLike,
+    b: ArrayLike,
+    m: ArrayLike,
+    usage: CycleSource = FIG10,
+    params: DriveParams = PAPER,
+    on_remaining: float | None = None,
+    rng: np.random.Generator | None = None,
+    threshold: float = 0.99,
+) -> RULPrediction:
+    """RUL distribution at time ``t`` [s] from samples of (α, b, m) (see :func:`rul_samples`)."""
+    s = rul_samples(alpha, b, m, usage, params, on_remaining, rng, threshold)
+    finite = s[np.isfinite(s)]
+    if finite.size == 0:
+        return RULPrediction(t, s, math.inf, math.inf, math.inf)
+    q = (
+        np.quantile(s, [0.5, 0.05, 0.95])
+        if finite.size == s.size
+        else np.quantile(np.where(np.isfinite(s), s, 1e30), [0.5, 0.05, 0.95])
+    )
+    q = np.where(q >= 1e30, np.inf, q)
+    return RULPrediction(float(t), s, float(q[0]), float(q[1]), float(q[2]))
+
+
+def contact_energy(
+    t: ArrayLike,
+    x: ArrayLike,
+    alpha: ArrayLike,
+    current: ArrayLike,
+    params: DriveParams = PAPER,
+    coast: float = 0.02,
+) -> Array:
+    """Contact energy Êc(t) [J] (eq. 12) integrated along a filter's estimates.
+
+    On a sample interval (≤ ``coast`` seconds) ``Pc = α̂·Δv̂²`` with ``Δv̂ = r1·ω̂1 − r2·ω̂2``
+    from the filter's speeds. Over a longer (coasting) interval the model is run from the
+    filter's state at its start: eq. 14 integrated with the law ``α = α̂ − m·D`` (``m``:
+    the nominal slope of ``params``; it only bends α within the interval) by
+    :func:`fdlab.estimation.propagate`. This matters after a switch-off: the wheel runs
+    down for tens of seconds with the roller stopped, dissipating its kinetic energy in
+    the contact (≈ 2 J per 10 s rest that a 0.5 s full-rate window does not see), and in
+    the smooth stage, where the estimated speeds are too noisy to square (0.1 rad/s on
+    ω̂1 is 3 mm/s of slip against 7 mm/s of true slip).
+
+    Parameters
+    ----------
+    t : (n,) [s]; x : (n, 3) estimates; alpha : (n,) α̂ [N·s/m]
+    current : (n,)
+        Current on the interval ending at ``t[k]`` [A].
+    """
+    from ..estimation import process as discrete
+
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    a = np.maximum(np.asarray(alpha, dtype=float), 1e-9)
+    cur = np.asarray(current, dtype=float)
+    dt = np.diff(t)
+    dv = params.r1 * x[:-1, 0] - params.r2 * x[:-1, 1]
+    inc = a[:-1] * dv * dv * dt
+    for i in np.nonzero(dt > coast)[0]:
+        p_i = params.with_values(b=float(a[i]))
+        x1, _ = discrete.propagate(
+            np.array([x[i, 0], x[i, 1], 0.0]), float(cur[i + 1]), float(dt[i]), p_i, "known"
+        )
+        inc[i] = max(float(x1[2]), 0.0) / params.c
+    return np.r_[0.0, np.cumsum(inc)]
+
+
+class WearLawEstimator:
+    """Joint estimate of the linear wear law ``α = b − m·c·Ec`` from (Êc, α̂) pairs.
+
+    A filterpy :class:`~filterpy.kalman.KalmanFilter` on ``x = (b, m)`` with ``F = I``,
+    optional random-walk noise ``Q``, and one scalar measurement per start-up:
+    ``z = α̂`` with ``H = [1, −c·Êc]`` and ``R = σ²(α̂) + (m̂·c·σ(Êc))²``.
+
+    Parameters
+    ----------
+    prior_mean : (b [N·s/m], m [–])
+        Default: the population means of the internal randomness (10, 0.01).
+    prior_std : (σ_b, σ_m)
+        Default: the population standard deviations (1, 0.001).
+    c : float
+        Deterioration per joule (eq. 13).
+    energy_rel_sigma : float
+        Relative uncertainty of Êc (from the α̂ and speed errors it is integrated from).
+    """
+
+    def __init__(
+        self,
+        prior_mean: tuple[float, float] = (10.0, 0.01),
+        prior_std: tuple[float, float] = (1.0, 0.001),
+        c: float = 1.0,
+        energy_rel_sigma: float = 0.01,
+        q: tuple[float, float] = (0.0, 0.0),
+    ) -> None:
+        if min(prior_std) <= 0:
+            raise ValueError(f"prior_std must be > 0, got {prior_std!r}")
+        kf = KalmanFilter(dim_x=2, dim_z=1)
+        kf.x = np.array([[prior_mean[0]], [prior_mean[1]]], dtype=float)
+        kf.P = np.diag(np.square(np.asarray(prior_std, dtype=float)))
+        kf.F = np.eye(2)
+        kf.Q = np.diag(np.asarray(q, dtype=float))
+        self.kf = kf
+        self.c = float(c)
+        self.energy_rel_sigma = float(energy_rel_sigma)
+
+    def update(self, energy: float, alpha_hat: float, alpha_sigma: float) -> None:
+        """Add one start-up's ``(Êc [J], α̂ [N·s/m], σ(α̂))``."""
+        kf = self.kf
+        kf.predict()
+        m_hat = float(kf.x[1, 0])
+        H = np.array([[1.0, -self.c * energy]])
+        R = alpha_sigma**2 + (m_hat * self.c * self.energy_rel_sigma * energy) ** 2
+        kf.update(np.array([[alpha_hat]]), R=np.array([[R]]), H=H)
+        kf.P = 0.5 * (kf.P + kf.P.T)
+
+    @property
+    def mean(self) -> Array:
+        """``(b̂, m̂)``."""
+        return self.kf.x[:, 0].copy()
+
+    @property
+    def cov(self) -> Array:
+        return self.kf.P.copy()
+
+    def sample(self, n: int, rng: np.random.Generator) -> tuple[Array, Array]:
+        """N samples of (b, m), truncated to positive values."""
+        s = rng.multivariate_normal(self.mean, self.cov, size=n)
+        s[:, 0] = np.maximum(s[:, 0], 1e-3)
+        s[:, 1] = np.maximum(s[:, 1], 1e-6)
+        return s[:, 0], s[:, 1]
