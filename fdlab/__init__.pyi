@@ -54,6 +54,9 @@ from .simulation import (
     SimulationResult,
     SolverStats,
 )
+from .checker.checkpoint import (
+    checkpoint,
+)
 
 __version__: str
 
@@ -90,6 +93,7 @@ __all__ = [
     "simulate",
     "SimulationResult",
     "SolverStats",
+    "checkpoint",
     "analysis",
     "estimation",
     "fleet",

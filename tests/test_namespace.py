@@ -62,6 +62,7 @@ CORE = {
         "efficiency",
     ),
     "simulation": ("simulate", "SimulationResult", "SolverStats"),
+    "checker.checkpoint": ("checkpoint",),
 }
 """The names ``fd.<name>`` gives directly (the rest is one level down, ``fd.model.rhs``)."""
 HEAVY = ("numpy", "scipy", "control", "filterpy", "matplotlib")

@@ -15,6 +15,7 @@ Modules (each small, one concept):
 ``submission``  reading a ``.py`` or ``.ipynb`` submission (no symbolic links)
 ``teacher``     the teacher's folder of reference solutions (never shipped)
 ``checking``    one submission against one exercise; the self-test; in-process checks
+``checkpoint``  a value a notebook asks for, judged in place (declared in ``checkpoints/nbNN.py``)
 ``verdict``     check and exercise results, their JSON (exercism ``results.json`` shape)
 ``report``      the text a student reads
 ``workspace``   where the student's exercises live, status, reset, hints

@@ -1,0 +1,1 @@
+"""The notebooks' checkpoints: each ``nbNN.py`` declares ``CHECKPOINTS``."""
