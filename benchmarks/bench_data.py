@@ -37,7 +37,7 @@ from fdlab import inputs
 from fdlab.data.io import write_log
 from fdlab.data.synth import LogSampling, synthesize_log
 from fdlab.params import PAPER
-from fdlab.simulate import simulate
+from fdlab.simulation import simulate
 
 GOAL_S = 60.0
 ROOT = Path(__file__).resolve().parents[1]

@@ -6,7 +6,9 @@ fd.PAPER)``, ``fd.DriveParams``, ``fd.inputs.square``, ``fd.model.rhs`` — and 
 live in domain subpackages: ``fd.fleet`` (many lives at once), ``fd.linear``
 (python-control), ``fd.estimation`` (filters), ``fd.reliability`` (Monte Carlo, RUL),
 ``fd.loop`` (reliability-adaptive control), ``fd.paper`` (the paper's figures and claims),
-``fd.analysis`` (energy balance, time scales, quasi-steady life) and ``fd.plots``.
+``fd.data`` (drive logs in and out, identification, RUL of a logged unit), ``fd.analysis``
+(energy balance, time scales, quasi-steady life), ``fd.prose`` (numbers quoted in a text,
+checked against the computation) and ``fd.plots``.
 
 References
 ----------

@@ -2,6 +2,7 @@
 
 from . import (
     analysis,
+    data,
     estimation,
     fleet,
     inputs,
@@ -11,6 +12,7 @@ from . import (
     paper,
     params,
     plots,
+    prose,
     reliability,
     simulation,
 )
@@ -91,6 +93,7 @@ __all__ = [
     "SimulationResult",
     "SolverStats",
     "analysis",
+    "data",
     "estimation",
     "fleet",
     "inputs",
@@ -100,6 +103,7 @@ __all__ = [
     "paper",
     "params",
     "plots",
+    "prose",
     "reliability",
     "simulation",
 ]

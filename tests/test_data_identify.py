@@ -15,8 +15,8 @@ from fdlab.data.io import write_log
 from fdlab.data.prognosis import log_rul
 from fdlab.data.synth import LogSampling, synthesize_log
 from fdlab.params import PAPER
-from fdlab.prognosis import Usage
-from fdlab.simulate import simulate
+from fdlab.inputs import usage
+from fdlab.simulation import simulate
 
 
 def test_speeds_depend_on_m_and_c_only_through_their_product():
@@ -51,8 +51,8 @@ def test_hold_out_unit(seed):
     assert abs(fit.b / b - 1.0) <= 0.02
     assert abs(fit.mc / mc - 1.0) <= 0.05
     assert abs(fit.dbar_now - s.dbar[-1]) <= 0.02
-    usage = Usage("square", 20.0, 5000.0, 10.0)
-    pred = log_rul(fit, usage, ends_on=bool(s.log.current[-1] > 0), rng=seed)
+    future = usage("square", 20.0, 5000.0, 10.0)
+    pred = log_rul(fit, future, ends_on=bool(s.log.current[-1] > 0), rng=seed)
     # the truth: the full model from the unit's true state at the log's end, the future
     # square starting on at once
     truth = simulate(inputs.square(20.0, 5000.0, 10.0), unit, initial_state=s.states[-1])

@@ -21,9 +21,9 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 PKG = ROOT / "fdlab"
 
-SUBPACKAGES = ("fleet", "linear", "estimation", "reliability", "loop", "paper", "plots")
+SUBPACKAGES = ("fleet", "linear", "estimation", "reliability", "loop", "paper", "data", "plots")
 """Domain subpackages: each re-exports the ``__all__`` of every public module it holds."""
-MODULES = ("params", "inputs", "model", "simulation", "analysis")
+MODULES = ("params", "inputs", "model", "simulation", "analysis", "prose")
 """Flat modules of the core (importable as ``fd.<name>``)."""
 CORE = {
     "params": (

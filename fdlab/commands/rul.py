@@ -97,8 +97,8 @@ def _data(args: argparse.Namespace) -> int:
     from ..data.identify import fit_log
     from ..data.io import read_log
     from ..data.prognosis import log_rul
+    from ..inputs import usage as make_usage
     from ..params import PAPER
-    from ..prognosis import Usage
     from ._common import finite_float, parse_set
 
     if args.usage not in USAGES:
@@ -109,7 +109,7 @@ def _data(args: argparse.Namespace) -> int:
     if amplitude <= 0:
         raise ValueError(f"--current must be > 0 A, got {amplitude!r}")
     if args.usage == "step":
-        usage = Usage("step", amplitude)
+        usage = make_usage("step", amplitude)
     else:
         if not args.square:
             raise ValueError(f"--usage {args.usage} needs --square TH TL [s]")
@@ -117,7 +117,7 @@ def _data(args: argparse.Namespace) -> int:
         tl = finite_float(args.square[1], "--square TL")
         if th <= 0 or tl <= 0:
             raise ValueError(f"--square TH TL must both be > 0 s, got {th!r} {tl!r}")
-        usage = Usage(args.usage, amplitude, th, tl)
+        usage = make_usage(args.usage, amplitude, th, tl)
     n = bounded_int(args.samples, "--samples", 10, 1000000)
     seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
     params = PAPER.with_values(**parse_set(args.set))
@@ -138,7 +138,7 @@ def _data(args: argparse.Namespace) -> int:
     else:
         print(
             f"RUL {out['rul_h']:.3f} h (90 %: {out['rul_lo_h']:.3f} - {out['rul_hi_h']:.3f} h) "
-            f"under {usage.kind} usage; failure at {out['failure_time_h']:.3f} h of the log's clock"
+            f"under {args.usage} usage; failure at {out['failure_time_h']:.3f} h of the log's clock"
         )
         print(f"from b = {fit.b:.4g} ± {fit.b_sigma:.2g}, m*c = {fit.mc:.4g} ± {fit.mc_sigma:.2g}, "
               f"Dbar now = {fit.dbar_now:.4f} ± {fit.dbar_now_sigma:.2g}")

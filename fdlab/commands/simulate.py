@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
         if th <= 0 or tl <= 0:
             raise ValueError(f"--square TH TL must both be > 0 s, got {th!r} {tl!r}")
         if args.stochastic:
-            from ..sampling import random_square
+            from ..reliability.sampling import random_square
 
             seed = bounded_int(args.log_seed, "--log-seed", 0, 2**63 - 1)
             schedule = random_square(seed, amplitude, th, tl)
@@ -126,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
 def _write_log(args: argparse.Namespace, schedule, params, t_end, threshold) -> dict:  # noqa: ANN001
     from ..data.io import write_log
     from ..data.synth import LogSampling, synthesize_log
-    from ..sensors import EncoderSpec
+    from ..estimation.sensors import EncoderSpec
 
     num = {name: finite_float(getattr(args, name.replace("-", "_")), f"--{name}") for name in (
         "burst-s", "burst-rate", "base-rate", "dropout", "gaps-per-hour", "gap-s", "outliers",

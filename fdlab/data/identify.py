@@ -24,7 +24,7 @@ measurement, e.g. a profile of the worn surface).
    infinite variance.
 2. *Model α along the logged current.* For candidate (b, m·c) the full model is
    integrated along the log's own on/off current (the exact frozen-α exponential
-   integrator :func:`fdlab.lockstep.lives`, vectorised over candidates), giving
+   integrator :func:`fdlab.fleet.full_lives`, vectorised over candidates), giving
    ``α(t_k; b, m·c) = b·(1 − D̄(t_k))``: the contact energy of every sharp and smooth
    stage the unit went through, at the slip the model predicts for that α.
 3. *Fit.* :func:`scipy.optimize.least_squares` minimises ``Σ ((α̂_k − α(t_k))/σ_k)²``.
@@ -53,8 +53,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
-from .. import lockstep
-from ..estimation import FILTERS, DriveEstimator, FilterConfig
+from ..fleet.lives import full_lives
+from ..estimation.filters import FILTERS, DriveEstimator, FilterConfig
 from ..params import PAPER, DriveParams, check_positive
 from . import segments
 from .schema import DriveLog, fail
@@ -235,20 +235,38 @@ def _single(ph: segments.Phases, k0: int) -> segments.Phases:
 
 @dataclass(frozen=True)
 class _LoggedCycles:
-    """The log's on/off durations as a cycle source for :func:`fdlab.lockstep.lives`."""
+    """The log's on/off durations as a :class:`fdlab.inputs.CycleSource`.
+
+    For :func:`fdlab.fleet.full_lives`; the on phase after the last logged one never ends.
+    """
 
     amplitude: float
     t_high: tuple[float, ...]
     t_low: tuple[float, ...]
 
-    def cycles(self, k0: int, k1: int) -> tuple[Array, Array]:
+    @property
+    def mean_period(self) -> float:
+        """``inf`` [s]: the last on phase never ends."""
+        return math.inf
+
+    def cycles(
+        self,
+        k0: int,
+        k1: int,
+        rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
+        units: int | None = None,
+    ) -> tuple[Array, Array]:
+        """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1`` (as logged)."""
         th = np.full(k1 - k0, math.inf)
         tl = np.ones(k1 - k0)
         n = len(self.t_high)
         lo, hi = min(k0, n), min(k1, n)
         th[: hi - lo] = self.t_high[lo:hi]
         tl[: hi - lo] = self.t_low[lo:hi]
-        return th, np.maximum(tl, 1e-9)
+        tl = np.maximum(tl, 1e-9)
+        if units is not None:
+            th, tl = (np.broadcast_to(x, (int(units), x.size)).copy() for x in (th, tl))
+        return th, tl
 
 
 def model_alpha(
@@ -276,7 +294,7 @@ def model_alpha(
     ]
     rel = np.asarray(times, dtype=float) - t0
     n = b.size
-    _, dbar = lockstep.lives(
+    _, dbar = full_lives(
         units,
         [src] * n,
         threshold=0.99,

@@ -29,7 +29,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
-from .. import discrete, model
+from .. import model
+from ..estimation import process
 from . import segments
 from .identify import WearLawFit, model_alpha
 from .schema import DriveLog
@@ -127,7 +128,7 @@ def coast_down(log: DriveLog, fit: WearLawFit, window: float = 1.0) -> CoastDown
         x = x0.copy()
         xs[0] = x[:, :2]
         for i in range(1, n_steps):
-            x = discrete.transition(x, 0.0, step, unit, "known", substeps=1)
+            x = process.transition(x, 0.0, step, unit, "known", substeps=1)
             xs[i] = x[:, :2]
         return (1.0 - frac) * xs[k, seg] + frac * xs[k + 1, seg]
 

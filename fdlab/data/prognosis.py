@@ -9,10 +9,10 @@ and c does not matter):
 
 ``"full"`` (default)
     The full model (eqs. 4, 5, 14, 15), all samples at once with the exact frozen-α
-    exponential integrator :func:`fdlab.lockstep.lives`; a stochastic usage gives every
+    exponential integrator :func:`fdlab.fleet.full_lives`; a stochastic usage gives every
     sample its own random square (``SeedSequence`` children of ``rng``).
 ``"reduced"``
-    The two-time-scale model, :func:`fdlab.prognosis.rul_samples`: the quasi-steady flow
+    The two-time-scale model, :func:`fdlab.reliability.rul_samples`: the quasi-steady flow
     in closed form between switches, the tabulated sharp-stage increments at them. It is
     faster but its sharp stage is tabulated at the paper's slope m = 0.01: for a unit
     with m·c = 0.03 at D̄ = 0.6 on a 5000-s/10-s square its RUL is 3.5 % long (up to 9 %
@@ -41,16 +41,38 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import lockstep, model, reduced
-from ..prognosis import Usage, rul_samples
-from ..simulate import check_threshold
+from .. import inputs, model
+from ..fleet.lives import full_lives
+from ..fleet.reduced import sharp_stage_table
+from ..inputs import CycleSource, DutyCycle, ExponentialSquare
+from ..params import DriveParams
+from ..reliability.rul import rul_samples
+from ..simulation import check_threshold
 from .identify import WearLawFit
 
-__all__ = ["MODELS", "LogRUL", "log_rul"]
+__all__ = ["MODELS", "usage_fields", "LogRUL", "log_rul"]
 
 MODELS = ("full", "reduced")
 
 Array = NDArray[np.float64]
+
+
+def usage_fields(usage: CycleSource) -> tuple[str, float, float]:
+    """``(kind, t_high, t_low)`` of a future usage: its name and on/off durations [s].
+
+    A :class:`~fdlab.inputs.DutyCycle` is ``"square"`` (``"step"`` if its on time is
+    infinite), an :class:`~fdlab.inputs.ExponentialSquare` is ``"stochastic"`` with the
+    means of its durations; other cycle sources are rejected (ValueError).
+    """
+    if isinstance(usage, ExponentialSquare):
+        return "stochastic", usage.mean_high, usage.mean_low
+    if isinstance(usage, DutyCycle):
+        kind = "step" if math.isinf(usage.t_high) else "square"
+        return kind, usage.t_high, usage.t_low
+    raise ValueError(
+        "usage must be a DutyCycle or an ExponentialSquare (fdlab.inputs.usage), "
+        f"got {type(usage).__name__}"
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,8 +87,8 @@ class LogRUL:
         RUL samples [s] (inf: no failure within the horizon).
     median, lo, hi : float
         Median and 5 % / 95 % quantiles of the RUL [s].
-    usage : Usage
-        The future usage assumed.
+    usage : CycleSource
+        The future usage assumed (:func:`fdlab.inputs.usage`).
     model : {"full", "reduced"}
     ends_on : bool
         The log ended with the current on.
@@ -78,7 +100,7 @@ class LogRUL:
     median: float
     lo: float
     hi: float
-    usage: Usage
+    usage: CycleSource
     model: str
     ends_on: bool
     fit: WearLawFit = field(repr=False)
@@ -86,7 +108,7 @@ class LogRUL:
 
     def to_dict(self) -> dict[str, object]:
         h = 3600.0
-        u = self.usage
+        kind, t_high, t_low = usage_fields(self.usage)
         return {
             "rul_h": self.median / h,
             "rul_lo_h": self.lo / h,
@@ -97,10 +119,10 @@ class LogRUL:
             "failure_time_hi_h": (self.t_end + self.hi) / h,
             "t_end_h": self.t_end / h,
             "usage": {
-                "kind": u.kind,
-                "amplitude_A": u.amplitude,
-                "t_high_s": u.t_high,
-                "t_low_s": u.t_low,
+                "kind": kind,
+                "amplitude_A": self.usage.amplitude,
+                "t_high_s": t_high,
+                "t_low_s": t_low,
             },
             "log_ends": "on" if self.ends_on else "off",
             "samples": int(self.samples.size),
@@ -130,7 +152,7 @@ class LogRUL:
 
 def log_rul(
     fit: WearLawFit,
-    usage: Usage,
+    usage: CycleSource,
     *,
     ends_on: bool,
     model: str = "full",
@@ -143,8 +165,9 @@ def log_rul(
     Parameters
     ----------
     fit : WearLawFit
-    usage : Usage
-        Future current: amplitude [A], on/off durations (or their means) [s].
+    usage : CycleSource
+        Future current (:func:`fdlab.inputs.usage`): a :class:`~fdlab.inputs.DutyCycle`
+        (a step if its on time is infinite) or an :class:`~fdlab.inputs.ExponentialSquare`.
     ends_on : bool
         Whether the log's last row has the current on (see the module docstring).
     model : {"full", "reduced"}
@@ -164,6 +187,7 @@ def log_rul(
     if int(samples) < 10:
         raise ValueError(f"samples must be an integer >= 10, got {samples!r}")
     threshold = check_threshold(threshold)
+    usage_fields(usage)  # a usage the full model can run
     rng = np.random.default_rng(rng)
     theta = np.array([fit.b, fit.mc])
     draws = rng.multivariate_normal(theta, fit.cov, size=int(samples), method="cholesky")
@@ -176,7 +200,7 @@ def log_rul(
     drive = fit.params.with_values(c=1.0)
     if model == "reduced":
         if not ends_on:
-            table = reduced.sharp_stage_table(drive, usage.amplitude)
+            table = sharp_stage_table(drive, usage.amplitude)
             alpha = np.maximum(alpha - mc * table.start_increment(alpha), 1e-9)
         s = rul_samples(alpha, b, mc, usage, drive, rng=rng, threshold=threshold)
     else:
@@ -202,14 +226,14 @@ def _full_model_lives(
     alpha: Array,
     b: Array,
     mc: Array,
-    usage: Usage,
-    drive,
-    ends_on: bool,  # noqa: ANN001
+    usage: CycleSource,
+    drive: DriveParams,
+    ends_on: bool,
     rng: np.random.Generator,
     threshold: float,
 ) -> Array:
     """Times to failure [s] of the samples with the full model (inf if beyond 10,000 h)."""
-    from ..sampling import random_square
+    from ..reliability.sampling import random_square
 
     n = alpha.size
     units = [drive.with_values(b=float(bi), m=float(mi)) for bi, mi in zip(b, mc, strict=True)]
@@ -219,16 +243,14 @@ def _full_model_lives(
         x0 = np.column_stack([w1, w2, d0])
     else:
         x0 = np.column_stack([np.zeros(n), np.zeros(n), d0])
-    if usage.kind == "stochastic":
+    kind, t_high, t_low = usage_fields(usage)
+    schedules: list[inputs.Schedule]
+    if kind == "stochastic":
         seeds = np.random.SeedSequence(int(rng.integers(2**63))).spawn(n)
-        schedules = [random_square(ss, usage.amplitude, usage.t_high, usage.t_low) for ss in seeds]
-    elif usage.kind == "step":
-        from .. import inputs
-
+        schedules = [random_square(ss, usage.amplitude, t_high, t_low) for ss in seeds]
+    elif kind == "step":
         schedules = [inputs.step(usage.amplitude)] * n
     else:
-        from .. import inputs
-
-        schedules = [inputs.square(usage.amplitude, usage.t_high, usage.t_low)] * n
-    ft, _ = lockstep.lives(units, schedules, threshold=threshold, initial_state=x0, eps=2e-3)
+        schedules = [inputs.square(usage.amplitude, t_high, t_low)] * n
+    ft, _ = full_lives(units, schedules, threshold=threshold, initial_state=x0, eps=2e-3)
     return np.where(np.isnan(ft), np.inf, ft)

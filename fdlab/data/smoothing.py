@@ -18,7 +18,7 @@ Rauch–Tung–Striebel smoother runs back over it:
   since filterpy passes only ``dt`` to the transition.
 
 **Measurement plan** (the information about α is in the sharp stages; see
-:mod:`fdlab.tracking`): after every switch the high-rate burst is used row by row for
+:mod:`fdlab.estimation.life`): after every switch the high-rate burst is used row by row for
 ``raw_s`` seconds, then in blocks of ``block`` rows (mean, covariance R/count); after the
 burst a few single rows at growing delays while the mechanics settle; in the smooth stage
 one block mean per ``coarse_s`` seconds (exact while the speeds are quasi-steady). Before
@@ -46,8 +46,8 @@ from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter, rts_s
 from numpy.typing import NDArray
 from scipy.ndimage import median_filter
 
-from .. import discrete
-from ..estimation import FILTERS, DriveEstimator, FilterConfig
+from ..estimation import process
+from ..estimation.filters import FILTERS, DriveEstimator, FilterConfig
 from ..params import PAPER, DriveParams
 from . import segments
 from .schema import DriveLog
@@ -269,7 +269,7 @@ Q_COAST = 1e-6
 
 def _Q(cfg: FilterConfig, dt: float) -> Array:
     Q = cfg.Q(dt)
-    if dt > 10 * discrete.RK4_MAX_STEP:
+    if dt > 10 * process.RK4_MAX_STEP:
         Q[2, 2] = Q_COAST * dt
     return Q
 
@@ -362,7 +362,7 @@ def _ukf(plan, params, R, x0, P0, bar):  # noqa: ANN001, ANN202
 
     def fx(x: Array, dt: _Interval) -> Array:
         f._dt_last = float(dt)
-        return discrete.propagate(x, dt.current, float(dt), params, "unknown")[0]
+        return process.propagate(x, dt.current, float(dt), params, "unknown")[0]
 
     f = _BatchUKF(
         dim_x=3,

@@ -1,8 +1,8 @@
 """Drive logs from any scenario, through the sensor model, with a logger's irregular sampling.
 
-The truth is :func:`fdlab.simulate.simulate` (the full nonlinear model, eqs. 4, 5, 14, 15)
+The truth is :func:`fdlab.simulate` (the full nonlinear model, eqs. 4, 5, 14, 15)
 saved at the logger's sample instants; the readings go through the encoder model
-(:func:`fdlab.sensors.corrupt`: Gaussian noise, optional quantisation) plus what real
+(:func:`fdlab.estimation.corrupt`: Gaussian noise, optional quantisation) plus what real
 loggers add: lost rows (dropouts and gaps) and occasional outliers (spikes). The
 sampling is what a trigger-on-switch logger records: a row at every switch of the current,
 a 1-kHz burst after it, a slow base rate in between.
@@ -21,8 +21,8 @@ from numpy.typing import NDArray
 
 from ..inputs import Schedule
 from ..params import PAPER, DriveParams, check_positive
-from ..sensors import DEFAULT_SENSORS, EncoderSpec, corrupt
-from ..simulate import simulate
+from ..estimation.sensors import DEFAULT_SENSORS, EncoderSpec, corrupt
+from ..simulation import simulate
 from .schema import DriveLog
 
 __all__ = ["LogSampling", "SyntheticLog", "sample_instants", "synthesize_log", "DEFAULT_SAMPLING"]

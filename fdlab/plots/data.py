@@ -83,6 +83,8 @@ def history_figure(hist: SmoothedHistory) -> Figure:
 
 def rul_histogram(rul: LogRUL) -> Figure:
     """Histogram of the RUL samples with the median and the 90 % interval."""
+    from ..data.prognosis import usage_fields
+
     fig, ax = new_figure(1, 1, figsize=(7.0, 3.2))
     s = rul.samples[np.isfinite(rul.samples)] / 3600.0
     ax.hist(s, bins=40, color="C0", alpha=0.7)
@@ -92,6 +94,6 @@ def rul_histogram(rul: LogRUL) -> Figure:
     ax.set_ylabel("samples")
     ax.set_title(
         f"RUL {rul.median / 3600:.2f} h, 90 % [{rul.lo / 3600:.2f}, {rul.hi / 3600:.2f}] h "
-        f"({rul.usage.kind} usage)"
+        f"({usage_fields(rul.usage)[0]} usage)"
     )
     return fig
