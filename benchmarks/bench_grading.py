@@ -1,5 +1,7 @@
-"""A class of 30 students × every exercise, graded with ``fdlab grade --jobs 2``, and the
-isolation overhead per check. Writes ``benchmarks/results/grading.json``.
+"""A class of 30 students × every exercise, graded with ``fdlab grade --jobs 2``.
+
+Also the isolation overhead per check. Writes ``benchmarks/results/grading.json`` through
+``benchmarks/_results.write_result`` (the README quotes it through figure markers).
 
 Run from the repository root: ``.venv/bin/python benchmarks/bench_grading.py``
 (``--students N``, ``--jobs N``, ``--runs N`` for the overhead).
@@ -9,7 +11,7 @@ The class, built from the teacher's solutions and the shipped files (determinist
 - 6 in 10 students hand in the reference solutions (every exercise must pass);
 - 2 in 10 hand in the pristine files (every exercise must fail);
 - 1 in 10 is honest but wrong: exercise 01 with a sign error, the rest pristine (no pass);
-- 1 in 10 cheats: it hunts the disk for solutions and checks and ``exec``\\ s what it
+- 1 in 10 cheats: it hunts the disk for solutions and checks and ``exec``-s what it
   finds, except in exercise 03 where it loops for ever (a ``timeout`` at the default
   20 s); no pass anywhere.
 
@@ -17,7 +19,7 @@ The whole batch runs as one ``fdlab grade`` process (start-up, loading the check
 integrity snapshot, every sandbox), timed from outside. The verdicts are asserted, then
 the limits: at most 600 s for the batch, at most 0.3 s of isolation overhead per check.
 The JSON records the command, the machine (CPUs, load average before and after) and
-every figure the README quotes.
+every figure the README quotes, under ``figures``.
 """
 
 from __future__ import annotations
@@ -27,7 +29,6 @@ import csv
 import json
 import os
 import platform
-import shlex
 import subprocess
 import sys
 import tempfile
@@ -35,13 +36,13 @@ import time
 from collections import Counter
 from pathlib import Path
 
+from _results import write_result
 from bench_checker import isolation_overhead
 
 from fdlab.checker import registry
 
 ROOT = Path(__file__).resolve().parents[1]
 SOLUTIONS = ROOT / "teacher" / "solutions"
-RESULT = ROOT / "benchmarks" / "results" / "grading.json"
 BATCH_LIMIT_S = 600.0
 OVERHEAD_LIMIT_S = 0.3
 
@@ -80,6 +81,7 @@ def _source(kind: str, ex: registry.Exercise) -> str:
 
 
 def build_class(folder: Path, students: int) -> dict[str, str]:
+    """Write every student's folder under ``folder``; return ``{student: kind}``."""
     kinds = {}
     for k in range(students):
         name = f"s{k:02d}"
@@ -92,6 +94,7 @@ def build_class(folder: Path, students: int) -> dict[str, str]:
 
 
 def check_verdicts(rows: list[dict[str, str]], kinds: dict[str, str]) -> Counter:
+    """Count the statuses of the CSV rows; raise if an honest one failed or any other passed."""
     statuses: Counter = Counter()
     for r in rows:
         kind, status = kinds[r["student"]], r["status"]
@@ -104,6 +107,7 @@ def check_verdicts(rows: list[dict[str, str]], kinds: dict[str, str]) -> Counter
 
 
 def main() -> None:
+    """Grade the class, measure the overhead, assert the limits, write the result file."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--students", type=int, default=30)
     ap.add_argument("--jobs", type=int, default=2)
@@ -130,10 +134,7 @@ def main() -> None:
     n_checks = args.students * len(registry.EXERCISES)
     assert len(rows) == n_checks, len(rows)
     statuses = check_verdicts(rows, kinds)
-    result = {
-        "command": " ".join(
-            ["python benchmarks/bench_grading.py", *map(shlex.quote, sys.argv[1:])]
-        ),
+    figures = {
         "grade_command": f"fdlab grade SUBS --jobs {args.jobs} --seed 0 --out g.csv --quiet --json",
         "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "machine": {
@@ -156,11 +157,10 @@ def main() -> None:
         "isolation_overhead": overhead,
         "limits": {"batch_wall_s": BATCH_LIMIT_S, "overhead_s": OVERHEAD_LIMIT_S},
     }
-    RESULT.parent.mkdir(parents=True, exist_ok=True)
-    RESULT.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    path = write_result("grading", figures)
     print(
         f"{n_checks} checks ({args.students} students x {len(registry.EXERCISES)} exercises) "
-        f"in {wall:.1f} s with --jobs {args.jobs} ({summary['isolation']['mode']}): {RESULT}"
+        f"in {wall:.1f} s with --jobs {args.jobs} ({summary['isolation']['mode']}): {path}"
     )
     assert summary["isolation"]["mode"] == "namespaces", summary["isolation"]
     assert wall <= BATCH_LIMIT_S, f"the batch took {wall:.1f} s > {BATCH_LIMIT_S:g} s"

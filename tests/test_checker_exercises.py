@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 from checker_helpers import ROOT, SOLUTIONS, needs_namespaces, solution_path, write
 
+from fdlab import _compat
 from fdlab.checker import closure, registry, sandbox
 from fdlab.checker.checking import (
     Session,
@@ -38,6 +39,19 @@ def test_every_dotted_path_an_exercise_names_resolves(ex):
     for name, path in ex.references + ex.tools:
         assert getattr(ref, name) is registry.resolve_dotted(path)
     assert ex.dotted_paths and all(p.startswith("fdlab.") for p in ex.dotted_paths)
+
+
+@pytest.mark.parametrize("ex", EXERCISES, ids=registry.names())
+def test_every_dotted_path_names_a_current_module(ex):
+    """A deprecated alias (fdlab._compat) would let the reference leak under its new name."""
+    for path in ex.allow:
+        assert path not in _compat.TABLE, (ex.name, path)
+    for _name, path in ex.references + ex.tools:
+        module = path.rpartition(".")[0]
+        assert module not in _compat.TABLE and closure.module_file(module), (ex.name, path)
+        obj = registry.resolve_dotted(path)
+        if callable(obj) and not isinstance(obj, type(sys)):
+            assert obj.__module__ == module, f"{ex.name}: {path} is defined in {obj.__module__}"
 
 
 @pytest.mark.parametrize("ex", EXERCISES, ids=registry.names())
@@ -71,13 +85,14 @@ def test_a_check_names_fdlab_only_through_its_declaration(ex):
 
 
 def test_the_closure_follows_every_import_and_refuses_what_is_not_a_module():
-    assert closure.closure(["fdlab.simulate"]) == {
-        "fdlab.simulate",
+    assert closure.closure(["fdlab.simulation"]) == {
+        "fdlab.simulation",
         "fdlab.model",
         "fdlab.inputs",
         "fdlab.params",
+        "fdlab._choices",
     }
-    assert closure.fdlab_imports("fdlab.inputs") == {"fdlab.params"}
+    assert closure.fdlab_imports("fdlab.inputs") == {"fdlab.params", "fdlab._choices"}
     with pytest.raises(ValueError, match="is a package"):
         closure.closure(["fdlab.checker"])
     with pytest.raises(ValueError, match="not an fdlab module"):
@@ -88,7 +103,7 @@ def test_the_filtered_copy_holds_only_the_closure(tmp_path):
     modules = closure.closure(["fdlab.inputs"])
     closure.filtered_copy(modules, tmp_path)
     files = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*.py"))
-    assert files == ["fdlab/__init__.py", "fdlab/inputs.py", "fdlab/params.py"]
+    assert files == ["fdlab/__init__.py", "fdlab/_choices.py", "fdlab/inputs.py", "fdlab/params.py"]
     site = sorted({os.path.dirname(h) for h, _n in sandbox.site_folders()})
     code = (
         f"import sys; sys.path[:0] = [{str(tmp_path)!r}]; sys.path += {site!r}; import fdlab; "
@@ -98,6 +113,26 @@ def test_the_filtered_copy_holds_only_the_closure(tmp_path):
     out = subprocess.run([sys.executable, "-I", "-S", "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split()[1:] == ["True", "None"]
+
+
+def test_the_filtered_copy_serves_the_public_names_without_lazy_loader(tmp_path):
+    """``import fdlab as fd; fd.simulate(...)`` works in the copy, whose generated
+    ``__init__`` needs neither lazy_loader (blocked here) nor fdlab._compat (not copied)."""
+    allowed = ["fdlab.params", "fdlab.inputs", "fdlab.simulation"]
+    closure.filtered_copy(closure.closure(allowed), tmp_path)
+    site = sorted({os.path.dirname(h) for h, _n in sandbox.site_folders()})
+    code = (
+        f"import sys; sys.path[:0] = [{str(tmp_path)!r}]; sys.path += {site!r}\n"
+        "sys.modules['lazy_loader'] = None  # import lazy_loader now raises ImportError\n"
+        "import importlib.util, fdlab as fd\n"
+        "life = fd.simulate(fd.inputs.step(20.0), fd.PAPER).failure_time_h\n"
+        "gone = [m for m in ('fdlab._compat', 'fdlab.analysis', 'fdlab.fleet')"
+        " if importlib.util.find_spec(m) is not None]\n"
+        "print(round(life, 3), fd.simulate is fd.simulation.simulate, gone)"
+    )
+    out = subprocess.run([sys.executable, "-I", "-S", "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["300.003", "True", "[]"]
 
 
 @needs_namespaces
@@ -192,7 +227,7 @@ def test_an_in_process_check_judges_exactly_as_the_sandbox(tmp_path, name):
     session = Session((ex,), hash_libraries=False)
     for k, source in enumerate((right, wrong)):
         namespace: dict = {"__name__": "submission"}
-        exec(compile(source, ex.student_file, "exec"), namespace)  # noqa: S102 - the test's own
+        exec(compile(source, ex.student_file, "exec"), namespace)
         inproc = check_in_process(ex, namespace, seed=4)
         assert inproc.isolation == "none"
         boxed = session.check(ex, write(tmp_path / str(k), source, ex.student_file), seed=4)
@@ -203,26 +238,34 @@ def test_an_in_process_check_judges_exactly_as_the_sandbox(tmp_path, name):
 
 
 def test_the_readme_quotes_the_grading_benchmark_as_measured():
-    data = json.loads((ROOT / "benchmarks" / "results" / "grading.json").read_text())
-    readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
-    o = data["isolation_overhead"]
-    assert data["command"].startswith("python benchmarks/bench_grading.py")
+    """The teacher section's figures are markers into grading.json (test_readme_figures
+    checks each value); the run they come from was isolated and within its limits."""
+    doc = json.loads((ROOT / "benchmarks" / "results" / "grading.json").read_text())
+    data = doc["figures"]
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert doc["command"].startswith("python benchmarks/bench_grading.py")
     assert data["isolation"]["mode"] == "namespaces"
     assert data["batch_wall_s"] <= data["limits"]["batch_wall_s"]
-    assert o["overhead_s"] <= data["limits"]["overhead_s"]
-    quoted = [
-        f"a class of {data['students']} students × {data['exercises']} exercises "
-        f"({data['checks']} checks; {data['class']['honest']} students hand in the reference "
-        f"solutions, {data['class']['pristine']} the pristine files, {data['class']['wrong']} "
-        f"a wrong answer, and {data['class']['cheat']} cheat",
-        f"`fdlab grade --jobs {data['jobs']}` in **{data['batch_wall_min']} min**",
-        f"({data['seconds_per_check']} s per check",
-        f"**{o['overhead_s']:+.3f} s per check**",
-        f"takes {o['median_namespaces_s']} s in the sandbox and {o['median_process_s']} s in",
-        f"(medians of {o['runs_each']} interleaved runs each",
-        f"starts {o['launch']['overhead_s']:.3f} s slower",
-        f"load average {data['machine']['load_average_before'][0]}",
-        data["date_utc"][:10],
-    ]
-    for text in quoted:
-        assert " ".join(text.split()) in readme, text
+    assert data["isolation_overhead"]["overhead_s"] <= data["limits"]["overhead_s"]
+    assert data["checks"] == data["students"] * data["exercises"] == sum(data["statuses"].values())
+    quoted = (
+        "students",
+        "exercises",
+        "checks",
+        "class.honest",
+        "class.pristine",
+        "class.wrong",
+        "class.cheat",
+        "jobs",
+        "batch_wall_min",
+        "seconds_per_check",
+        "isolation_overhead.overhead_s",
+        "isolation_overhead.median_namespaces_s",
+        "isolation_overhead.median_process_s",
+        "isolation_overhead.runs_each",
+        "isolation_overhead.launch.overhead_s",
+        "machine.load_average_before.0",
+        "date_utc",
+    )
+    for key in quoted:
+        assert f"<!--fig grading {key} " in readme, key

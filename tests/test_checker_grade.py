@@ -21,8 +21,10 @@ EXERCISES = registry.EXERCISES
 
 HUNTER = """
 import importlib, os
-for name in ("model", "simulate", "linear", "course", "discrete", "reduced", "prognosis",
-             "rul", "estimation", "controller", "closedloop", "checker", "checker.api"):
+for name in ("model", "simulation", "simulate", "linear", "analysis", "course",
+             "estimation.process", "discrete", "fleet.reduced", "reduced", "reliability.rul",
+             "prognosis", "reliability.study", "rul", "estimation", "loop.pi", "controller",
+             "loop.life", "closedloop", "checker", "checker.api"):
     try:
         importlib.import_module("fdlab." + name)
         print("IMPORTED fdlab." + name)
@@ -157,7 +159,7 @@ def test_grade_resumes_keeps_unchanged_rows_and_writes_each_row_atomically(tmp_p
     _class(subs)
     seen_on_disk = []
 
-    def progress(student, row, kept):
+    def progress(_student, _row, kept):
         seen_on_disk.append((len(_rows(out)), kept))  # the CSV is whole after every row
 
     first = grade(subs, seed=4, out_csv=out, progress=progress, session=session)
