@@ -1,4 +1,4 @@
-"""Speed of the closed-loop studies (fdlab.controller, fdlab.closedloop).
+"""Speed of the closed-loop studies (fdlab.loop).
 
 Run: ``python benchmarks/bench_control.py``. Prints wall-clock figures; no assertions.
 """

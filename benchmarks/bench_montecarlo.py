@@ -1,7 +1,7 @@
 """Speed of the Monte Carlo studies (the figures the README quotes).
 
 1. 200 full-model lives (Fig. 12 units: Fig. 10's square, m, b random) with
-   ``fdlab.montecarlo.run_study`` (lockstep exact-exponential integrator, local process
+   ``fdlab.reliability.run_study`` (the fleet exact-exponential integrator, local process
    pool) against the *baseline*: the same 200 lives one after the other with plain
    ``scipy.integrate.solve_ivp(method="LSODA")``, segment-wise over the switches (a
    single call steps over the 10-s rests), the terminal failure event attached to every

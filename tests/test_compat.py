@@ -8,9 +8,13 @@ names, without a warning.
 
 from __future__ import annotations
 
+import ast
 import importlib
+import re
+import subprocess
 import sys
 import warnings
+from pathlib import Path
 
 import pytest
 
@@ -325,3 +329,61 @@ def test_packages_keep_the_old_names_without_warning():
         for old_name, new_name in EXPECTED.items():
             if old_name.rpartition(".")[0] in PACKAGES:
                 assert _obj(old_name) is _obj(new_name)
+
+
+# --- nothing of the repository itself uses an old path ---------------------------------
+ROOT = Path(__file__).resolve().parent.parent
+OWN = {"fdlab/_compat.py", "fdlab/__init__.py", "tests/test_compat.py", "docs/changelog.md"}
+"""The files that name the old paths on purpose: the table, its hook, its test, the changelog."""
+_OLD = "|".join(re.escape(old[6:]) for old in _compat.TABLE if old[6:] not in _compat.SHADOWED)
+OLD_TEXT = re.compile(rf"\bfdlab\.(?:{_OLD})\b(?![\w(])")
+"""An old module path in text (``fdlab.simulate`` alone is the function, not the module)."""
+CODE_BLOCK = re.compile(r"```(?:\{code-cell\}[^\n]*|python)\n(.*?)```", re.S)
+
+
+def _sources() -> list[Path]:
+    out = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True)
+    files = [f for f in out.stdout.split() if f not in OWN]
+    return [ROOT / f for f in files if f.endswith((".py", ".pyi", ".md", ".rst", ".toml"))]
+
+
+def _imported(tree: ast.AST, package: str) -> set[str]:
+    """Every module an ``import`` names, and every ``module.name`` a ``from`` imports."""
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            base = package.split(".")[: len(package.split(".")) - node.level + 1]
+            module = (".".join([*base, node.module or ""]) if node.level else node.module) or ""
+            module = module.rstrip(".")
+            found.add(module)  # `from fdlab import simulate`: the function, not the module
+            shadowed = _compat.SHADOWED if module == "fdlab" else set()
+            found |= {f"{module}.{a.name}" for a in node.names if a.name not in shadowed}
+    return found
+
+
+def _code(path: Path, text: str) -> list[tuple[str, str]]:
+    """``(source, package)`` of the Python in a file: itself, or a page's code cells."""
+    if path.suffix == ".py":
+        rel = path.relative_to(ROOT).with_suffix("")
+        package = ".".join(rel.parts[:-1]) if rel.parts[0] == "fdlab" else ""
+        return [(text, package)]
+    cells = (m.group(1) for m in CODE_BLOCK.finditer(text))
+    return [
+        ("\n".join(ln for ln in c.splitlines() if not ln.startswith(("%", ":"))), "") for c in cells
+    ]
+
+
+def test_no_file_of_the_repository_uses_an_old_module_path():
+    """Code, course, docs, benchmarks and exercises import and name the new paths only."""
+    bad = []
+    for path in _sources():
+        text = path.read_text(encoding="utf-8")
+        rel = path.relative_to(ROOT)
+        bad += [f"{rel}: {m.group(0)}" for m in OLD_TEXT.finditer(text)]
+        if path.suffix in (".py", ".md"):
+            for source, package in _code(path, text):
+                old = {m for m in _imported(ast.parse(source), package) if m in _compat.TABLE}
+                bad += [f"{rel}: imports {m}" for m in sorted(old)]
+    assert not bad, bad

@@ -1,4 +1,4 @@
-"""Tests of fdlab.observability: observability matrix, sensitivity Gramian, Cramér–Rao bound."""
+"""Tests of fdlab.linear.observability: observability matrix, Gramian, Cramér–Rao bound."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of fdlab.sampling: random units and random usage (Section 2.4)."""
+"""Tests of fdlab.reliability.sampling: random units and random usage (Section 2.4)."""
 
 import numpy as np
 import pytest

@@ -1,7 +1,7 @@
 """The paper's Monte Carlo figures: Fig. 12 (internal randomness) and Fig. 13 (external).
 
 Entry points for ``fdlab reproduce``: :func:`paper_fan_study`, ``summary`` (from
-:mod:`fdlab.mcstats`) and the fan-plot builder :func:`fdlab.plots.montecarlo.fan_figure`.
+:mod:`fdlab.reliability.stats`) and the fan-plot builder :func:`fdlab.plots.montecarlo.fan_figure`.
 """
 
 from __future__ import annotations
