@@ -74,12 +74,12 @@ def write_result(name: str, figures: dict[str, Any], *, command: str | None = No
 
 
 def read_result(name: str) -> dict[str, Any]:
-    """The whole result document ``benchmarks/results/<name>.json``."""
+    """Read the whole result document ``benchmarks/results/<name>.json``."""
     return json.loads((RESULTS_DIR / f"{name}.json").read_text(encoding="utf-8"))
 
 
 def lookup(name: str, key: str) -> Any:
-    """The figure at dotted ``key`` (e.g. ``"lives.full_s"``) of result file ``name``."""
+    """Return the figure at dotted ``key`` (e.g. ``"lives.full_s"``) of result file ``name``."""
     value: Any = read_result(name)["figures"]
     for part in key.split("."):
         value = value[int(part)] if isinstance(value, list) else value[part]

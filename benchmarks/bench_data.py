@@ -1,5 +1,7 @@
-"""Benchmarks of the "your own data" tools: `fdlab fit` and `fdlab rul --data` on a
-600,000-row log, and the coverage of the fit's uncertainties over seeded replicates.
+"""Benchmarks of the "your own data" tools on a 600,000-row log.
+
+`fdlab fit` and `fdlab rul --data`, and the coverage of the fit's uncertainties over
+seeded replicates.
 
 Run (from the repository root)::
 
@@ -31,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import write_result  # noqa: E402
+from _results import write_result
 
 from fdlab import inputs
 from fdlab.data.io import write_log
@@ -44,7 +46,7 @@ ROOT = Path(__file__).resolve().parents[1]
 FUTURE = ("20", "10000", "10")
 
 
-def _hidden_unit(rng: np.random.Generator):  # noqa: ANN202
+def _hidden_unit(rng: np.random.Generator):
     return PAPER.with_values(
         b=rng.uniform(8, 12), m=rng.uniform(0.008, 0.012), c=rng.uniform(0.5, 2.0)
     )
@@ -59,6 +61,7 @@ def _run(cmd: list[str]) -> tuple[dict, float]:
 
 
 def big_log(seed: int, path: Path) -> dict:
+    """Write the benchmark's log of a hidden unit to ``path``; return what it holds."""
     rng = np.random.default_rng(seed)
     unit = _hidden_unit(rng)
     sampling = LogSampling(
@@ -117,6 +120,7 @@ def coverage(replicates: int) -> dict:
 
 
 def main() -> int:
+    """Time the commands, measure the coverage, write the result file; exit code."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--replicates", type=int, default=30)
     ap.add_argument("--seed", type=int, default=2016)

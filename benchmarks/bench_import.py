@@ -11,7 +11,7 @@ load hits every variant alike):
 The package is byte-compiled first (``compileall``, as ``pip install`` does), so the times
 are those of an installed fdlab, not of recompiling its sources on every start (which
 ``PYTHONDONTWRITEBYTECODE=1`` would otherwise force). It asserts the heavy libraries stay
-unloaded and writes ``benchmarks/results/import.json``.
+unloaded and writes ``benchmarks/results/import.json`` (``benchmarks/_results.write_result``).
 Budgets: 150 ms for ``import fdlab``, 0.3 s for ``fdlab --help``.
 """
 
@@ -24,9 +24,11 @@ import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import write_result
+
 REPEATS = 15
 HEAVY = ("numpy", "scipy", "control", "filterpy", "matplotlib")
-OUT = Path(__file__).resolve().parent / "results" / "import.json"
 
 
 def wall(cmd: list[str]) -> float:
@@ -81,8 +83,7 @@ def main() -> None:
         "budget_import_s": 0.150,
         "budget_help_s": 0.3,
     }
-    OUT.parent.mkdir(exist_ok=True)
-    OUT.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    write_result("import", result)
     for k, v in result.items():
         print(f"{k:<28} {v}")
 

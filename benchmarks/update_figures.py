@@ -11,18 +11,19 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import lookup  # noqa: E402
+from _results import lookup
 
 MARKER = re.compile(r"<!--fig (\S+) (\S+) (\S+)-->(.*?)<!--/fig-->")
 
 
 def render(match: re.Match[str]) -> str:
-    """The marker with its value re-formatted from the result file."""
+    """Return the marker with its value re-formatted from the result file."""
     name, key, spec = match.group(1), match.group(2), match.group(3)
     return f"<!--fig {name} {key} {spec}-->{format(lookup(name, key), spec)}<!--/fig-->"
 
 
 def main(argv: list[str]) -> int:
+    """Rewrite the markers of the files ``argv`` (default README.md); exit code 0."""
     root = Path(__file__).resolve().parent.parent
     for path in [Path(a) for a in argv] or [root / "README.md"]:
         text = path.read_text(encoding="utf-8")

@@ -1,4 +1,4 @@
-"""Numbers quoted in prose, checked against the values a computation gives.
+r"""Numbers quoted in prose, checked against the values a computation gives.
 
 A course notebook's readings quote computed figures ("the drive fails at 300.003 h"). Beside
 each reading sits a short cell that calls :func:`check_quoted` with the computed values and the
@@ -7,7 +7,7 @@ the text writes, is not the number written. A model change that makes the text w
 fails the notebook's execution instead of leaving stale prose.
 
 Precision is the one written: ``"300.003"`` pins three decimals, ``"0.50"`` two, ``"2.2e6"``
-and ``"2.2\\cdot10^6"`` two significant digits, and an integer's trailing zeros are not
+and ``"2.2\cdot10^6"`` two significant digits, and an integer's trailing zeros are not
 significant (``"550"`` is 5.5e2, ``"10 000"`` is 1e4; ``"69"`` is exact). Rounding is half-even
 on the value's shortest decimal representation.
 """
@@ -27,14 +27,14 @@ _PLAIN = re.compile(r"^[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$")
 
 
 def parse_written(written: str) -> Decimal:
-    """The number a text writes, with the precision it writes.
+    r"""Parse the number a text writes, with the precision it writes.
 
     Parameters
     ----------
     written : str
         A number as printed in prose: ``"300.003"``, ``"−0.05"`` (Unicode minus), ``"10 000"``
-        (spaces, thin spaces or LaTeX ``\\,`` between digit groups), ``"2.1e-4"``,
-        ``"2.2\\cdot10^6"``, ``"3·10^7"``, ``"10^{-5}"``, ``"1.818·10⁻⁶"``.
+        (spaces, thin spaces or LaTeX ``\,`` between digit groups), ``"2.1e-4"``,
+        ``"2.2\cdot10^6"``, ``"3·10^7"``, ``"10^{-5}"``, ``"1.818·10⁻⁶"``.
 
     Returns
     -------
@@ -106,7 +106,7 @@ def _finite(value: object) -> float:
 
 
 def check_quoted(*pairs: tuple[float, str]) -> None:
-    """Check that each computed value is the number the text writes, at its precision.
+    r"""Check that each computed value is the number the text writes, at its precision.
 
     Parameters
     ----------
@@ -124,7 +124,7 @@ def check_quoted(*pairs: tuple[float, str]) -> None:
 
     Examples
     --------
-    >>> check_quoted((300.0031, "300.003"), (2.19e6, "2.2\\\\cdot10^6"), (548, "550"))
+    >>> check_quoted((300.0031, "300.003"), (2.19e6, "2.2\\cdot10^6"), (548, "550"))
     """
     wrong = []
     for pair in pairs:

@@ -17,7 +17,7 @@ from fdlab.params import PAPER
 NOISY = LogSampling(dropout=0.01, outliers=1e-3, gaps_per_hour=0.5, gap_s=20.0)
 
 
-def hidden_unit(rng: np.random.Generator):  # noqa: ANN201
+def hidden_unit(rng: np.random.Generator):
     """A unit whose (b, m, c) nobody tells the fit.
 
     b ~ U(8, 12), m ~ U(0.008, 0.012), c ~ U(2, 4): m·c from 0.016 to 0.048, up to five
@@ -51,7 +51,7 @@ def short_log(
 
 
 @lru_cache(maxsize=8)
-def short_fit(seed: int = 0, motor: bool = True, wheel: bool = True):  # noqa: ANN201
+def short_fit(seed: int = 0, motor: bool = True, wheel: bool = True):
     """:func:`fdlab.data.identify.fit_log` of :func:`short_log` (cached)."""
     from fdlab.data.identify import fit_log
 

@@ -104,7 +104,7 @@ def test_self_test_reads_the_teacher_folder_from_the_flag_or_the_environment(
     assert "FAIL 01-rhs-and-powers" in capsys.readouterr().out
 
 
-def test_runner_keeps_values_separate_from_output(tmp_path):
+def test_runner_keeps_values_separate_from_output():
     source = b"def f(x):\n    print('noise', x)\n    return [x, 2 * x]\n"
     calls = [{"key": "a", "func": "f", "args": [3]}, {"key": "b", "func": "g", "args": []}]
     out = run_student(source, "m.py", calls, modules=allowed_modules(EX1))
@@ -146,11 +146,11 @@ def test_watcher_sees_a_save_and_stops_when_asked(tmp_path):
 class _SavedOnce:
     """A watcher that reports one save, then that it was stopped."""
 
-    def __init__(self, path):
+    def __init__(self, _path):
         self.mode = "polling (test)"
         self.calls = 0
 
-    def wait(self, stop=None):
+    def wait(self, _stop=None):
         self.calls += 1
         return self.calls == 1
 
@@ -172,7 +172,7 @@ def test_watch_loop_rechecks_on_save_and_moves_on(tmp_path):
 
     rc = watch_loop(
         lambda: queue.pop(0) if queue else None,
-        lambda ex: path,
+        lambda _ex: path,
         run_check,
         said.append,
         make_watcher=_SavedOnce,

@@ -64,7 +64,7 @@ def test_a_library_file_is_verified_by_inode_and_content(tmp_path, monkeypatch):
     lib.mkdir()
     target = lib / "core.py"
     target.write_bytes(b"A = 1\n")
-    monkeypatch.setattr(integrity, "library_files", lambda names: [str(target)])
+    monkeypatch.setattr(integrity, "library_files", lambda _names: [str(target)])
     for keep in (False, True):
         guard = integrity.Guard(tmp_path / "nothing", keep_library_bytes=keep)
         token = guard.begin()

@@ -14,8 +14,8 @@ from fdlab.data.identify import IDENTIFIABILITY, fit_log
 from fdlab.data.io import write_log
 from fdlab.data.prognosis import log_rul
 from fdlab.data.synth import LogSampling, synthesize_log
-from fdlab.params import PAPER
 from fdlab.inputs import usage
+from fdlab.params import PAPER
 from fdlab.simulation import simulate
 
 

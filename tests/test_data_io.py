@@ -13,8 +13,8 @@ from fdlab.data import segments
 from fdlab.data.io import EXAMPLE_LOG, example_log, parquet_available, read_log, write_log
 from fdlab.data.schema import COLUMNS, DriveLog, LogError
 from fdlab.data.synth import LogSampling, sample_instants, synthesize_log
-from fdlab.params import PAPER
 from fdlab.estimation.sensors import EncoderSpec
+from fdlab.params import PAPER
 
 QUIET = EncoderSpec(sigma_motor=0.0, sigma_wheel=0.0)
 

@@ -17,11 +17,11 @@ from fdlab.params import PAPER
 
 
 class _NoBar:
-    def update(self, n):  # noqa: ANN001, ANN201
+    def update(self, n):
         pass
 
 
-def _textbook_extended_rts(plan, R, x0, P0):  # noqa: ANN001, ANN202
+def _textbook_extended_rts(plan, R, x0, P0):
     """Forward EKF recording priors, then x_s = x + G (x_s⁺ − x⁻⁺), P_s = P + G (P_s⁺ − P⁻⁺) Gᵀ."""
     est = DriveEstimator(PAPER, _config("ekf"), x0, P0, R=R, t0=float(plan.t[0]))
     est.update(np.where(plan.count[0] > 0, plan.z[0], x0[:2]), _R(R, plan.count[0]))

@@ -24,7 +24,7 @@ pytest.importorskip("sphinx", reason='the docs extra is not installed: pip insta
 pytest.importorskip("myst_nb", reason='the docs extra is not installed: pip install -e ".[docs]"')
 
 
-def _load(name: str, path: Path):  # noqa: ANN202
+def _load(name: str, path: Path):
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     assert spec.loader is not None
@@ -164,7 +164,7 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
-def _created(record):  # noqa: ANN001, ANN202
+def _created(record):
     return record.created
 
 

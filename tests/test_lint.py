@@ -20,10 +20,7 @@ def test_ruff_check_is_clean():
             "check",
             "--output-format",
             "concise",
-            "fdlab",
-            "tests",
-            "benchmarks",
-            "notebooks",
+            ".",  # the whole repository: package, tests, benchmarks, docs, course, exercises
         ],
         cwd=ROOT,
         capture_output=True,
@@ -41,10 +38,7 @@ def test_ruff_format_is_clean():
             "ruff",
             "format",
             "--check",
-            "fdlab",
-            "tests",
-            "benchmarks",
-            "exercises",
+            ".",  # notebooks/ are formatted by their own tooling (pyproject excludes them)
         ],
         cwd=ROOT,
         capture_output=True,

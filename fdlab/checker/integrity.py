@@ -1,5 +1,7 @@
-"""Integrity by content: what the checker trusts is hashed before a batch, verified after
-every submission, and put back when anything changed.
+"""Integrity by content: what the checker trusts is hashed, verified and put back.
+
+It is hashed before a batch, verified after every submission, and put back when anything
+changed.
 
 Trusted files:
 
@@ -59,7 +61,7 @@ def _file_sha(path: str) -> str | None:
 
 def package_files(root: Path = PACKAGE_ROOT) -> list[str]:
     """Every file under the fdlab package folder."""
-    out = []
+    out: list[str] = []
     for dirpath, _dirs, files in os.walk(root):
         out.extend(os.path.join(dirpath, f) for f in files)
     return sorted(out)
@@ -76,8 +78,8 @@ def library_files(names: tuple[str, ...] = LIBRARIES) -> list[str]:
             if isinstance(f, str) and os.path.isfile(f):
                 out.add(os.path.realpath(f))
     for name in names:
-        mod = sys.modules.get(name)
-        f = getattr(mod, "__file__", None)
+        top = sys.modules.get(name)
+        f = getattr(top, "__file__", None)
         if not f:
             continue
         libs = Path(f).resolve().parent.parent / f"{name}.libs"

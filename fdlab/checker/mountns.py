@@ -5,7 +5,7 @@ root, a user namespace mapping the caller to root inside); this script, run as t
 PID namespace's first process, builds the same file system as bubblewrap would from the
 same :class:`~fdlab.checker.sandbox.Mount` plan (a tmpfs root, read-only binds, links, a
 scratch tmpfs, a minimal ``/dev``), switches to it with ``pivot_root``, detaches the old
-root, drops every capability (bounding set emptied, no new privileges), and ``exec``\\ s
+root, drops every capability (bounding set emptied, no new privileges), and ``exec``-s
 the child harness. Like the harness, it imports only the standard library (ctypes for
 ``mount``/``pivot_root``); the checker copies it next to the harness.
 
@@ -72,11 +72,16 @@ def probe_command(tool, privileged, plan, stage):
 _libc = None
 
 
-def _call(name, *args):
+def _lib():
+    """The C library (loaded once)."""
     global _libc
     if _libc is None:
         _libc = ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True)
-    if getattr(_libc, name)(*args) != 0:
+    return _libc
+
+
+def _call(name, *args):
+    if getattr(_lib(), name)(*args) != 0:
         err = ctypes.get_errno()
         raise OSError(err, f"{name}{args[:2]}: {os.strerror(err)}")
 
@@ -154,9 +159,9 @@ def _drop_capabilities(keep):
     for cap in range(64):
         if cap in keep:
             continue
-        if _libc.prctl(PR_CAPBSET_DROP, ctypes.c_ulong(cap), 0, 0, 0) != 0:
+        if _lib().prctl(PR_CAPBSET_DROP, ctypes.c_ulong(cap), 0, 0, 0) != 0:
             break
-    _libc.prctl(PR_CAP_AMBIENT, ctypes.c_ulong(4), 0, 0, 0)  # PR_CAP_AMBIENT_CLEAR_ALL
+    _lib().prctl(PR_CAP_AMBIENT, ctypes.c_ulong(4), 0, 0, 0)  # PR_CAP_AMBIENT_CLEAR_ALL
     _call("prctl", PR_SET_NO_NEW_PRIVS, ctypes.c_ulong(1), ctypes.c_ulong(0), 0, 0)
 
 

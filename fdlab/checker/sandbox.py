@@ -150,7 +150,7 @@ def site_folders(roots: tuple[str, ...] = STUDENT_DISTRIBUTIONS) -> tuple[tuple[
         except metadata.PackageNotFoundError:
             continue
         todo.extend(_requirements(name))
-        base = Path(dist.locate_file(""))
+        base = Path(str(dist.locate_file("")))
         for f in dist.files or []:
             top = f.parts[0] if f.parts else ""
             if not top or top in ("..", "__pycache__") or top.endswith(".pth"):
@@ -234,7 +234,7 @@ def host_plan() -> tuple[Mount, ...]:
 
 
 def bwrap_args(plan: Iterable[Mount]) -> list[str]:
-    """bubblewrap options that build ``plan`` (parents created with mode 0755)."""
+    """Bubblewrap options that build ``plan`` (parents created with mode 0755)."""
     args: list[str] = []
     made: set[str] = {"/"}
     bound: list[str] = []

@@ -53,7 +53,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--memory-mb", metavar="MB", default="1536", help="memory limit [MB]")
 
 
-def _limits(args: argparse.Namespace, ex):  # noqa: ANN001, ANN202
+def _limits(args: argparse.Namespace, ex):
     from ..checker.runner import Limits
     from ._common import finite_float
 
@@ -117,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
     return _check(args, root, ex)
 
 
-def _need_root(root) -> None:  # noqa: ANN001
+def _need_root(root) -> None:
     if not root.is_dir():
         raise ValueError(
             f"no exercises folder at {root}: run `fdlab check --reset --all` to create it there, "
@@ -125,7 +125,7 @@ def _need_root(root) -> None:  # noqa: ANN001
         )
 
 
-def _list(args: argparse.Namespace, root) -> int:  # noqa: ANN001
+def _list(args: argparse.Namespace, root) -> int:
     from ..checker import registry, workspace
     from ..checker.report import MARKS, progress_bar
     from ._common import emit_json
@@ -162,7 +162,7 @@ def _list(args: argparse.Namespace, root) -> int:  # noqa: ANN001
     return 0
 
 
-def _hint(args: argparse.Namespace, ex, level: int) -> int:  # noqa: ANN001
+def _hint(args: argparse.Namespace, ex, level: int) -> int:
     from ..checker import workspace
     from ._common import emit_json
 
@@ -181,7 +181,7 @@ def _hint(args: argparse.Namespace, ex, level: int) -> int:  # noqa: ANN001
     return 0
 
 
-def _reset(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
+def _reset(args: argparse.Namespace, root, ex) -> int:
     from ..checker import registry, workspace
     from ._common import emit_json
 
@@ -200,14 +200,14 @@ def _reset(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
     return 0
 
 
-def _print_result(args: argparse.Namespace, r) -> None:  # noqa: ANN001
+def _print_result(args: argparse.Namespace, r) -> None:
     from ..checker.report import format_result
 
     if not args.json:
         print(format_result(r), flush=True)
 
 
-def _check_one(args: argparse.Namespace, root, ex, session, file=None):  # noqa: ANN001, ANN202
+def _check_one(args: argparse.Namespace, root, ex, session, file=None):
     from pathlib import Path
 
     from ..checker import workspace
@@ -219,7 +219,7 @@ def _check_one(args: argparse.Namespace, root, ex, session, file=None):  # noqa:
     return r
 
 
-def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
+def _check(args: argparse.Namespace, root, ex) -> int:
     from ..checker import registry, workspace
     from ..checker.report import format_summary
     from ._common import emit_json
@@ -286,7 +286,7 @@ def _check(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
     return 0 if results and all(r.status == "pass" for r in results) else 1
 
 
-def _watch(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
+def _watch(args: argparse.Namespace, root, ex) -> int:
     from ..checker import registry, workspace
     from ..checker.checking import Session
     from ..checker.report import isolation_note
@@ -299,13 +299,13 @@ def _watch(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
     print(isolation_note(session.iso.mode, session.iso.note), flush=True)
     first = [ex]
 
-    def next_exercise():  # noqa: ANN202
+    def next_exercise():
         if first and first[0] is not None:
             return first.pop()
         first.clear()
         return workspace.next_unsolved(root)
 
-    def run_check(e) -> str:  # noqa: ANN001
+    def run_check(e) -> str:
         print(f"\n--- checking {e.name} ---", flush=True)
         return _check_one(args, root, e, session).status
 

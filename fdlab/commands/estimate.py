@@ -28,14 +28,29 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", default="0", metavar="S", help="root seed (int >= 0, default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="save a figure (PNG)")
-    p.add_argument("--data", metavar="FILE",
-                   help="filter and smooth a drive log (CSV/Parquet) instead of a scenario")
-    p.add_argument("--out", default=".", metavar="DIR",
-                   help="with --data: directory for <log>_history.csv and .png (default .)")
-    p.add_argument("--set", action="append", metavar="NAME=VALUE",
-                   help="with --data: override a Table 3 field of the drive")
-    p.add_argument("--b", metavar="B", help="with --data: α(0) for D̄, e.g. from `fdlab fit` "
-                   "(default: the smoothed α at the first row)")
+    p.add_argument(
+        "--data",
+        metavar="FILE",
+        help="filter and smooth a drive log (CSV/Parquet) instead of a scenario",
+    )
+    p.add_argument(
+        "--out",
+        default=".",
+        metavar="DIR",
+        help="with --data: directory for <log>_history.csv and .png (default .)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=VALUE",
+        help="with --data: override a Table 3 field of the drive",
+    )
+    p.add_argument(
+        "--b",
+        metavar="B",
+        help="with --data: α(0) for D̄, e.g. from `fdlab fit` "
+        "(default: the smoothed α at the first row)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -90,21 +105,31 @@ def _data(args: argparse.Namespace, kind: str) -> int:
         raise ValueError(f"--out must be a directory, got the file {str(out_dir)!r}")
     out_dir.mkdir(parents=True, exist_ok=True)
     b = None if args.b is None else finite_float(args.b, "--b")
-    hist = smooth_log(log, params=params, kind=kind, b=b,
-                      progress=not args.quiet and sys.stderr.isatty())
+    hist = smooth_log(
+        log, params=params, kind=kind, b=b, progress=not args.quiet and sys.stderr.isatty()
+    )
     stem = Path(args.data).stem
     csv_path = hist.write_csv(out_dir / f"{stem}_history.csv")
     png_path = Path(args.plot) if args.plot else out_dir / f"{stem}_history.png"
     history_figure(hist).savefig(png_path, dpi=120)
-    out = {"data": str(args.data), "rows": log.n, **hist.to_dict(),
-           "csv": str(csv_path), "plot": str(png_path)}
+    out = {
+        "data": str(args.data),
+        "rows": log.n,
+        **hist.to_dict(),
+        "csv": str(csv_path),
+        "plot": str(png_path),
+    }
     if args.json:
         emit_json(out)
     else:
-        print(f"α now = {out['alpha_now']:.4f} ± {out['alpha_now_sigma']:.2g} N·s/m, "
-              f"D̄ now = {out['dbar_now']:.4f} ± {out['dbar_now_sigma']:.2g} (b = {hist.b:.4f})")
-        print(f"{hist.updates} updates from {hist.rows} rows ({kind}, smoothed) in "
-              f"{hist.wall_s:.1f} s; history: {csv_path}, plot: {png_path}")
+        print(
+            f"α now = {out['alpha_now']:.4f} ± {out['alpha_now_sigma']:.2g} N·s/m, "
+            f"D̄ now = {out['dbar_now']:.4f} ± {out['dbar_now_sigma']:.2g} (b = {hist.b:.4f})"
+        )
+        print(
+            f"{hist.updates} updates from {hist.rows} rows ({kind}, smoothed) in "
+            f"{hist.wall_s:.1f} s; history: {csv_path}, plot: {png_path}"
+        )
     return 0
 
 

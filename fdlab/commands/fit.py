@@ -13,6 +13,7 @@ FILTER_CHOICES = ("ekf", "ukf")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Declare the arguments of ``fdlab fit`` on ``p``."""
     p.add_argument("--data", required=True, metavar="FILE", help="drive log (CSV or Parquet)")
     p.add_argument(
         "--filter",
@@ -43,6 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Fit the wear law of the log ``--data``, print it (or one JSON object); exit code 0."""
     from ..data.identify import fit_log
     from ..data.io import read_log
     from ..params import PAPER
@@ -84,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     )
     print(out["identifiability"])
     mech = out.get("mechanics")
-    if mech:
+    if isinstance(mech, dict):
         print(
             f"J2    = {mech['J2']:.5g} ± {mech['J2_sigma']:.2g} kg·m² from "
             f"{mech['coast_downs']} coast-downs (model: {mech['J2_model']:.5g}; B2 not excited)"

@@ -53,7 +53,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print a JSON summary")
 
 
-def _resume_seed(out_csv) -> int | None:  # noqa: ANN001
+def _resume_seed(out_csv) -> int | None:
     from ..checker.grading import read_previous
 
     seeds = {r["seed"] for r in read_previous(out_csv).values() if r.get("seed")}
@@ -78,8 +78,10 @@ def run(args: argparse.Namespace) -> int:
     out_csv = Path(args.out) if args.out else Path("grades.csv")
     if out_csv.suffix.lower() != ".csv":
         raise ValueError(f"--out must name a .csv file, got {args.out!r}")
-    gradebook = Path(args.gradebook) if args.gradebook else out_csv.with_name(
-        out_csv.stem + "-gradebook.csv"
+    gradebook = (
+        Path(args.gradebook)
+        if args.gradebook
+        else out_csv.with_name(out_csv.stem + "-gradebook.csv")
     )
     if gradebook.suffix.lower() != ".csv" or gradebook.resolve() == out_csv.resolve():
         raise ValueError(f"--gradebook must name another .csv file, got {args.gradebook!r}")

@@ -31,14 +31,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("logged unit", "RUL of the unit a drive log records")
     g.add_argument("--data", metavar="FILE", help="drive log (CSV/Parquet) of the unit, from new")
     g.add_argument("--current", metavar="A", help="future current while on [A]")
-    g.add_argument("--square", nargs=2, metavar=("TH", "TL"),
-                   help="future on and off times [s] (means for --usage stochastic)")
+    g.add_argument(
+        "--square",
+        nargs=2,
+        metavar=("TH", "TL"),
+        help="future on and off times [s] (means for --usage stochastic)",
+    )
     g.add_argument("--seed", default="0", metavar="S", help="seed of the RUL samples")
-    g.add_argument("--model", default="full", choices=("full", "reduced"),
-                   help="model of the remaining life: full (default, exact) or reduced (faster; "
-                   "its sharp stage is tabulated at m = 0.01)")
-    g.add_argument("--set", action="append", metavar="NAME=VALUE",
-                   help="override a Table 3 field of the drive")
+    g.add_argument(
+        "--model",
+        default="full",
+        choices=("full", "reduced"),
+        help="model of the remaining life: full (default, exact) or reduced (faster; "
+        "its sharp stage is tabulated at m = 0.01)",
+    )
+    g.add_argument(
+        "--set", action="append", metavar="NAME=VALUE", help="override a Table 3 field of the drive"
+    )
     g.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -122,12 +131,23 @@ def _data(args: argparse.Namespace) -> int:
     seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
     params = PAPER.with_values(**parse_set(args.set))
     log = read_log(args.data)
-    fit = fit_log(log, params=params, kind=args.filter,
-                  progress=not args.quiet and sys.stderr.isatty())
-    pred = log_rul(fit, usage, ends_on=bool(log.current[-1] > 0.5 * fit.amplitude),
-                   model=args.model, samples=n, rng=seed)
-    out = {"data": str(args.data), "rows": log.n, **pred.to_dict(),
-           "wall_s": fit.wall_s + pred.wall_s}
+    fit = fit_log(
+        log, params=params, kind=args.filter, progress=not args.quiet and sys.stderr.isatty()
+    )
+    pred = log_rul(
+        fit,
+        usage,
+        ends_on=bool(log.current[-1] > 0.5 * fit.amplitude),
+        model=args.model,
+        samples=n,
+        rng=seed,
+    )
+    out = {
+        "data": str(args.data),
+        "rows": log.n,
+        **pred.to_dict(),
+        "wall_s": fit.wall_s + pred.wall_s,
+    }
     if args.plot:
         from ..plots.data import rul_histogram
 
@@ -140,6 +160,8 @@ def _data(args: argparse.Namespace) -> int:
             f"RUL {out['rul_h']:.3f} h (90 %: {out['rul_lo_h']:.3f} - {out['rul_hi_h']:.3f} h) "
             f"under {args.usage} usage; failure at {out['failure_time_h']:.3f} h of the log's clock"
         )
-        print(f"from b = {fit.b:.4g} ± {fit.b_sigma:.2g}, m*c = {fit.mc:.4g} ± {fit.mc_sigma:.2g}, "
-              f"Dbar now = {fit.dbar_now:.4f} ± {fit.dbar_now_sigma:.2g}")
+        print(
+            f"from b = {fit.b:.4g} ± {fit.b_sigma:.2g}, m*c = {fit.mc:.4g} ± {fit.mc_sigma:.2g}, "
+            f"Dbar now = {fit.dbar_now:.4f} ± {fit.dbar_now_sigma:.2g}"
+        )
     return 0

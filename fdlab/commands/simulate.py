@@ -31,8 +31,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "drive log", "write the run as a logger would record it (see fdlab.data.synth)"
     )
     g.add_argument("--log", metavar="FILE", help="write a drive log (CSV, or .parquet)")
-    g.add_argument("--stochastic", action="store_true",
-                   help="with --square: on/off times drawn per cycle, Exp(TH) and Exp(TL)")
+    g.add_argument(
+        "--stochastic",
+        action="store_true",
+        help="with --square: on/off times drawn per cycle, Exp(TH) and Exp(TL)",
+    )
     g.add_argument("--log-seed", default="0", metavar="S", help="seed of noise, spikes, losses")
     g.add_argument("--burst-s", default="2", metavar="S", help="1-kHz burst after each switch [s]")
     g.add_argument("--burst-rate", default="1000", metavar="HZ", help="burst rate [Hz]")
@@ -59,6 +62,7 @@ def run(args: argparse.Namespace) -> int:
     amplitude = inputs.check_current("--current", finite_float(args.current, "--current"))
     params = PAPER.with_values(**parse_set(args.set))
     threshold = check_threshold(finite_float(args.threshold, "--threshold"))
+    schedule: inputs.Schedule
     if args.square:
         th = finite_float(args.square[0], "--square TH")
         tl = finite_float(args.square[1], "--square TL")
@@ -69,8 +73,13 @@ def run(args: argparse.Namespace) -> int:
 
             seed = bounded_int(args.log_seed, "--log-seed", 0, 2**63 - 1)
             schedule = random_square(seed, amplitude, th, tl)
-            scenario = {"kind": "stochastic-square", "amplitude_A": amplitude,
-                        "mean_high_s": th, "mean_low_s": tl, "seed": seed}
+            scenario = {
+                "kind": "stochastic-square",
+                "amplitude_A": amplitude,
+                "mean_high_s": th,
+                "mean_low_s": tl,
+                "seed": seed,
+            }
         else:
             schedule = inputs.square(amplitude, th, tl)
             scenario = {"kind": "square", "amplitude_A": amplitude, "t_high_s": th, "t_low_s": tl}
@@ -123,26 +132,55 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write_log(args: argparse.Namespace, schedule, params, t_end, threshold) -> dict:  # noqa: ANN001
+def _write_log(args: argparse.Namespace, schedule, params, t_end, threshold) -> dict:
     from ..data.io import write_log
     from ..data.synth import LogSampling, synthesize_log
     from ..estimation.sensors import EncoderSpec
 
-    num = {name: finite_float(getattr(args, name.replace("-", "_")), f"--{name}") for name in (
-        "burst-s", "burst-rate", "base-rate", "dropout", "gaps-per-hour", "gap-s", "outliers",
-        "sigma-motor", "sigma-wheel", "quantum-motor", "quantum-wheel", "sigma-current")}
+    num = {
+        name: finite_float(getattr(args, name.replace("-", "_")), f"--{name}")
+        for name in (
+            "burst-s",
+            "burst-rate",
+            "base-rate",
+            "dropout",
+            "gaps-per-hour",
+            "gap-s",
+            "outliers",
+            "sigma-motor",
+            "sigma-wheel",
+            "quantum-motor",
+            "quantum-wheel",
+            "sigma-current",
+        )
+    }
     sampling = LogSampling(
-        burst_rate=num["burst-rate"], burst_s=num["burst-s"], base_rate=num["base-rate"],
-        dropout=num["dropout"], gaps_per_hour=num["gaps-per-hour"], gap_s=num["gap-s"],
-        outliers=num["outliers"], motor=not args.no_motor, wheel=not args.no_wheel,
+        burst_rate=num["burst-rate"],
+        burst_s=num["burst-s"],
+        base_rate=num["base-rate"],
+        dropout=num["dropout"],
+        gaps_per_hour=num["gaps-per-hour"],
+        gap_s=num["gap-s"],
+        outliers=num["outliers"],
+        motor=not args.no_motor,
+        wheel=not args.no_wheel,
     )
     sensors = EncoderSpec(
-        sigma_motor=num["sigma-motor"], sigma_wheel=num["sigma-wheel"],
-        quantum_motor=num["quantum-motor"], quantum_wheel=num["quantum-wheel"],
+        sigma_motor=num["sigma-motor"],
+        sigma_wheel=num["sigma-wheel"],
+        quantum_motor=num["quantum-motor"],
+        quantum_wheel=num["quantum-wheel"],
         sigma_current=num["sigma-current"],
     )
     seed = bounded_int(args.log_seed, "--log-seed", 0, 2**63 - 1)
-    synth = synthesize_log(schedule, t_end=t_end, sampling=sampling, sensors=sensors,
-                           params=params, rng=seed, threshold=threshold)
+    synth = synthesize_log(
+        schedule,
+        t_end=t_end,
+        sampling=sampling,
+        sensors=sensors,
+        params=params,
+        rng=seed,
+        threshold=threshold,
+    )
     write_log(synth.log, args.log, comment="fdlab drive log (simulated: fdlab simulate --log)")
     return {"path": str(args.log), "seed": seed, **synth.to_dict()}

@@ -50,11 +50,11 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
-from ..fleet.lives import full_lives
 from ..estimation.filters import FILTERS, DriveEstimator, FilterConfig
+from ..fleet.lives import full_lives
 from ..params import PAPER, DriveParams, check_positive
 from . import segments
 from .schema import DriveLog, fail
@@ -149,7 +149,7 @@ def alpha_track(
     raw_s: float = 0.1,
     block: int = 10,
 ) -> AlphaTrack:
-    """The filter's α̂ at the end of each start-up window of ``log`` (step 1 above).
+    """Estimate α̂ at the end of each start-up window of ``log`` (step 1 above).
 
     Within a window the filter runs with the known-law state ``(ω1, ω2, D)`` of a local
     linear law ``α = α_prior − (m·c)·D`` (``c = 1``, D in joules since the switch), so α
@@ -272,9 +272,9 @@ class _LoggedCycles:
 def model_alpha(
     log_phases: segments.Phases,
     t0: float,
-    times: Array,
-    b: Array,
-    mc: Array,
+    times: ArrayLike,
+    b: ArrayLike,
+    mc: ArrayLike,
     params: DriveParams = PAPER,
     eps: float = 1e-2,
 ) -> Array:
@@ -364,6 +364,7 @@ class WearLawFit:
         return float(self.cov[0, 1] / math.sqrt(self.cov[0, 0] * self.cov[1, 1]))
 
     def to_dict(self) -> dict[str, object]:
+        """Return the fit as JSON-ready values (what ``fdlab fit --json`` prints)."""
         tr = self.track
         return {
             "b": self.b,
@@ -551,7 +552,7 @@ class _NoBar:
         pass
 
 
-def _progress(show: bool, total: int):  # noqa: ANN202
+def _progress(show: bool, total: int):
     if not show:
         return _NoBar()
     from tqdm import tqdm

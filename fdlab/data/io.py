@@ -44,7 +44,7 @@ EXAMPLE_LOG = Path(__file__).with_name("example") / "drive_log.csv"
 
 
 def parquet_available() -> bool:
-    """True if pyarrow (needed for Parquet) can be imported."""
+    """Tell whether pyarrow (needed for Parquet) can be imported."""
     try:
         import pyarrow.parquet  # noqa: F401
     except ImportError:
@@ -218,7 +218,7 @@ def read_log(path: str | os.PathLike[str]) -> DriveLog:
 
 
 def example_log() -> DriveLog:
-    """The shipped example log, read and validated (:data:`EXAMPLE_LOG`)."""
+    """Read and validate the shipped example log (:data:`EXAMPLE_LOG`)."""
     return read_log(EXAMPLE_LOG)
 
 

@@ -62,6 +62,7 @@ class CoastDown:
     rows: int
 
     def to_dict(self) -> dict[str, object]:
+        """Return the estimate as JSON-ready values."""
         return {
             "J2": self.J2,
             "J2_sigma": self.J2_sigma,

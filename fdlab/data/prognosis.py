@@ -107,6 +107,7 @@ class LogRUL:
     wall_s: float = 0.0
 
     def to_dict(self) -> dict[str, object]:
+        """Return the prediction as JSON-ready values (hours in keys ending ``_h``)."""
         h = 3600.0
         kind, t_high, t_low = usage_fields(self.usage)
         return {
@@ -232,7 +233,7 @@ def _full_model_lives(
     rng: np.random.Generator,
     threshold: float,
 ) -> Array:
-    """Times to failure [s] of the samples with the full model (inf if beyond 10,000 h)."""
+    """Integrate the samples' lives with the full model: times to failure [s] (inf: > 10,000 h)."""
     from ..reliability.sampling import random_square
 
     n = alpha.size

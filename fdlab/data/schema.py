@@ -28,10 +28,11 @@ column.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 __all__ = [
     "TIME",
@@ -80,7 +81,7 @@ def fail(
     column: str | None = None,
     line_offset: int | None = None,
 ) -> LogError:
-    """A :class:`LogError` ``"row R (line L), column C: message"``.
+    """Build the :class:`LogError` ``"row R (line L), column C: message"``.
 
     ``row`` counts data rows from 1; ``line_offset`` (lines before the first data row in
     the file) adds the file's line number.
@@ -246,7 +247,7 @@ class DriveLog:
         return out
 
     def window(self, t_start: float, t_stop: float) -> DriveLog:
-        """The rows with ``t_start <= t <= t_stop`` as a new log."""
+        """Return the rows with ``t_start <= t <= t_stop`` as a new log."""
         keep = (self.t >= t_start) & (self.t <= t_stop)
         return DriveLog(
             self.t[keep],
@@ -258,9 +259,9 @@ class DriveLog:
 
 
 def from_columns(
-    columns: dict[str, ArrayLike], source: str = "<memory>", line_offset: int | None = None
+    columns: Mapping[str, Array], source: str = "<memory>", line_offset: int | None = None
 ) -> DriveLog:
-    """A :class:`DriveLog` from a column-name → values mapping (header validated first)."""
+    """Build a :class:`DriveLog` from a column-name → values mapping (header validated first)."""
     check_columns(tuple(columns))
     return DriveLog(
         t=columns[TIME],

@@ -1,5 +1,6 @@
-"""What a log's sampling and current reveal before any model: on/off phases, start-up
-windows, and the sensors' noise level.
+"""What a log's sampling and current reveal before any model.
+
+On/off phases, start-up windows, and the sensors' noise level.
 
 * **On/off phases.** Identification and the reduced model need an on/off current: one
   level while on, zero while off (the on/off durations may vary from cycle to cycle).

@@ -206,6 +206,7 @@ class SmoothedHistory:
 
     @property
     def dbar_sigma(self) -> Array:
+        """Standard deviation of D̄ [–] (of α̂, scaled by the law's b)."""
         return self.alpha_sigma / self.b
 
     def table(self) -> dict[str, Array]:
@@ -234,6 +235,7 @@ class SmoothedHistory:
         return p
 
     def to_dict(self) -> dict[str, object]:
+        """Return the history's summary as JSON-ready values."""
         return {
             "filter": self.filter_kind,
             "smoother": "filterpy rts_smoother"
@@ -279,14 +281,14 @@ def _R(R: Array, count: Array) -> Array:
     return np.diag(var)
 
 
-def _prior(plan: MeasurementPlan, params: DriveParams, sig: tuple[float, float]):  # noqa: ANN202
+def _prior(plan: MeasurementPlan, params: DriveParams, sig: tuple[float, float]):
     s = [v if math.isfinite(v) else 1e3 for v in sig]
     x0 = np.array([plan.z[0, 0], plan.z[0, 1], params.alpha0])
     P0 = np.diag([s[0] ** 2 + 1.0, s[1] ** 2 + 1.0, (0.5 * params.alpha0) ** 2])
     return x0, P0
 
 
-def _ekf(plan, params, R, x0, P0, bar):  # noqa: ANN001, ANN202
+def _ekf(plan, params, R, x0, P0, bar):
     cfg = _config("ekf")
     est = DriveEstimator(params, cfg, x0, P0, R=R, t0=float(plan.t[0]))
     est.update(np.where(plan.count[0] > 0, plan.z[0], x0[:2]), _R(R, plan.count[0]))
@@ -339,24 +341,24 @@ class _BatchUKF(UnscentedKalmanFilter):
     cfg: FilterConfig
     _dt_last: float = 1e-3
 
-    @property  # type: ignore[override]
-    def Q(self) -> Array:  # noqa: N802
+    @property
+    def Q(self) -> Array:
         return _Q(self.cfg, self._dt_last)
 
     @Q.setter
-    def Q(self, value: Array) -> None:  # noqa: N802 - filterpy's __init__ assigns eye(3)
+    def Q(self, value: Array) -> None:
         pass
 
-    def compute_process_sigmas(self, dt, fx=None, **fx_args):  # noqa: ANN001, ANN201
+    def compute_process_sigmas(self, dt, fx=None, **fx_args):
         sigmas = self.points_fn.sigma_points(self.x, self.P)
         self.sigmas_f = (fx or self.fx)(sigmas, dt, **fx_args)
 
-    def predict(self, dt=None, UT=None, fx=None, **fx_args):  # noqa: ANN001, ANN201
+    def predict(self, dt=None, UT=None, fx=None, **fx_args):
         super().predict(dt=dt, UT=UT, fx=fx, **fx_args)
         self.P = 0.5 * (self.P + self.P.T)
 
 
-def _ukf(plan, params, R, x0, P0, bar):  # noqa: ANN001, ANN202
+def _ukf(plan, params, R, x0, P0, bar):
     cfg = _config("ukf")
     a, beta, kappa = cfg.merwe
 
@@ -454,7 +456,7 @@ class _NoBar:
         pass
 
 
-def _bar(show: bool, total: int, kind: str):  # noqa: ANN202
+def _bar(show: bool, total: int, kind: str):
     if not show:
         return _NoBar()
     from tqdm import tqdm

@@ -19,9 +19,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from ..estimation.sensors import DEFAULT_SENSORS, EncoderSpec, corrupt
 from ..inputs import Schedule
 from ..params import PAPER, DriveParams, check_positive
-from ..estimation.sensors import DEFAULT_SENSORS, EncoderSpec, corrupt
 from ..simulation import simulate
 from .schema import DriveLog
 
@@ -100,7 +100,7 @@ DEFAULT_SAMPLING = LogSampling()
 def sample_instants(
     schedule: Schedule, t_end: float, sampling: LogSampling = DEFAULT_SAMPLING
 ) -> tuple[Array, NDArray[np.bool_]]:
-    """The logger's sample instants on ``[0, t_end)`` [s] and a mask of the switch rows.
+    """Draw the logger's sample instants on ``[0, t_end)`` [s] and a mask of the switch rows.
 
     A row at t = 0 and at every breakpoint of ``schedule``, a burst at ``burst_rate`` for
     ``burst_s`` after it, then ``base_rate`` until the next switch.
@@ -159,6 +159,7 @@ class SyntheticLog:
         return self.states[:, 2] / self.params.d_max
 
     def to_dict(self) -> dict[str, object]:
+        """Return the log's summary and how it was made, as JSON-ready values."""
         return {
             "rows": self.log.n,
             "duration_h": self.log.duration / 3600.0,

@@ -55,7 +55,7 @@ def fit_figure(fit: WearLawFit) -> Figure:
 
 
 def history_figure(hist: SmoothedHistory) -> Figure:
-    """Filtered and smoothed α̂ with 90 % bands, and D̄ with its band."""
+    """Draw the filtered and smoothed α̂ with 90 % bands, and D̄ with its band."""
     fig, (ax_a, ax_d) = new_figure(2, 1, sharex=True, figsize=(7.0, 5.6))
     t_h = hist.t / 3600.0
     w = 1.645 * hist.alpha_sigma
