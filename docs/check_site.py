@@ -86,9 +86,11 @@ class PageReport:
 
     @property
     def ok(self) -> bool:
+        """No broken image and no console error on the page."""
         return not self.broken_images and not self.errors
 
     def to_dict(self) -> dict[str, object]:
+        """Return the page's findings as JSON-ready values."""
         return {
             "path": self.path,
             "ok": self.ok,
@@ -109,7 +111,7 @@ def find_chromium() -> str | None:
 
 
 def default_pages(build: Path) -> list[str]:
-    """The home page and the first course page after the index."""
+    """List the home page and the first course page after the index."""
     pages = ["index.html"]
     course = sorted(p.name for p in (build / "course").glob("[0-9][0-9]-*.html"))
     course = [p for p in course if not p.startswith("00-")] or course
@@ -121,7 +123,7 @@ def default_pages(build: Path) -> list[str]:
 @contextlib.contextmanager
 def _serve(root: Path) -> Iterator[str]:
     class Quiet(http.server.SimpleHTTPRequestHandler):
-        def log_message(self, format: str, *args: object) -> None:  # noqa: A002
+        def log_message(self, format: str, *args: object) -> None:
             pass
 
     handler = functools.partial(Quiet, directory=str(root))
@@ -287,6 +289,7 @@ def check_pages(build: Path, pages: list[str], shots: Path, chromium: str) -> li
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Check the built pages and print a report; exit code 0 (all ok), 1 (not) or 2 (usage)."""
     here = Path(__file__).resolve().parent
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("build", nargs="?", default=str(here / "_build" / "html"))

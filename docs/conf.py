@@ -21,7 +21,7 @@ import fdlab  # noqa: E402
 
 project = "fdlab"
 author = "the fdlab authors"
-copyright = "the fdlab authors, MIT licence"  # noqa: A001
+copyright = "the fdlab authors, MIT licence"
 release = fdlab.__version__
 version = release
 
@@ -106,36 +106,5 @@ html_last_updated_fmt = None
 html_show_sourcelink = False
 
 # --- what the API reference walks -----------------------------------------------------------
-# ``fdlab.__all__`` and every fdlab module it names, recursively. Until the public namespace
-# names the subpackages (``fdlab.linear`` among them), today's study modules are added.
-_LEGACY_MODULES = [
-    "linear",
-    "observability",
-    "sensors",
-    "discrete",
-    "estimation",
-    "consistency",
-    "tracking",
-    "sampling",
-    "montecarlo",
-    "mcstats",
-    "lockstep",
-    "reduced",
-    "prognosis",
-    "rul",
-    "controller",
-    "closedloop",
-    "paper",
-    "mcpaper",
-    "course",
-    "plots",
-    "plots.paper",
-    "plots.montecarlo",
-    "plots.linear",
-    "plots.estimation",
-    "plots.prognosis",
-    "plots.control",
-]
+# ``fdlab.__all__`` and every fdlab module or subpackage it names, recursively.
 fdlab_api_roots = ["fdlab"]
-if "linear" not in fdlab.__all__:
-    fdlab_api_roots += [f"fdlab.{m}" for m in _LEGACY_MODULES]

@@ -18,6 +18,7 @@ registry).
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
 import inspect
 import json
@@ -37,6 +38,7 @@ from sphinx.config import Config
 __all__ = [
     "setup",
     "api_pages",
+    "api_aliases",
     "course_files",
     "cli_rst",
     "table3_rows",
@@ -108,23 +110,24 @@ def _walk(root: str) -> Iterator[tuple[str, list[tuple[str, object]]]]:
 
 
 def _home(obj: object, exporters: list[str]) -> str:
-    """The module whose page documents ``obj``: where it is defined if that module exports
-    it, else the deepest module that does (``fdlab.params`` before ``fdlab``)."""
+    """Choose the module whose page documents ``obj``.
+
+    Where it is defined if that module exports it, else the deepest module that does
+    (``fdlab.params`` before ``fdlab``).
+    """
     defined = getattr(obj, "__module__", None) if inspect.isclass(obj) or callable(obj) else None
     if defined in exporters:
         return defined
     return max(exporters, key=lambda m: (m.count("."), -exporters.index(m)))
 
 
-def api_pages(roots: list[str]) -> dict[str, str]:
-    """The reST pages of the API reference: ``{relative path: text}`` (``api/`` omitted).
+Catalogue = tuple[
+    list[tuple[str, list[tuple[str, object]]]], dict[int, list[str]], dict[tuple[int, str], str]
+]
 
-    ``index.rst`` lists the modules; each module named in an ``__all__`` gets
-    ``<module>.rst``, whose autosummary tables give every member its own page under
-    ``generated/``. An object exported by several modules (a class re-exported by
-    ``fdlab``, say) has one page, in the module that defines it (see :func:`_home`); the
-    other modules list it with a link to that page.
-    """
+
+def _catalogue(roots: list[str]) -> Catalogue:
+    """Walk ``roots``: the modules, the modules exporting each object, its name in each."""
     modules: list[tuple[str, list[tuple[str, object]]]] = []
     for root in roots:
         modules.extend(m for m in _walk(root) if m[0] not in {n for n, _ in modules})
@@ -135,6 +138,37 @@ def api_pages(roots: list[str]) -> dict[str, str]:
             if _is_dedupable(obj):
                 exporters.setdefault(id(obj), []).append(modname)
                 names[id(obj), modname] = name
+    return modules, exporters, names
+
+
+def api_aliases(roots: list[str]) -> dict[str, str]:
+    """``{public name: documented name}`` for every object exported away from its page.
+
+    ``fdlab.simulate`` → ``fdlab.simulation.simulate``, ``fdlab.estimation.DriveEstimator``
+    → ``fdlab.estimation.filters.DriveEstimator``: a cross-reference may use any public
+    name of an object, as the code does (see :func:`_resolve_alias`).
+    """
+    modules, exporters, names = _catalogue(roots)
+    out: dict[str, str] = {}
+    for modname, members in modules:
+        for name, obj in members:
+            if _is_dedupable(obj):
+                home = _home(obj, exporters[id(obj)])
+                if home != modname:
+                    out[f"{modname}.{name}"] = f"{home}.{names[id(obj), home]}"
+    return out
+
+
+def api_pages(roots: list[str]) -> dict[str, str]:
+    """Write the reST pages of the API reference: ``{relative path: text}`` (no ``api/``).
+
+    ``index.rst`` lists the modules; each module named in an ``__all__`` gets
+    ``<module>.rst``, whose autosummary tables give every member its own page under
+    ``generated/``. An object exported by several modules (a class re-exported by
+    ``fdlab``, say) has one page, in the module that defines it (see :func:`_home`); the
+    other modules list it with a link to that page.
+    """
+    modules, exporters, names = _catalogue(roots)
     pages: dict[str, str] = {}
     for modname, members in modules:
         own, linked, submods = [], [], []
@@ -344,7 +378,7 @@ USAGE_WIDTH = 78  # characters of a usage line on the page
 
 
 def cli_rst(parser: argparse.ArgumentParser) -> list[str]:
-    """reST for every sub-command: usage, description and a table of its arguments."""
+    """ReST for every sub-command: usage, description and a table of its arguments."""
     lines: list[str] = []
     for name, sub in _subcommands(parser).items():
         fmt = argparse.HelpFormatter(sub.prog, width=USAGE_WIDTH)
@@ -521,7 +555,7 @@ def escape_bars(line: str) -> str:
     return "".join(p if i % 2 else _BARS.sub(r"\\|\1\\|", p) for i, p in enumerate(parts))
 
 
-def _escape_docstring(app, what, name, obj, options, lines: list[str]) -> None:  # noqa: ANN001
+def _escape_docstring(_app, _what, _name, _obj, _options, lines: list[str]) -> None:
     lines[:] = [escape_bars(line) for line in lines]
 
 
@@ -536,6 +570,24 @@ def _prune_gallery(srcdir: Path) -> None:
                 f.unlink()
 
 
+@functools.cache
+def _aliases(roots: tuple[str, ...]) -> dict[str, str]:
+    return api_aliases(list(roots))
+
+
+def _resolve_alias(app: Sphinx, env, node, contnode):
+    """``missing-reference``: a public alias (``fdlab.simulate``) resolves to its page."""
+    if node.get("refdomain") != "py":
+        return None
+    target = _aliases(tuple(app.config.fdlab_api_roots)).get(node.get("reftarget", ""))
+    if target is None:
+        return None
+    domain = env.get_domain("py")
+    return domain.resolve_xref(
+        env, node["refdoc"], app.builder, node["reftype"], target, node, contnode
+    )
+
+
 def _generate(app: Sphinx, config: Config) -> None:
     srcdir = Path(app.srcdir)
     _write_api(srcdir, list(config.fdlab_api_roots))
@@ -544,8 +596,10 @@ def _generate(app: Sphinx, config: Config) -> None:
 
 
 def setup(app: Sphinx) -> dict[str, object]:
+    """Register the extension's configuration value, event handlers and directives."""
     app.add_config_value("fdlab_api_roots", ["fdlab"], "env")
     app.connect("config-inited", _generate)
+    app.connect("missing-reference", _resolve_alias)
     app.connect("autodoc-process-docstring", _escape_docstring, priority=100)
     app.add_directive("fdlab-cli", CliDirective)
     app.add_directive("fdlab-table3", Table3Directive)

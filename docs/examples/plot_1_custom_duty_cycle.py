@@ -15,16 +15,14 @@ segment by segment until the contact fails.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from fdlab import inputs
-from fdlab.params import PAPER
-from fdlab.simulate import simulate
+import fdlab as fd
 
 knots = np.array([0.0, 840.0, 870.0, 1170.0])  # [s]
 currents = np.array([12.0, 0.0, 20.0, 0.0])  # [A]
-commute = inputs.from_arrays(knots, currents, period=1200.0)
+commute = fd.inputs.from_arrays(knots, currents, period=1200.0)
 
-life = simulate(commute, PAPER)
-fig10 = simulate(inputs.square(20.0, t_high=10_000.0, t_low=10.0), PAPER)
+life = fd.simulate(commute, fd.PAPER)
+fig10 = fd.simulate(fd.inputs.square(20.0, t_high=10_000.0, t_low=10.0), fd.PAPER)
 print(f"commuter cycle: {life.failure_time_h:.1f} h")
 print(f"Fig. 10 duty cycle: {fig10.failure_time_h:.1f} h")
 
@@ -33,8 +31,8 @@ print(f"Fig. 10 duty cycle: {fig10.failure_time_h:.1f} h")
 # faster than a few long ones, even at a lower mean current.
 sig = life.signals()
 fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(7, 5), layout="constrained")
-ax1.plot(life.t / 3600.0, PAPER.dbar(life.states[:, 2]), label="commuter cycle")
-ax1.plot(fig10.t / 3600.0, PAPER.dbar(fig10.states[:, 2]), label="Fig. 10 duty cycle")
+ax1.plot(life.t / 3600.0, fd.PAPER.dbar(life.states[:, 2]), label="commuter cycle")
+ax1.plot(fig10.t / 3600.0, fd.PAPER.dbar(fig10.states[:, 2]), label="Fig. 10 duty cycle")
 ax1.set_ylabel("normalised deterioration D̄ [–]")
 ax1.legend()
 ax2.plot(life.t / 3600.0, sig["v2"], lw=0.5)

@@ -13,12 +13,12 @@ import control as ct
 import matplotlib.pyplot as plt
 import numpy as np
 
-from fdlab import linear
+import fdlab as fd
 
 omega = np.logspace(-2, 3, 400)  # [rad/s]
 fig, (mag, phase) = plt.subplots(2, 1, sharex=True, figsize=(7, 5), layout="constrained")
 for dbar in (0.0, 0.5, 0.9):
-    plant = linear.linearize_at(20.0, dbar, mechanical_only=True)
+    plant = fd.linear.linearize_at(20.0, dbar, mechanical_only=True)
     v2 = plant[plant.output_labels.index("v2"), 0]  # current -> wheel speed
     response = ct.frequency_response(v2, omega)
     mag.loglog(omega, np.abs(response.complex).ravel(), label=f"D̄ = {dbar}")
@@ -35,5 +35,5 @@ plt.show()
 # wheel answers the motor ever more slowly, and a speed loop designed for a new drive loses
 # bandwidth and phase margin late in life. The 3-state model (``mechanical_only=False``)
 # adds the wear pole, small and positive.
-full = linear.linearize_at(20.0, 0.5)
+full = fd.linear.linearize_at(20.0, 0.5)
 print("3-state poles at D̄ = 0.5:", np.sort(full.poles().real), "1/s")

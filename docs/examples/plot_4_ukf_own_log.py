@@ -13,28 +13,27 @@ the three columns instead.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from fdlab import inputs, sensors
-from fdlab.estimation import DriveEstimator, FilterConfig
-from fdlab.params import PAPER
-from fdlab.simulate import simulate
+import fdlab as fd
 
 # --- the log: time [s], current [A], measured omega1 and omega2 [rad/s] ----------------
 true_dbar = 0.5
-start = (0.0, 0.0, PAPER.deterioration_at(true_dbar))
-spec = sensors.DEFAULT_SENSORS
-t = sensors.sample_times(0.0, 2.0, spec)
-truth = simulate(inputs.step(20.0), PAPER, t_end=2.0, initial_state=start, t_eval=t)
+start = (0.0, 0.0, fd.PAPER.deterioration_at(true_dbar))
+spec = fd.estimation.DEFAULT_SENSORS
+t = fd.estimation.sample_times(0.0, 2.0, spec)
+truth = fd.simulate(fd.inputs.step(20.0), fd.PAPER, t_end=2.0, initial_state=start, t_eval=t)
 keep = np.isin(truth.t, t)  # the encoder instants (the result also holds t = 0)
 t, omega = truth.t[keep], truth.states[keep, :2]
-true_alpha = PAPER.alpha(truth.states[keep, 2])  # the start-up itself wears the contact
+true_alpha = fd.PAPER.alpha(truth.states[keep, 2])  # the start-up itself wears the contact
 rng = np.random.default_rng(7)
 log_current = np.full(t.size, 20.0)
-log_omega = sensors.corrupt(omega, spec, rng)
+log_omega = fd.estimation.corrupt(omega, spec, rng)
 
 # %%
 # The filter believes the drive new (D̄ = 0 ± 0.3); the unknown-law formulation estimates α
 # directly, as one would for a unit whose wear law nobody knows.
-est = DriveEstimator(PAPER, FilterConfig("ukf", formulation="unknown"), prior_sigma_dbar=0.3)
+est = fd.estimation.DriveEstimator(
+    fd.PAPER, fd.estimation.FilterConfig("ukf", formulation="unknown"), prior_sigma_dbar=0.3
+)
 track = np.array(
     [
         [e.alpha, e.alpha_sigma]

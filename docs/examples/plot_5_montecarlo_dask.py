@@ -2,7 +2,7 @@
 Monte Carlo on a dask cluster
 =============================
 
-:func:`fdlab.montecarlo.run_study` runs on any :class:`concurrent.futures.Executor`; a dask
+:func:`fdlab.reliability.run_study` runs on any :class:`concurrent.futures.Executor`; a dask
 cluster provides one with ``Client.get_executor()`` (``pip install "fdlab[cluster]"``).
 Run ``i`` draws its unit from ``SeedSequence(seed).spawn(N)[i]``, so the lives are the same
 on one core, on a local cluster or on a remote one. Here a small local cluster runs the
@@ -17,21 +17,24 @@ import matplotlib.pyplot as plt
 import numpy as np
 from dask.distributed import Client, LocalCluster
 
-from fdlab import montecarlo, sampling
+import fdlab as fd
 
 
-def lives_on_cluster(runs: int, seed: int) -> montecarlo.MonteCarloResult:
-    study = sampling.paper_study("internal")
+def lives_on_cluster(runs: int, seed: int) -> fd.reliability.MonteCarloResult:
+    """Run the study on a local two-worker dask cluster."""
+    study = fd.reliability.paper_study("internal")
     with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
         with Client(cluster) as client:
-            return montecarlo.run_study(
+            return fd.reliability.run_study(
                 study, runs=runs, seed=seed, model="full", executor=client.get_executor()
             )
 
 
 if __name__ == "__main__":
     on_dask = lives_on_cluster(runs=40, seed=12)
-    here = montecarlo.run_study(sampling.paper_study("internal"), 40, 12, model="full", jobs=1)
+    here = fd.reliability.run_study(
+        fd.reliability.paper_study("internal"), 40, 12, model="full", jobs=1
+    )
     same = np.array_equal(on_dask.failure_time_h, here.failure_time_h)
     print(f"identical lives on the cluster and in this process: {same}")
 
