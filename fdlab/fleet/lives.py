@@ -42,10 +42,15 @@ def supported(params: DriveParams, schedule: Schedule) -> bool:
 
 
 def _param_arrays(params: Sequence[DriveParams]) -> dict[str, Array]:
-    out = {k: np.array([getattr(p, k) for p in params], dtype=float) for k in DRIVE_FIELDS}
+    """Every field the integrator reads, one value per unit (a 0-d array if all agree)."""
     laws = [cast(LinearWear, p.wear) for p in params]  # full_lives checked the law
-    out["b"] = np.array([w.b for w in laws], dtype=float)
-    out["m"] = np.array([w.m for w in laws], dtype=float)
+    cols = {k: [getattr(p, k) for p in params] for k in DRIVE_FIELDS}
+    cols["b"] = [w.b for w in laws]
+    cols["m"] = [w.m for w in laws]
+    out = {}
+    for k, v in cols.items():
+        a = np.array(v, dtype=float)
+        out[k] = np.array(a[0]) if np.all(a == a[0]) else a
     return out
 
 
@@ -106,7 +111,7 @@ def full_lives(
         )
     src = [s for s in found if s is not None]
     amp = np.array([s.amplitude for s in src], dtype=float)
-    d_max = p["b"] / p["m"]
+    d_max = np.broadcast_to(p["b"] / p["m"], (n,))
     d_fail = threshold * d_max
     th = np.zeros((n, 0))
     tl = np.zeros((n, 0))
@@ -133,9 +138,12 @@ def full_lives(
     dbar = np.full((n, grid.size), np.nan)
     gi = np.zeros(n, dtype=int)  # next grid index per unit
     active = np.arange(n)
+    pa: dict[str, Array] = {}
+    a = np.zeros(0, dtype=int)
     while active.size:
-        a = active
-        pa = {key: v[a] for key, v in p.items()}
+        if a.size != active.size:  # the active set changed: restrict the parameters
+            a = active
+            pa = {key: (v if v.ndim == 0 else v[a]) for key, v in p.items()}
         cur = np.where(on[a], amp[a], 0.0)
         t_a, D_a = t[a], D[a]
         left = t_end_phase[a] - t_a
@@ -149,36 +157,43 @@ def full_lives(
         # relative change of α; below 0.1 % of b (D̄ > 0.999) its accuracy no longer matters
         rel = pa["m"] * dd2 / np.maximum(alpha0, 1e-3 * pa["b"])
         reject = (rel > 2.0 * eps) & (hh > 1e-9)
-        if not np.all(np.isfinite(dd2)):
+        if not np.isfinite(dd2).all():
             bad = a[~np.isfinite(dd2)]
             raise FloatingPointError(f"non-finite deterioration for units {bad.tolist()}")
         acc = ~reject
         grow = np.clip(0.9 * eps / np.maximum(rel, 1e-300), 0.2, 4.0)
         h[a] = np.where(reject, hh * 0.25, hh * grow)
-        ia = a[acc]
-        hh_a, dd_a, Dn = hh[acc], dd2[acc], D_a[acc] + dd2[acc]
+        all_acc = not reject.any()
+        ia = a if all_acc else a[acc]
+        hh_a = hh if all_acc else hh[acc]
+        dd_a = dd2 if all_acc else dd2[acc]
+        Dn = D_a + dd2 if all_acc else D_a[acc] + dd_a
         w1n, w2n = p2.speeds(hh)
         fail = Dn >= d_fail[ia]
-        t_new = t_a[acc] + hh_a
-        if np.any(fail):
+        t_new = (t_a if all_acc else t_a[acc]) + hh_a
+        if fail.any():
             jf = np.nonzero(acc)[0][fail]  # positions in `a`
             s = _crossing(p2, jf, D_a[jf], d_fail[a[jf]], hh[jf], dd2[jf])
             failure[a[jf]] = t_a[jf] + s
-        # D̄ on the grid: linear in time within the step (D is monotone and smooth there),
-        # up to the failure time for a unit that fails in this step
-        t_rec = np.where(fail, failure[ia], t_new)
-        lo, hi = gi[ia], np.searchsorted(grid, t_rec, side="right")
-        for j in np.nonzero(hi > lo)[0]:
-            u = ia[j]
-            ts = grid[lo[j] : hi[j]]
-            frac = (ts - t[u]) / hh_a[j]
-            dbar[u, lo[j] : hi[j]] = (D[u] + frac * dd_a[j]) / d_max[u]
-        gi[ia] = hi
-        t[ia], D[ia], w1[ia], w2[ia] = t_new, Dn, w1n[acc], w2n[acc]
+            t_rec = np.where(fail, failure[ia], t_new)
+        else:
+            t_rec = t_new
+        if grid.size:
+            # D̄ on the grid: linear in time within the step (D is monotone and smooth
+            # there), up to the failure time for a unit that fails in this step
+            lo, hi = gi[ia], np.searchsorted(grid, t_rec, side="right")
+            for j in np.nonzero(hi > lo)[0]:
+                u = ia[j]
+                ts = grid[lo[j] : hi[j]]
+                frac = (ts - t[u]) / hh_a[j]
+                dbar[u, lo[j] : hi[j]] = (D[u] + frac * dd_a[j]) / d_max[u]
+            gi[ia] = hi
+        t[ia], D[ia] = t_new, Dn
+        w1[ia], w2[ia] = (w1n, w2n) if all_acc else (w1n[acc], w2n[acc])
         # phase switches
         at_end = acc & (hh >= left)
-        ie = a[at_end]
-        if ie.size:
+        if at_end.any():
+            ie = a[at_end]
             t[ie] = t_end_phase[ie]
             turning_off = on[ie]
             off_units, on_units = ie[turning_off], ie[~turning_off]
@@ -189,7 +204,8 @@ def full_lives(
             on[ie] = ~on[ie]
             h[ie] = h_init
         done = ~np.isnan(failure[a]) | (t[a] >= horizon_at[a] * (1 - 1e-15))
-        active = a[~done]
+        if done.any():
+            active = a[~done]
     if final_state is not None:
         final_state.update(t=t, omega_motor=w1, omega_wheel=w2, deterioration=D)
     return failure, dbar

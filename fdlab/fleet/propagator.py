@@ -119,14 +119,33 @@ class FrozenAlphaPropagator:
         return sub
 
     def slip_square_integral(self, h: ArrayLike) -> Array:
-        """``∫_0^h Δv² ds`` [m²/s] (exact at frozen α)."""
+        """``∫_0^h Δv² ds`` [m²/s] (exact at frozen α).
+
+        Parameters
+        ----------
+        h : array_like
+            Interval length [s] (per unit or one for all).
+
+        Returns
+        -------
+        ndarray
+            The integral of the squared slip speed [m²/s].
+        """
         l1, l2, g1, g2, dvs = self.lam1, self.lam2, self.g1, self.g2, self.dvs
+        h = np.asarray(h, dtype=float)
+        # two expm1 give all five ∫e^{λs}ds: e^{2x} − 1 = E(E + 2), e^{x+y} − 1 = Ex + Ey + ExEy
+        # (λ1, λ2 < 0 always: the mechanics are strictly stable)
+        e1, e2 = np.expm1(l1 * h), np.expm1(l2 * h)
+        f1, f2 = e1 / l1, e2 / l2
+        f11 = e1 * (e1 + 2.0) / (2.0 * l1)
+        f12 = (e1 + e2 + e1 * e2) / (l1 + l2)
+        f22 = e2 * (e2 + 2.0) / (2.0 * l2)
         return (
             dvs * dvs * h
-            + 2.0 * dvs * (g1 * phi_integral(l1, h) + g2 * phi_integral(l2, h))
-            + g1 * g1 * phi_integral(2 * l1, h)
-            + 2.0 * g1 * g2 * phi_integral(l1 + l2, h)
-            + g2 * g2 * phi_integral(2 * l2, h)
+            + 2.0 * dvs * (g1 * f1 + g2 * f2)
+            + g1 * g1 * f11
+            + 2.0 * g1 * g2 * f12
+            + g2 * g2 * f22
         )
 
     def deterioration(self, h: ArrayLike) -> Array:
