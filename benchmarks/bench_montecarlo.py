@@ -1,109 +1,147 @@
-"""Speed of the Monte Carlo studies (the figures the README quotes).
+"""Speed and accuracy of the Monte Carlo studies: ``benchmarks/results/montecarlo.json``.
 
-1. 200 full-model lives (Fig. 12 units: Fig. 10's square, m, b random) with
-   ``fdlab.reliability.run_study`` (the fleet exact-exponential integrator, local process
-   pool) against the *baseline*: the same 200 lives one after the other with plain
-   ``scipy.integrate.solve_ivp(method="LSODA")``, segment-wise over the switches (a
-   single call steps over the 10-s rests), the terminal failure event attached to every
-   segment, no Jacobian, tolerances chosen so the baseline is at least as accurate as
-   the lockstep integrator (both errors are printed against a tight reference).
-2. 10,000 reduced-model lives, and the same 10,000 units with the full model: wall
-   time and mean failure time.
+1. **Full model against fdlab's best plain path, in the same pool.** The same ``--runs``
+   units (Fig. 12's randomness: m, b random, seed ``--seed``) through
+   ``fdlab.reliability.run_study`` with ``model="full"`` (the fleet's exact-exponential
+   integrator, :func:`fdlab.fleet.full_lives`) and with ``model="ivp"`` (:func:`fdlab.simulate`
+   per unit: segment-wise ``solve_ivp(LSODA)`` with the analytic Jacobian, the failure
+   event on the crossing segment only), both on ONE ``ProcessPoolExecutor`` with ``--jobs``
+   workers (warmed up first), default chunk sizes (the full model's 40 units are one
+   vectorised chunk, ivp's are spread over the workers), interleaved ``--repeats`` times;
+   the figure is the ratio of the best wall times of each. This is ``fdlab mc --mode
+   internal --runs 40 --seed 3 --jobs 2 --model full|ivp`` on a shared pool.
+2. **Accuracy, asserted.** The failure times of the first ``--ref`` units from both runs
+   against a tight reference (:func:`fdlab.simulate` at rtol = atol = 1e-11) must be within
+   :data:`ACCURACY` (relative), and full against ivp over all units too; the benchmark
+   stops otherwise. The two are not equally accurate at their defaults: the cost of making
+   the fleet integrator at least as accurate as ivp (step tolerance :data:`MATCHED_EPS`,
+   asserted) is measured in the same pool and reported beside the gain.
+3. **Reduced model.** ``--fleet`` reduced lives in one process (including the one-off
+   sharp-stage table) and their per-life error against the full model on the first
+   ``--compare`` of them.
 
-Run: ``/tmp/venv/bin/python benchmarks/bench_montecarlo.py [--runs 200] [--fleet 10000]``
+Run: ``python benchmarks/bench_montecarlo.py`` (defaults: --runs 40 --seed 3 --jobs 2
+--repeats 2 --ref 6 --fleet 10000 --compare 1000).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
-from fdlab import inputs, model
-from fdlab.fleet import lives as lockstep
-from fdlab.params import PAPER
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import write_result
+
 from fdlab.reliability.montecarlo import run_seed, run_study
 from fdlab.reliability.sampling import paper_study
 from fdlab.simulation import simulate
 
-BASE_RTOL = 1e-6
-BASE_ATOL = (1e-6, 1e-7, 1e-6)
+ACCURACY = 5e-5
+"""Largest relative failure-time error allowed for either model against the reference."""
+MATCHED_EPS = 5e-4
+"""Fleet step tolerance at which its error is at most ivp's (asserted)."""
 
 
-def plain_lsoda_life(schedule, params, rtol=BASE_RTOL, atol=BASE_ATOL, threshold=0.99):
-    """Baseline life: segment-wise solve_ivp(LSODA), event on every segment, no Jacobian."""
-    d_fail = threshold * params.d_max
-
-    def event(_t, x):
-        return x[2] - d_fail
-
-    event.terminal, event.direction = True, 1.0
-    t_stop = 1e4 * 3600.0
-    edges = np.concatenate(([0.0], schedule.breakpoints(0.0, t_stop), [t_stop]))
-    x = np.zeros(3)
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        i0, slope = schedule.piece(a, b)
-        f, _ = model.make_rhs(params, i0, slope, a)
-        sol = solve_ivp(f, (a, b), x, method="LSODA", rtol=rtol, atol=atol, events=event)
-        if sol.t_events[0].size:
-            return float(sol.t_events[0][0])
-        x = sol.y[:, -1]
-    return None
+def _max_rel(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.max(np.abs(a / b - 1.0)))
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--runs", type=int, default=200)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=40)
+    ap.add_argument("--seed", type=int, default=3)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--ref", type=int, default=6)
     ap.add_argument("--fleet", type=int, default=10000)
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--compare", type=int, default=1000)
     args = ap.parse_args()
-    print(f"cores: {os.cpu_count()}")
     study = paper_study("internal")
 
-    # accuracy of both integrators against a tight reference (Fig. 10 + 5 random units)
-    units = [(PAPER, inputs.square(20.0, 1e4, 10.0))]
-    units += [study.draw(run_seed(args.seed, i))[:2] for i in range(5)]
+    t0 = time.perf_counter()
+    units = [study.draw(run_seed(args.seed, i))[:2] for i in range(args.ref)]
     ref = np.array([simulate(s, p, rtol=1e-11, atol=1e-11).failure_time for p, s in units])
-    lock = lockstep.full_lives([u[0] for u in units], [u[1] for u in units])[0]
-    base = np.array([plain_lsoda_life(s, p) for p, s in units])
-    print(
-        f"max |rel. error| vs rtol=1e-11 reference: lockstep {np.max(np.abs(lock / ref - 1)):.2e}, "
-        f"baseline LSODA rtol={BASE_RTOL:g} {np.max(np.abs(base / ref - 1)):.2e}"
-    )
+    print(f"reference ({args.ref} units, rtol=atol=1e-11): {time.perf_counter() - t0:.1f} s")
 
-    t0 = time.perf_counter()
-    full = run_study(study, args.runs, args.seed)
-    t_full = time.perf_counter() - t0
-    drawn = [study.draw(run_seed(args.seed, i))[:2] for i in range(args.runs)]
-    t0 = time.perf_counter()
-    base_ft = np.array([plain_lsoda_life(s, p) for p, s in drawn])
-    t_base = time.perf_counter() - t0
-    print(f"{args.runs} full-model lives (run_study, {os.cpu_count()} workers): {t_full:.2f} s")
-    print(f"{args.runs} plain solve_ivp(LSODA) lives, sequential:     {t_base:.2f} s")
-    print(
-        f"ratio full/baseline: {t_full / t_base:.4f} (target <= 0.25); max |rel. diff| "
-        f"of failure times: {np.max(np.abs(full.failure_time / base_ft - 1)):.2e}"
-    )
+    walls: dict[str, list[float]] = {"full": [], "ivp": [], "matched": []}
+    res = {}
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        run_study(study, args.jobs, args.seed, executor=pool, chunk_size=1)  # warm-up
+        for rep in range(args.repeats):
+            for key, model, eps in (("ivp", "ivp", None), ("full", "full", None)) + (
+                (("matched", "full", MATCHED_EPS),) if rep == 0 else ()
+            ):
+                r = run_study(
+                    study,
+                    args.runs,
+                    args.seed,
+                    model=model,
+                    executor=pool,
+                    eps=eps,
+                )
+                walls[key].append(r.meta["wall_s"])
+                res[key] = r
+                print(f"repeat {rep}: {key:7s} {r.meta['wall_s']:.2f} s")
+    for key, r in res.items():
+        assert np.all(r.status == "failed"), f"{key}: {r.errors}"
+    err = {k: _max_rel(r.failure_time[: args.ref], ref) for k, r in res.items()}
+    full_vs_ivp = _max_rel(res["full"].failure_time, res["ivp"].failure_time)
+    print(f"max |rel. error| vs reference: {err}; full vs ivp over {args.runs}: {full_vs_ivp:.2e}")
+    assert err["full"] <= ACCURACY and err["ivp"] <= ACCURACY, err
+    assert full_vs_ivp <= ACCURACY, full_vs_ivp
+    assert err["matched"] <= err["ivp"], (err["matched"], err["ivp"])
+    best = {k: min(v) for k, v in walls.items()}
+    ratio = best["full"] / best["ivp"]
+    ratio_matched = best["matched"] / best["ivp"]
+    print(f"full/ivp {ratio:.3f} (required <= 0.25); at matched accuracy {ratio_matched:.3f}")
 
     t0 = time.perf_counter()
     red = run_study(study, args.fleet, args.seed, model="reduced", jobs=1)
     t_red = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    fullf = run_study(study, args.fleet, args.seed)
-    t_fullf = time.perf_counter() - t0
-    m_red, m_full = red.failure_time_h.mean(), fullf.failure_time_h.mean()
-    err = np.abs(red.failure_time / fullf.failure_time - 1)
+    n_cmp = min(args.compare, args.fleet)
+    full_cmp = run_study(study, n_cmp, args.seed, jobs=args.jobs)
+    rel = red.failure_time[:n_cmp] / full_cmp.failure_time - 1.0
     print(
-        f"{args.fleet} reduced lives: {t_red:.2f} s (target <= 20 s, incl. the one-off "
-        f"sharp-stage table); same units, full model: {t_fullf:.2f} s"
+        f"{args.fleet} reduced lives: {t_red:.2f} s; vs full over {n_cmp}: max |rel| "
+        f"{np.max(np.abs(rel)):.2e}, mean {np.mean(rel):+.2e}"
     )
-    print(
-        f"mean failure time: reduced {m_red:.3f} h, full {m_full:.3f} h, "
-        f"rel. diff {m_red / m_full - 1:+.2e} (target within 1%); per-unit max |rel. diff| "
-        f"{err.max():.2e}, p99 {np.percentile(err, 99):.2e}"
+
+    write_result(
+        "montecarlo",
+        {
+            "runs": args.runs,
+            "seed": args.seed,
+            "jobs": args.jobs,
+            "repeats": args.repeats,
+            "cores": os.cpu_count(),
+            "full_s": best["full"],
+            "ivp_s": best["ivp"],
+            "full_over_ivp": ratio,
+            "accuracy_bound": ACCURACY,
+            "full_error_max": err["full"],
+            "ivp_error_max": err["ivp"],
+            "full_vs_ivp_max": full_vs_ivp,
+            "matched": {
+                "eps": MATCHED_EPS,
+                "error_max": err["matched"],
+                "s": best["matched"],
+                "over_ivp": ratio_matched,
+            },
+            "walls_s": walls,
+            "reduced": {
+                "lives": args.fleet,
+                "s": t_red,
+                "compared": n_cmp,
+                "error_max": float(np.max(np.abs(rel))),
+                "mean_rel_diff": float(np.mean(rel)),
+            },
+        },
     )
 
 

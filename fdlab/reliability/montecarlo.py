@@ -176,7 +176,9 @@ def _one_ivp(params, schedule, threshold, horizon, grid):
     return (np.nan if res.failure_time is None else res.failure_time), d
 
 
-def _integrate(model: str, units: list, threshold: float, horizon: float, grid: Array):
+def _integrate(
+    model: str, units: list, threshold: float, horizon: float, grid: Array, eps: float | None
+):
     """Failure times and D̄ on the grid for a list of (params, schedule); may raise."""
     from ..fleet import lives as lockstep
 
@@ -199,6 +201,7 @@ def _integrate(model: str, units: list, threshold: float, horizon: float, grid: 
             threshold=threshold,
             horizon=horizon,
             grid=grid,
+            **({} if eps is None else {"eps": eps}),
         )
         ft[fast], db[fast] = f, d
     for i in sorted(set(range(n)) - set(fast)):
@@ -214,6 +217,7 @@ def _run_chunk(
     threshold: float,
     horizon: float,
     grid: Array,
+    eps: float | None = None,
 ) -> dict[str, Any]:
     """Draw and integrate the runs ``runs``; every failure is caught and described."""
     names = list(study.all_distributions())
@@ -245,12 +249,12 @@ def _run_chunk(
             out["failure_time"][jj], out["dbar"][jj] = f, d
 
     try:
-        ft, db = _integrate(model, units, threshold, horizon, grid)
+        ft, db = _integrate(model, units, threshold, horizon, grid, eps)
         store(where, ft, db)
     except Exception:  # noqa: BLE001 - isolate the culprit run by run
         for u, j in zip(units, where, strict=True):
             try:
-                ft, db = _integrate(model, [u], threshold, horizon, grid)
+                ft, db = _integrate(model, [u], threshold, horizon, grid, eps)
                 store([j], ft, db)
             except Exception as exc:  # noqa: BLE001
                 out["errors"][j] = f"{model} model: {type(exc).__name__}: {exc}"
@@ -277,6 +281,7 @@ def run_study(
     threshold: float = 0.99,
     horizon: float = DEFAULT_MAX_TIME,
     grid: Array | None = None,
+    eps: float | None = None,
 ) -> MonteCarloResult:
     """Run ``runs`` lives of ``study`` and collect them.
 
@@ -295,7 +300,9 @@ def run_study(
         workers (``os.cpu_count()`` unless given); ``jobs=1`` runs in this process.
     chunk_size : int, optional
         Runs per task (default 100 full, 4 ivp, 2500 reduced). Results do not depend on it
-        beyond floating-point round-off of the vectorised arithmetic.
+        (a unit's arithmetic is elementwise, whichever units share its chunk). The full
+        model's cost per chunk grows little with its size (the integrator's steps are
+        vectorised over the chunk), so fewer, larger chunks are faster.
     progress : bool
         Show a tqdm progress bar (per completed chunk).
     threshold : float
@@ -304,6 +311,10 @@ def run_study(
         Censoring time [s] (default 10,000 h).
     grid : array, optional
         Common time grid for D̄ [s] (default :data:`DEFAULT_GRID`).
+    eps : float, optional
+        Step control of the full model's fleet integrator: bound on the relative change
+        of α within a step [–] (default that of :func:`fdlab.fleet.full_lives`); smaller
+        is more accurate and slower. Ignored by the other models.
     """
     from concurrent.futures import as_completed
 
@@ -326,6 +337,8 @@ def run_study(
     grid = DEFAULT_GRID if grid is None else np.asarray(grid, dtype=float)
     if grid.ndim != 1 or np.any(np.diff(grid) < 0):
         raise ValueError("grid must be a sorted 1-D array of times [s]")
+    if eps is not None and not (np.isfinite(eps) and 0 < eps < 1):
+        raise ValueError(f"eps must be in (0, 1), got {eps!r}")
     size = chunk_size or _DEFAULT_CHUNK[model]
     if size < 1:
         raise ValueError(f"chunk_size must be >= 1, got {chunk_size!r}")
@@ -333,6 +346,7 @@ def run_study(
         raise ValueError(f"jobs must be >= 1, got {jobs!r}")
     chunks = [list(range(a, min(a + size, runs))) for a in range(0, runs, size)]
     args = (study, model, int(seed))
+    tail = (threshold, horizon, grid, eps)
     n_workers = 1 if executor is None and (jobs == 1 or len(chunks) == 1) else None
     wall0 = time.perf_counter()
     parts: list[dict[str, Any]] = []
@@ -340,7 +354,7 @@ def run_study(
     try:
         if n_workers == 1:
             for c in chunks:
-                parts.append(_run_chunk(*args, c, threshold, horizon, grid))
+                parts.append(_run_chunk(*args, c, *tail))
                 bar.update(len(c))
         else:
             own = executor is None
@@ -348,9 +362,7 @@ def run_study(
             ex = ProcessPoolExecutor(max_workers=min(workers, len(chunks))) if own else executor
             n_workers = workers if own else None
             try:
-                futures = {
-                    ex.submit(_run_chunk, *args, c, threshold, horizon, grid): c for c in chunks
-                }
+                futures = {ex.submit(_run_chunk, *args, c, *tail): c for c in chunks}
                 for fut in as_completed(futures):
                     c = futures[fut]
                     try:
