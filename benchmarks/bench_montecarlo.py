@@ -17,8 +17,8 @@
    the fleet integrator at least as accurate as ivp (step tolerance :data:`MATCHED_EPS`,
    asserted) is measured in the same pool and reported beside the gain.
 3. **Reduced model.** ``--fleet`` reduced lives in one process (including the one-off
-   sharp-stage table) and their per-life error against the full model on the first
-   ``--compare`` of them.
+   sharp-stage table; wall and CPU time, the machine's load average is recorded) and
+   their per-life error against the full model on the first ``--compare`` of them.
 
 Run: ``python benchmarks/bench_montecarlo.py`` (defaults: --runs 40 --seed 3 --jobs 2
 --repeats 2 --ref 6 --fleet 10000 --compare 1000).
@@ -62,6 +62,7 @@ def main() -> None:
     ap.add_argument("--fleet", type=int, default=10000)
     ap.add_argument("--compare", type=int, default=1000)
     args = ap.parse_args()
+    load_start = os.getloadavg()[0]
     study = paper_study("internal")
 
     t0 = time.perf_counter()
@@ -101,15 +102,15 @@ def main() -> None:
     ratio_matched = best["matched"] / best["ivp"]
     print(f"full/ivp {ratio:.3f} (required <= 0.25); at matched accuracy {ratio_matched:.3f}")
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     red = run_study(study, args.fleet, args.seed, model="reduced", jobs=1)
-    t_red = time.perf_counter() - t0
+    t_red, c_red = time.perf_counter() - t0, time.process_time() - c0
     n_cmp = min(args.compare, args.fleet)
     full_cmp = run_study(study, n_cmp, args.seed, jobs=args.jobs)
     rel = red.failure_time[:n_cmp] / full_cmp.failure_time - 1.0
     print(
-        f"{args.fleet} reduced lives: {t_red:.2f} s; vs full over {n_cmp}: max |rel| "
-        f"{np.max(np.abs(rel)):.2e}, mean {np.mean(rel):+.2e}"
+        f"{args.fleet} reduced lives: {t_red:.2f} s ({c_red:.2f} s CPU); vs full over "
+        f"{n_cmp}: max |rel| {np.max(np.abs(rel)):.2e}, mean {np.mean(rel):+.2e}"
     )
 
     write_result(
@@ -120,6 +121,7 @@ def main() -> None:
             "jobs": args.jobs,
             "repeats": args.repeats,
             "cores": os.cpu_count(),
+            "load_average": [load_start, os.getloadavg()[0]],
             "full_s": best["full"],
             "ivp_s": best["ivp"],
             "full_over_ivp": ratio,
@@ -137,6 +139,7 @@ def main() -> None:
             "reduced": {
                 "lives": args.fleet,
                 "s": t_red,
+                "cpu_s": c_red,
                 "compared": n_cmp,
                 "error_max": float(np.max(np.abs(rel))),
                 "mean_rel_diff": float(np.mean(rel)),
