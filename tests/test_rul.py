@@ -10,8 +10,20 @@ from fdlab.estimation.filters import FilterConfig
 from fdlab.estimation.life import LIFE, run_life
 from fdlab.inputs import usage
 from fdlab.params import PAPER
-from fdlab.reliability.metrics import alpha_lambda, prognostic_horizon, relative_accuracy
-from fdlab.reliability.rul import WearLawEstimator, contact_energy, predict_rul, rul_samples
+from fdlab.reliability.metrics import (
+    alpha_lambda,
+    interval_coverage,
+    prognostic_horizon,
+    relative_accuracy,
+)
+from fdlab.reliability.rul import (
+    RULPrediction,
+    WearLawEstimator,
+    contact_energy,
+    predict_rul,
+    reduced_model_error,
+    rul_samples,
+)
 from fdlab.simulation import simulate
 
 
@@ -102,6 +114,59 @@ def test_metrics_on_synthetic_predictions():
     late = np.where(t < 50, perfect + 10.0, perfect)
     assert prognostic_horizon(t, late, eol) == pytest.approx(eol - 50.0)
     assert prognostic_horizon(t, perfect + 10.0, eol) == 0.0
+
+
+def test_interval_coverage_judges_the_prediction_used_at_each_lambda():
+    eol = 100.0
+    t = np.linspace(0, 90, 10)  # t_λ = 25, 50, 75 use the predictions at 20, 50 and 70
+    truth = eol - t
+    lo, hi = truth - 1.0, truth + 1.0
+    assert interval_coverage(t, lo, hi, eol) == [True, True, True]
+    hi_short = np.where(t == 50.0, truth - 0.5, hi)  # only the λ = 0.5 interval misses
+    assert interval_coverage(t, lo, hi_short, eol) == [True, False, True]
+    lo_late = np.where(t == 70.0, truth + 0.5, lo)
+    assert interval_coverage(t, lo_late, hi, eol, (0.75,)) == [False]
+
+
+def test_rul_coverage_pools_lives_per_lambda():
+    from fdlab.reliability.study import RULStudy, rul_coverage
+
+    eol = 100.0
+    t = np.linspace(0, 90, 10)
+    truth = eol - t
+
+    def life(miss_at: float | None) -> RULStudy:
+        preds = [
+            RULPrediction(ti, np.array([r]), r, r - 1.0, r if ti == miss_at else r + 1.0)
+            for ti, r in zip(t, truth + (t == miss_at) * 2.0, strict=True)
+        ]
+        return RULStudy("internal", PAPER, None, preds, eol, [], 0.0)  # type: ignore[arg-type]
+
+    cov = rul_coverage([life(None), life(50.0), life(70.0), life(None)])
+    d = cov.to_dict()
+    assert d["units"] == 4 and d["lambdas"] == [0.25, 0.5, 0.75]
+    assert d["interval_coverage_90"] == [1.0, 0.75, 0.75]
+    assert d["interval_coverage_90_all"] == pytest.approx(38 / 40)
+    assert life(50.0).metrics()["interval_coverage_90"] == [1.0, 0.0, 1.0]
+
+
+def test_model_error_widens_the_interval_by_its_quantiles():
+    rng = np.random.default_rng(4)
+    p = RULPrediction.from_samples(0.0, np.full(200_000, 3600.0))
+    assert p.lo == p.hi == 3600.0
+    w = p.with_model_error(0.01, rng)
+    # N(0, 1) quantiles ±1.6449 (the ±3 truncation moves them by < 1e-4)
+    assert w.lo / 3600.0 - 1.0 == pytest.approx(-0.016449, rel=0.01)
+    assert w.hi / 3600.0 - 1.0 == pytest.approx(0.016449, rel=0.01)
+    assert p.with_model_error(0.0, rng).samples.tolist() == p.samples.tolist()
+    with pytest.raises(ValueError, match="rel_sigma"):
+        p.with_model_error(-0.1, rng)
+
+
+def test_reduced_model_error_of_the_fig10_unit():
+    # the reduced model's RUL against the full model's along the Fig. 10 life (RMS, 12
+    # instants): 3.24e-4 relative
+    assert reduced_model_error() == pytest.approx(3.24e-4, rel=0.01)
 
 
 @pytest.mark.slow

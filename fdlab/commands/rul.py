@@ -80,6 +80,7 @@ def run(args: argparse.Namespace) -> int:
             if not study.wear_law
             else dict(zip(("b", "m", "sigma_b", "sigma_m"), study.wear_law[-1], strict=True))
         ),
+        "model_rel_sigma": study.model_rel_sigma,
         "samples": n,
         "wall_s": study.wall_s,
     }
@@ -93,10 +94,18 @@ def run(args: argparse.Namespace) -> int:
             f"life (true): {met['life_h']:.2f} h; prognostic horizon: "
             f"{met['prognostic_horizon_h']:.2f} h"
         )
-        for lam, ok, rp, rt in zip(
-            al["lambdas"], al["pass"], al["rul_pred_h"], al["rul_true_h"], strict=True
+        for lam, ok, rp, rt, cov in zip(
+            al["lambdas"],
+            al["pass"],
+            al["rul_pred_h"],
+            al["rul_true_h"],
+            met["interval_coverage_90"],
+            strict=True,
         ):
-            print(f"  λ = {lam}: RUL {rp:.2f} h vs true {rt:.2f} h -> {'pass' if ok else 'fail'}")
+            print(
+                f"  λ = {lam}: RUL {rp:.2f} h vs true {rt:.2f} h -> {'pass' if ok else 'fail'}"
+                f"; true RUL {'inside' if cov else 'outside'} the 90 % interval"
+            )
     return 0
 
 

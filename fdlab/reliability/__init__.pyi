@@ -3,6 +3,7 @@
 from . import metrics, montecarlo, rul, sampling, stats, study
 from .metrics import (
     alpha_lambda,
+    interval_coverage,
     prognostic_horizon,
     relative_accuracy,
 )
@@ -18,6 +19,7 @@ from .rul import (
     RULPrediction,
     predict_rul,
     rul_samples,
+    reduced_model_error,
     contact_energy,
     WearLawEstimator,
 )
@@ -41,12 +43,15 @@ from .stats import (
 from .study import (
     SCENARIOS,
     RULStudy,
+    RULCoverage,
+    rul_coverage,
     unit_for,
     run_rul,
 )
 
 __all__ = [
     "alpha_lambda",
+    "interval_coverage",
     "prognostic_horizon",
     "relative_accuracy",
     "MODELS",
@@ -58,6 +63,7 @@ __all__ = [
     "RULPrediction",
     "predict_rul",
     "rul_samples",
+    "reduced_model_error",
     "contact_energy",
     "WearLawEstimator",
     "MODES",
@@ -75,6 +81,8 @@ __all__ = [
     "normality",
     "SCENARIOS",
     "RULStudy",
+    "RULCoverage",
+    "rul_coverage",
     "unit_for",
     "run_rul",
     "metrics",

@@ -4,7 +4,8 @@
   ``±α·RUL*``?
 * :func:`prognostic_horizon`: ``EOL − t`` from the first prediction after which every
   prediction stays within ``±α·EOL`` of the true RUL (α = 5 % by default);
-* :func:`relative_accuracy`: ``RA = 1 − |RUL* − RUL|/RUL*``.
+* :func:`relative_accuracy`: ``RA = 1 − |RUL* − RUL|/RUL*``;
+* :func:`interval_coverage`: does the prediction interval at ``t_λ`` contain ``RUL*``?
 
 Times in seconds, except the ``*_h`` keys of :func:`alpha_lambda` (hours).
 """
@@ -14,9 +15,45 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["alpha_lambda", "prognostic_horizon", "relative_accuracy"]
+__all__ = ["alpha_lambda", "interval_coverage", "prognostic_horizon", "relative_accuracy"]
 
 Array = NDArray[np.float64]
+
+
+def _lambda_index(t: Array, eol: float, lam: float) -> int:
+    """Index of the last prediction made at or before ``t_λ = t_P + λ(EOL − t_P)``."""
+    t_l = float(t[0]) + lam * (eol - float(t[0]))
+    return max(int(np.searchsorted(t, t_l, side="right") - 1), 0)
+
+
+def interval_coverage(
+    t: ArrayLike,
+    lo: ArrayLike,
+    hi: ArrayLike,
+    eol: float,
+    lambdas: tuple[float, ...] = (0.25, 0.5, 0.75),
+) -> list[bool]:
+    """Whether ``lo ≤ RUL* ≤ hi`` for the prediction used at each ``t_λ`` (as :func:`alpha_lambda`).
+
+    Parameters
+    ----------
+    t : array_like (K,)
+        Prediction times [s], increasing.
+    lo, hi : array_like (K,)
+        Interval bounds of each prediction [s].
+    eol : float
+        True end of life [s].
+    lambdas : tuple of float
+        Fractions of the prediction window ``[t_P, EOL]``.
+    """
+    t = np.asarray(t, dtype=float)
+    lo_a, hi_a = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    out = []
+    for lam in lambdas:
+        k = _lambda_index(t, eol, lam)
+        truth = eol - t[k]
+        out.append(bool(lo_a[k] <= truth <= hi_a[k]))
+    return out
 
 
 def alpha_lambda(
@@ -45,8 +82,7 @@ def alpha_lambda(
     }
     for lam in lambdas:
         t_l = t_p + lam * (eol - t_p)
-        k = int(np.searchsorted(t, t_l, side="right") - 1)
-        k = max(k, 0)
+        k = _lambda_index(t, eol, lam)
         truth = eol - t[k]
         ok = abs(r[k] - truth) <= alpha * truth
         out["t_lambda_h"].append(t_l / 3600.0)

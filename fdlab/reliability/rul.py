@@ -26,19 +26,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from filterpy.kalman import KalmanFilter
 from numpy.typing import ArrayLike, NDArray
 
 from ..fleet import reduced
-from ..inputs import FIG10, CycleSource, ExponentialSquare
-from ..params import PAPER, DriveParams
+from ..inputs import FIG10, CycleSource, DutyCycle, ExponentialSquare
+from ..params import DRIVE_FIELDS, PAPER, DriveParams
 
 __all__ = [
     "RULPrediction",
     "predict_rul",
     "rul_samples",
+    "reduced_model_error",
     "contact_energy",
     "WearLawEstimator",
 ]
@@ -65,6 +67,40 @@ class RULPrediction:
     median: float
     lo: float
     hi: float
+
+    @classmethod
+    def from_samples(cls, t: float, samples: ArrayLike) -> RULPrediction:
+        """Median and 5–95 % quantiles of RUL ``samples`` [s] (inf: no failure) at ``t`` [s]."""
+        s = np.asarray(samples, dtype=float)
+        finite = s[np.isfinite(s)]
+        if finite.size == 0:
+            return cls(float(t), s, math.inf, math.inf, math.inf)
+        q = (
+            np.quantile(s, [0.5, 0.05, 0.95])
+            if finite.size == s.size
+            else np.quantile(np.where(np.isfinite(s), s, 1e30), [0.5, 0.05, 0.95])
+        )
+        q = np.where(q >= 1e30, np.inf, q)
+        return cls(float(t), s, float(q[0]), float(q[1]), float(q[2]))
+
+    def with_model_error(self, rel_sigma: float, rng: np.random.Generator) -> RULPrediction:
+        """Return the prediction with the model's own error added to every sample.
+
+        Each RUL sample is multiplied by ``1 + rel_sigma·z``, ``z ~ N(0, 1)`` (truncated
+        at ±3): the reduced model's relative error on a remaining life, independent of
+        the state and wear-law uncertainty the samples already carry.
+
+        Parameters
+        ----------
+        rel_sigma : float
+            Standard deviation of the model's relative error on the RUL [–], ≥ 0.
+        rng : numpy.random.Generator
+            Source of the ``z``.
+        """
+        if not (math.isfinite(rel_sigma) and rel_sigma >= 0):
+            raise ValueError(f"rel_sigma must be finite and >= 0, got {rel_sigma!r}")
+        z = np.clip(rng.standard_normal(self.samples.size), -3.0, 3.0)
+        return RULPrediction.from_samples(self.t, self.samples * (1.0 + rel_sigma * z))
 
     @property
     def as_hours(self) -> dict[str, float]:
@@ -173,16 +209,78 @@ def predict_rul(
 ) -> RULPrediction:
     """RUL distribution at time ``t`` [s] from samples of (α, b, m) (see :func:`rul_samples`)."""
     s = rul_samples(alpha, b, m, usage, params, on_remaining, rng, threshold)
-    finite = s[np.isfinite(s)]
-    if finite.size == 0:
-        return RULPrediction(t, s, math.inf, math.inf, math.inf)
-    q = (
-        np.quantile(s, [0.5, 0.05, 0.95])
-        if finite.size == s.size
-        else np.quantile(np.where(np.isfinite(s), s, 1e30), [0.5, 0.05, 0.95])
+    return RULPrediction.from_samples(t, s)
+
+
+def reduced_model_error(
+    *,
+    usage: CycleSource = FIG10,
+    params: DriveParams = PAPER,
+    threshold: float = 0.99,
+    points: int = 12,
+) -> float:
+    """RMS relative error [–] of the reduced model's RUL against the full model's.
+
+    Along one full-model life of the unit ``params`` under the duty cycle of ``usage`` (an
+    :class:`~fdlab.inputs.ExponentialSquare`: the square of its mean durations), at
+    ``points`` instants spread over the life, each just after a start-up (as the
+    predictions are made), the remaining life of the full model (its failure time minus
+    the instant) is compared with :func:`rul_samples` from the full model's α there. The
+    result is the model's own error that :meth:`RULPrediction.with_model_error` adds to
+    a prediction; computed once per drive and usage (cached).
+
+    Parameters
+    ----------
+    usage : CycleSource
+        Assumed usage (default :data:`~fdlab.inputs.FIG10`).
+    params : DriveParams
+        The drive, its linear wear law included.
+    threshold : float
+        Failure at D̄ = threshold.
+    points : int
+        Instants compared, ≥ 2.
+    """
+    if int(points) < 2:
+        raise ValueError(f"points must be an int >= 2, got {points!r}")
+    high = getattr(usage, "t_high", getattr(usage, "mean_high", None))
+    low = getattr(usage, "t_low", getattr(usage, "mean_low", None))
+    if high is None or low is None:
+        raise ValueError(f"usage must be a DutyCycle or an ExponentialSquare, got {usage!r}")
+    key = tuple(getattr(params, k) for k in DRIVE_FIELDS) + (params.wear.b, params.wear.m)
+    return _model_error(
+        key, float(usage.amplitude), float(high), float(low), float(threshold), int(points)
     )
-    q = np.where(q >= 1e30, np.inf, q)
-    return RULPrediction(float(t), s, float(q[0]), float(q[1]), float(q[2]))
+
+
+@lru_cache(maxsize=16)
+def _model_error(
+    key: tuple[float, ...], amplitude: float, high: float, low: float, threshold: float, n: int
+) -> float:
+    from ..fleet import full_lives
+
+    b, m = key[-2:]
+    p = PAPER.with_values(**dict(zip(DRIVE_FIELDS, key[:-2], strict=True)), b=b, m=m)
+    duty = DutyCycle(amplitude, high, low)
+    life = float(full_lives([p], [duty], threshold=threshold)[0][0])
+    if not math.isfinite(life):
+        raise ValueError("the unit does not fail within the horizon: no model error to measure")
+    constant = math.isinf(high)
+    settle = 0.0 if constant else min(20.0, 0.5 * high)
+    if constant:
+        at = life * np.linspace(0.05, 0.95, n)
+    else:
+        period = high + low
+        cycles = np.unique(np.linspace(0, max(int(life // period) - 1, 0), n).astype(int))
+        at = cycles * period + settle
+        at = at[at < life]
+    state: dict[str, Array] = {}
+    full_lives([p] * at.size, [duty] * at.size, threshold=threshold, horizon=at, final_state=state)
+    alpha = b - m * state["deterioration"]
+    red = rul_samples(
+        alpha, b, m, duty, p, None if constant else high - settle, threshold=threshold
+    )
+    err = red / (life - at) - 1.0
+    return float(np.sqrt(np.mean(err * err)))
 
 
 def contact_energy(

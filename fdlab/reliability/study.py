@@ -29,10 +29,16 @@ from ..estimation.life import LIFE, run_life
 from ..estimation.track import TrackResult
 from ..inputs import FIG10, CycleSource, ExponentialSquare
 from ..params import PAPER, DriveParams
-from .metrics import alpha_lambda, prognostic_horizon, relative_accuracy
-from .rul import RULPrediction, WearLawEstimator, contact_energy, predict_rul
+from .metrics import alpha_lambda, interval_coverage, prognostic_horizon, relative_accuracy
+from .rul import (
+    RULPrediction,
+    WearLawEstimator,
+    contact_energy,
+    predict_rul,
+    reduced_model_error,
+)
 
-__all__ = ["SCENARIOS", "RULStudy", "unit_for", "run_rul"]
+__all__ = ["SCENARIOS", "RULStudy", "RULCoverage", "rul_coverage", "unit_for", "run_rul"]
 
 Array = NDArray[np.float64]
 
@@ -48,6 +54,7 @@ class RULStudy:
     eol: float
     wear_law: list[tuple[float, float, float, float]]  # (b̂, m̂, σb, σm) after each start-up
     wall_s: float
+    model_rel_sigma: float = 0.0  # the reduced model's own relative error, in the intervals
 
     @property
     def t(self) -> Array:
@@ -61,20 +68,86 @@ class RULStudy:
     def rul_true(self) -> Array:
         return self.eol - self.t
 
+    @property
+    def lo(self) -> Array:
+        """Lower bounds (5 %) of the predictions [s]."""
+        return np.array([p.lo for p in self.predictions])
+
+    @property
+    def hi(self) -> Array:
+        """Upper bounds (95 %) of the predictions [s]."""
+        return np.array([p.hi for p in self.predictions])
+
     def metrics(self, alpha: float = 0.2, lambdas: tuple[float, ...] = (0.25, 0.5, 0.75)) -> dict:
+        """Prognostic metrics (hours in the ``_h`` keys).
+
+        ``interval_coverage_90`` is, per λ of ``alpha_lambda["lambdas"]``, 1.0 if the 90 %
+        interval of the prediction used at ``t_λ`` contains the true RUL, else 0.0 (the
+        fraction over units is :func:`rul_coverage`); ``interval_coverage_90_all`` is the
+        fraction over all the predictions of this life.
+        """
         al = alpha_lambda(self.t, self.rul, self.eol, alpha, lambdas)
         ra = relative_accuracy(self.t, self.rul, self.eol)
-        lo = np.array([p.lo for p in self.predictions])
-        hi = np.array([p.hi for p in self.predictions])
+        lo, hi = self.lo, self.hi
         covered = (lo <= self.rul_true) & (self.rul_true <= hi)
+        per_lambda = interval_coverage(self.t, lo, hi, self.eol, lambdas)
         return {
             "life_h": self.eol / 3600.0,
             "prognostic_horizon_h": prognostic_horizon(self.t, self.rul, self.eol) / 3600.0,
             "prognostic_horizon_alpha": 0.05,
             "alpha_lambda": al,
             "relative_accuracy_mean": float(np.mean(ra)),
-            "interval_coverage_90": float(np.mean(covered)),
+            "interval_coverage_90": [float(c) for c in per_lambda],
+            "interval_coverage_90_all": float(np.mean(covered)),
         }
+
+
+@dataclass(frozen=True)
+class RULCoverage:
+    """How often the 90 % RUL intervals of several lives contain the true RUL.
+
+    Attributes
+    ----------
+    units : int
+        Lives pooled.
+    lambdas : tuple of float
+        Fractions of the prediction window at which the intervals are judged.
+    coverage : ndarray (len(lambdas),)
+        Fraction of the lives whose interval at ``t_λ`` contains the true RUL [–].
+    coverage_all : float
+        Fraction over all the predictions of all the lives [–].
+    alpha_lambda_pass : ndarray (len(lambdas),)
+        Fraction of the lives passing α-λ (α = 0.2) at each λ [–].
+    """
+
+    units: int
+    lambdas: tuple[float, ...]
+    coverage: Array
+    coverage_all: float
+    alpha_lambda_pass: Array
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready: ``interval_coverage_90`` per λ, as ``fdlab rul --json`` names it."""
+        return {
+            "units": self.units,
+            "lambdas": list(self.lambdas),
+            "interval_coverage_90": self.coverage.tolist(),
+            "interval_coverage_90_all": self.coverage_all,
+            "alpha_lambda_pass": self.alpha_lambda_pass.tolist(),
+        }
+
+
+def rul_coverage(
+    studies: list[RULStudy], lambdas: tuple[float, ...] = (0.25, 0.5, 0.75)
+) -> RULCoverage:
+    """Pool the interval coverage and α-λ passes of several :class:`RULStudy` lives."""
+    if not studies:
+        raise ValueError("studies must hold at least one RULStudy")
+    mets = [s.metrics(lambdas=lambdas) for s in studies]
+    cov = np.mean([m["interval_coverage_90"] for m in mets], axis=0)
+    passes = np.mean([m["alpha_lambda"]["pass"] for m in mets], axis=0)
+    inside = np.concatenate([(s.lo <= s.rul_true) & (s.rul_true <= s.hi) for s in studies])
+    return RULCoverage(len(studies), tuple(lambdas), cov, float(np.mean(inside)), passes)
 
 
 def unit_for(scenario: str, unit_seed: int = 0) -> DriveParams:
@@ -98,7 +171,9 @@ def run_rul(
 ) -> RULStudy:
     """Track a unit's life, predict its RUL after every start-up, and return the study.
 
-    ``seed`` (default: ``unit_seed``) drives the sensor noise and the RUL sampling.
+    ``seed`` (default: ``unit_seed``) drives the sensor noise and the RUL sampling. The
+    intervals include the reduced model's own error (:func:`reduced_model_error` of the
+    nominal drive under ``usage``, :meth:`RULPrediction.with_model_error`).
     """
     if scenario not in SCENARIOS:
         raise ValueError(f"scenario must be one of {SCENARIOS}, got {scenario!r}")
@@ -109,11 +184,14 @@ def run_rul(
     known = scenario == "paper-square"
     form = "known" if known else "unknown"
     sc = LIFE if known else replace(LIFE, q_third_coast=1e-6)
-    noise_ss, sample_ss = np.random.SeedSequence(unit_seed if seed is None else seed).spawn(2)
+    root = np.random.SeedSequence(unit_seed if seed is None else seed)
+    noise_ss, sample_ss, model_ss = root.spawn(3)  # the first two as before a third existed
     track = run_life(FilterConfig(kind, form), sc, np.random.default_rng(noise_ss), PAPER, unit)
     if track.failure_time is None:
         raise RuntimeError("the tracked unit did not fail within the simulated horizon")
     rng = np.random.default_rng(sample_ss)
+    model_rng = np.random.default_rng(model_ss)
+    model_sigma = reduced_model_error(usage=usage, params=PAPER)
     eol = float(track.failure_time)
     energy = contact_energy(track.t, track.x, track.alpha_hat, track.current, PAPER)
     law = WearLawEstimator(c=PAPER.c)
@@ -146,5 +224,7 @@ def run_rul(
                 )
             )
         alpha = np.maximum(alpha, 1e-6)
-        preds.append(predict_rul(t_k, alpha, b, m, usage, PAPER, remaining, rng))
-    return RULStudy(scenario, unit, track, preds, eol, laws, time.perf_counter() - wall0)
+        pred = predict_rul(t_k, alpha, b, m, usage, PAPER, remaining, rng)
+        preds.append(pred.with_model_error(model_sigma, model_rng))
+    wall = time.perf_counter() - wall0
+    return RULStudy(scenario, unit, track, preds, eol, laws, wall, model_sigma)
