@@ -1,12 +1,11 @@
-"""Benchmarks of issue 5: start-up floors, whole-life tracking, RUL on random units.
+"""Benchmarks of issue 5: start-up floors and whole-life tracking.
 
-Run: ``/tmp/venv/bin/python benchmarks/bench_estimation.py [units]`` (default 10 units;
-about 10 minutes on 2 cores). Prints the figures the README quotes.
+Run: ``python benchmarks/bench_estimation.py``. Prints the figures the README quotes. The
+RUL prognosis over many units is ``benchmarks/bench_rul.py``.
 """
 
 from __future__ import annotations
 
-import sys
 import time
 
 import numpy as np
@@ -15,7 +14,6 @@ from fdlab import estimation
 from fdlab.estimation.filters import FilterConfig
 from fdlab.estimation.life import LIFE, run_life
 from fdlab.estimation.startup import STARTUP
-from fdlab.reliability.study import run_rul
 
 
 def startup(runs: int = 50) -> None:
@@ -53,33 +51,8 @@ def life() -> None:
             )
 
 
-def rul(units: int) -> None:
-    print(f"== rul --scenario internal: {units} units (m, b unknown to the estimator) ==")
-    passes = np.zeros(3, dtype=int)
-    ph, ra = [], []
-    for u in range(units):
-        st = run_rul("internal", u)
-        m = st.metrics()
-        al = m["alpha_lambda"]
-        passes += np.array(al["pass"], dtype=int)
-        ph.append(m["prognostic_horizon_h"] / m["life_h"])
-        ra.append(m["relative_accuracy_mean"])
-        print(
-            f"  unit {u}: m = {st.unit.wear.m:.5f}, b = {st.unit.wear.b:.3f}, "
-            f"life {m['life_h']:.1f} h, PH {m['prognostic_horizon_h']:.1f} h, "
-            f"α-λ {al['pass']}, RA {m['relative_accuracy_mean']:.3f}, "
-            f"90% coverage {m['interval_coverage_90']:.2f}, {st.wall_s:.1f} s"
-        )
-    print(
-        f"  α-λ (α = 0.2) passes at λ = 0.25/0.5/0.75: {passes.tolist()} of {units}; "
-        f"PH/EOL median {np.median(ph):.2f}; RA mean {np.mean(ra):.3f}"
-    )
-
-
 if __name__ == "__main__":
-    n_units = int(sys.argv[1]) if len(sys.argv) > 1 else 10
     t0 = time.perf_counter()
     startup()
     life()
-    rul(n_units)
     print(f"total {time.perf_counter() - t0:.0f} s")

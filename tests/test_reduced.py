@@ -39,19 +39,24 @@ def test_sharp_stage_increments_are_the_papers():
     assert tab.cycle_increment(10.0, 0.2) < 0.5 * tab.cycle_increment(10.0, 10.0)
 
 
-@pytest.mark.parametrize("schedule", [inputs.step(20.0), inputs.square(20.0, 1e4, 10.0)])
-def test_deterministic_failure_times_within_1pct(schedule):
+@pytest.mark.parametrize(
+    "schedule, rel_error",
+    [(inputs.step(20.0), -4.99e-5), (inputs.square(20.0, 1e4, 10.0), -5.09e-4)],
+)
+def test_deterministic_failure_times_against_the_simulator(schedule, rel_error):
     full = simulate(schedule, PAPER).failure_time
     red, _ = reduced.reduced_lives([PAPER], [schedule])
-    assert red[0] == pytest.approx(full, rel=0.01)
+    assert red[0] / full - 1.0 == pytest.approx(rel_error, rel=0.01)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("mode", ["internal", "external", "both"])
-def test_200_random_units_within_1pct(mode):
+@pytest.mark.parametrize("mode, rtol", [("internal", 0.0025), ("external", 0.01), ("both", 0.01)])
+def test_200_random_units_per_life_error(mode, rtol):
+    # internal: the README's "at most 0.25 %" per life (max here 0.22 %); random usage
+    # costs more (external 0.39 %, both 0.59 %)
     full = run_study(paper_study(mode), 200, 21, jobs=2)
     red = run_study(paper_study(mode), 200, 21, model="reduced", jobs=1)
-    np.testing.assert_allclose(red.failure_time, full.failure_time, rtol=0.01)
+    np.testing.assert_allclose(red.failure_time, full.failure_time, rtol=rtol)
 
 
 def test_rejects_ramps():
