@@ -53,6 +53,7 @@ def _max_rel(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def main() -> None:
+    """Measure, assert the accuracy, write ``montecarlo.json``."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=40)
     ap.add_argument("--seed", type=int, default=3)

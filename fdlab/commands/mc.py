@@ -10,6 +10,7 @@ HELP = "Monte Carlo lives with random m, b (internal) and/or random usage (exter
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Declare the options of ``fdlab mc``."""
     p.add_argument(
         "--mode",
         default="internal",
@@ -28,6 +29,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run the study, print it (or ``--json``); exit code 0."""
     import time
     from pathlib import Path
 

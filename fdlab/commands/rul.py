@@ -11,6 +11,7 @@ HELP = "predict the remaining useful life along a tracked life, or of a logged u
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Declare the options of ``fdlab rul``."""
     p.add_argument("--scenario", default="internal", choices=RUL_SCENARIOS, help="default internal")
     p.add_argument(
         "--unit-seed",
@@ -52,6 +53,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run the prognosis, print it (or ``--json``); exit code 0."""
     if args.data is not None:
         return _data(args)
     unit_seed = bounded_int(args.unit_seed, "--unit-seed", 0, 2**63 - 1)

@@ -59,7 +59,7 @@ def full_lives(
     schedules: Sequence[Schedule],
     *,
     threshold: float = 0.99,
-    horizon: float = 1e4 * 3600.0,
+    horizon: float | Array = 1e4 * 3600.0,
     grid: Array | None = None,
     eps: float = 2e-3,
     h_init: float = 1e-3,

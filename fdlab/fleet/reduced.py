@@ -154,6 +154,7 @@ class SharpStageTable:
     cycle: Array
 
     def start_increment(self, alpha: ArrayLike) -> Array:
+        """Return the deterioration of the first start-up at α [–] (from rest and new)."""
         return np.interp(np.log(alpha), np.log(self.alpha), self.start)
 
     def cycle_increment(self, alpha: ArrayLike, rest: ArrayLike) -> Array:

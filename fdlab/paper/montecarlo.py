@@ -31,8 +31,9 @@ FIGURES = {"internal": "fig12", "external": "fig13"}
 
 
 def reference_run() -> dict:
-    """The fixed-parameter life drawn on top of the fans: Fig. 10's square 20 A,
-    th = 10000 s, tl = 10 s, m = 0.01, b = 10 (≈ 96.5 h).
+    """Return the fixed-parameter life drawn on top of the fans (≈ 96.5 h).
+
+    Fig. 10's square 20 A, th = 10000 s, tl = 10 s, m = 0.01, b = 10.
     """
     res = simulate(FIG10, PAPER, max_points_per_segment=20)
     return {"t": res.t, "dbar": res.dbar, "failure_time": res.failure_time}
@@ -47,7 +48,9 @@ def paper_fan_study(
     executor: Executor | None = None,
     jobs: int | None = None,
 ) -> MonteCarloResult:
-    """Fig. 12 (``mode="internal"``: Fig. 10's square input, m ~ N(0.01, 0.001²),
+    """Run the Monte Carlo study of Fig. 12 or Fig. 13.
+
+    Fig. 12 (``mode="internal"``: Fig. 10's square input, m ~ N(0.01, 0.001²),
     b ~ N(10, 1²)) or Fig. 13 (``"external"``: th ~ Exp(10000 s), tl ~ Exp(10 s) per
     cycle, b = 10, m = 0.01); ``"both"`` combines them. The result carries the
     fixed-parameter run as ``result.reference``.

@@ -18,8 +18,9 @@ __all__ = ["fan_figure", "reliability_figure", "histogram_figure"]
 
 
 def fan_figure(result: MonteCarloResult, title: str | None = None, max_lines: int = 100) -> Figure:
-    """D̄(t) of every run (thin grey) with the 5–95 % band, and the fixed-parameter run
-    on top (as in Figs. 12 and 13).
+    """Draw D̄(t) of every run (thin grey), the 5–95 % band and the fixed-parameter run.
+
+    As in Figs. 12 and 13.
     """
     fig, ax = new_figure(1, 1, figsize=(7.0, 3.4))
     t_h = result.grid / 3600.0

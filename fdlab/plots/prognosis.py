@@ -48,7 +48,7 @@ def rul_figure(study: RULStudy, alpha: float = 0.2, lambdas=(0.25, 0.5, 0.75)) -
 
 
 def wear_law_figure(study: RULStudy) -> Figure:
-    """The learned wear law (b̂, m̂ ± 2σ) after each start-up against the unit's true values."""
+    """Draw the learned wear law (b̂, m̂ ± 2σ) after each start-up against the unit's true values."""
     fig, (ax_b, ax_m) = new_figure(2, 1, sharex=True, figsize=(7.0, 4.5))
     if not study.wear_law:
         ax_b.text(

@@ -63,7 +63,7 @@ def alpha_lambda(
     alpha: float = 0.2,
     lambdas: tuple[float, ...] = (0.25, 0.5, 0.75),
 ) -> dict[str, object]:
-    """α-λ accuracy: at ``t_λ = t_P + λ(EOL − t_P)`` is the RUL within ``±α·RUL*(t_λ)``?
+    """Judge α-λ accuracy: at ``t_λ = t_P + λ(EOL − t_P)``, is the RUL within ``±α·RUL*``.
 
     The prediction used at ``t_λ`` is the last one made at or before ``t_λ``; it is
     compared with the true RUL at its own time. ``t_P`` is the first prediction time.

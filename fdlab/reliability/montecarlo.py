@@ -92,6 +92,7 @@ class MonteCarloResult:
 
     @property
     def runs(self) -> int:
+        """Number of runs, failed, censored or in error."""
         return int(self.failure_time.size)
 
     @property
@@ -106,6 +107,7 @@ class MonteCarloResult:
         return ft / 3600.0
 
     def with_reference(self, reference: dict[str, Any]) -> MonteCarloResult:
+        """Return the same result carrying the fixed-parameter run ``reference``."""
         return MonteCarloResult(
             self.failure_time,
             self.status,

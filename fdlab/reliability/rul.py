@@ -104,6 +104,7 @@ class RULPrediction:
 
     @property
     def as_hours(self) -> dict[str, float]:
+        """Prediction time and RUL quantiles in hours (keys ending ``_h``)."""
         return {
             "t_h": self.t / 3600.0,
             "rul_h": self.median / 3600.0,
@@ -382,6 +383,7 @@ class WearLawEstimator:
 
     @property
     def cov(self) -> Array:
+        """Covariance of ``(b̂, m̂)``."""
         return self.kf.P.copy()
 
     def sample(self, n: int, rng: np.random.Generator) -> tuple[Array, Array]:

@@ -167,6 +167,7 @@ class RandomSquare:
         return starts, th
 
     def current(self, t: ArrayLike) -> Array | float:
+        """Return the current at time(s) ``t`` [A]."""
         t_arr = np.asarray(t, dtype=float)
         self._ensure_time(float(np.max(t_arr, initial=0.0)))
         starts, th = self._arrays()
@@ -176,6 +177,7 @@ class RandomSquare:
         return float(out) if out.ndim == 0 else out
 
     def breakpoints(self, t_start: float, t_stop: float) -> Array:
+        """Switch times in ``(t_start, t_stop)`` [s]."""
         if not math.isfinite(t_stop):
             raise ValueError("RandomSquare.breakpoints needs a finite t_stop")
         self._ensure_time(t_stop)
@@ -184,12 +186,14 @@ class RandomSquare:
         return np.unique(bp[(bp > t_start) & (bp < t_stop)])
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
+        """Return the current [A] and slope [A/s] on a piece between two breakpoints."""
         # evaluate inside the piece: immune to round-off at the breakpoint itself
         t_mid = 0.5 * (t_start + t_stop) if math.isfinite(t_stop) else t_start
         return float(self.current(t_mid)), 0.0
 
     @property
     def max_current(self) -> float:
+        """Largest current [A]."""
         return self.amplitude
 
 
@@ -200,7 +204,7 @@ def random_square(
     mean_low: float = 10.0,
     block: int = 64,
 ) -> RandomSquare:
-    """A :class:`RandomSquare` from an int seed or a ``SeedSequence``."""
+    """Build a :class:`RandomSquare` from an int seed or a ``SeedSequence``."""
     ss = _as_seedseq(seed)
     return RandomSquare(amplitude, mean_high, mean_low, int(ss.entropy), tuple(ss.spawn_key), block)
 
@@ -208,7 +212,7 @@ def random_square(
 def internal_distributions(
     m_mean: float = 0.01, m_std: float = 0.001, b_mean: float = 10.0, b_std: float = 1.0
 ) -> dict[str, Any]:
-    """The paper's internal randomness: ``m ~ N(0.01, 0.001²)``, ``b ~ N(10, 1²)`` (Sec. 2.4)."""
+    """Return the internal randomness of Sec. 2.4: ``m ~ N(0.01, 0.001²)``, ``b ~ N(10, 1²)``."""
     from scipy import stats
 
     return {"m": stats.norm(m_mean, m_std), "b": stats.norm(b_mean, b_std)}
@@ -278,15 +282,16 @@ class Study:
         self._dists.update({k: dists[k] for k in SETTABLE_FIELDS if k in dists})
 
     def all_distributions(self) -> dict[str, Any]:
-        """The distributions actually used, in ``SETTABLE_FIELDS`` order."""
+        """Return the distributions actually used, in ``SETTABLE_FIELDS`` order."""
         return dict(self._dists)
 
     @property
     def random_usage(self) -> bool:
+        """Whether the usage is random (external or both)."""
         return self.mode in ("external", "both")
 
     def fixed_schedule(self) -> Schedule:
-        """The deterministic schedule (:data:`fdlab.inputs.FIG10` unless given)."""
+        """Return the deterministic schedule (:data:`fdlab.inputs.FIG10` unless given)."""
         return self.schedule if self.schedule is not None else inputs.FIG10
 
     def draw_values(self, rng: np.random.Generator) -> dict[str, float]:
@@ -331,15 +336,17 @@ class Study:
 
 
 def _children(ss: np.random.SeedSequence) -> list[np.random.SeedSequence]:
-    """The first two children of ``ss`` regardless of how many were spawned before."""
+    """Return the first two children of ``ss`` regardless of how many were spawned before."""
     return [
         np.random.SeedSequence(ss.entropy, spawn_key=tuple(ss.spawn_key) + (i,)) for i in range(2)
     ]
 
 
 def paper_study(mode: str) -> Study:
-    """Study of Fig. 12 (``"internal"``: Fig. 10's square, m, b random), Fig. 13
-    (``"external"``: random th, tl, b = 10, m = 0.01) or ``"both"``.
+    """Return the study of Fig. 12, Fig. 13 or both.
+
+    ``"internal"``: Fig. 10's square, m, b random (Fig. 12); ``"external"``: random th,
+    tl, b = 10, m = 0.01 (Fig. 13); ``"both"``.
     """
     if mode not in ("internal", "external", "both"):
         raise ValueError(f"mode must be 'internal', 'external' or 'both', got {mode!r}")

@@ -115,6 +115,7 @@ class NormalityReport:
     normal_at_5pct: bool
 
     def as_dict(self) -> dict[str, float | int | bool]:
+        """Every field, JSON-ready."""
         return dict(self.__dict__)
 
 

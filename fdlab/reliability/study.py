@@ -58,14 +58,17 @@ class RULStudy:
 
     @property
     def t(self) -> Array:
+        """Prediction times [s]."""
         return np.array([p.t for p in self.predictions])
 
     @property
     def rul(self) -> Array:
+        """Predicted RUL medians [s]."""
         return np.array([p.median for p in self.predictions])
 
     @property
     def rul_true(self) -> Array:
+        """True RUL at the prediction times [s]."""
         return self.eol - self.t
 
     @property
@@ -151,7 +154,7 @@ def rul_coverage(
 
 
 def unit_for(scenario: str, unit_seed: int = 0) -> DriveParams:
-    """The true unit of a scenario (``internal``: drawn with ``unit_seed``)."""
+    """Return the true unit of a scenario (``internal``: drawn with ``unit_seed``)."""
     if scenario == "paper-square":
         return PAPER
     if scenario == "internal":
