@@ -95,6 +95,19 @@ def test_bad_input():
         run_study(
             Study("fixed", distributions={"J2": stats.norm(0.2, 0.01)}), 2, 1, model="reduced"
         )
+    for eps in (0.0, 1.0, float("nan")):
+        with pytest.raises(ValueError, match="eps"):
+            run_study(paper_study("internal"), 2, 1, eps=eps)
+
+
+def test_eps_reaches_the_fleet_integrator():
+    from fdlab.fleet import full_lives
+
+    st = paper_study("internal")
+    p, s, _ = st.draw(run_seed(3, 0))
+    res = run_study(st, 1, 3, jobs=1, eps=0.05, grid=np.zeros(0))  # coarse steps: quick
+    assert res.failure_time[0] == full_lives([p], [s], eps=0.05)[0][0]
+    assert res.failure_time[0] != full_lives([p], [s], eps=0.1)[0][0]
 
 
 def test_dask_local_cluster():
