@@ -39,6 +39,12 @@ __all__ = [
     "RUL_SCENARIOS",
     "ControlScenario",
     "CONTROL_SCENARIOS",
+    "OffPhase",
+    "OFF_PHASES",
+    "PolicyName",
+    "POLICY_NAMES",
+    "PolicyKnob",
+    "POLICY_KNOBS",
 ]
 
 Interpolation = Literal["previous", "linear"]
@@ -98,3 +104,16 @@ RUL_SCENARIOS: tuple[RULScenario, ...] = get_args(RULScenario)
 ControlScenario = Literal["paper-square", "external"]
 """Usages of ``fdlab control``: Fig. 10's square or the paper's random square."""
 CONTROL_SCENARIOS: tuple[ControlScenario, ...] = get_args(ControlScenario)
+
+OffPhase = Literal["track", "switch-off"]
+"""What the adaptive loop does while the usage is off: keep tracking the slew-limited
+reference (the roller turns in step with the coasting wheel) or switch the motor off."""
+OFF_PHASES: tuple[OffPhase, ...] = get_args(OffPhase)
+
+PolicyName = Literal["default", "soft", "none", "switch-off"]
+"""The named presets of :mod:`fdlab.loop.policy` (``fdlab control --derate NAME``)."""
+POLICY_NAMES: tuple[PolicyName, ...] = get_args(PolicyName)
+
+PolicyKnob = Literal["k_speed", "k_current", "knee", "i_max0", "i_floor", "accel", "decel"]
+"""The numeric fields of :class:`fdlab.loop.AdaptivePolicy` (``--derate NAME=VALUE``, Pareto)."""
+POLICY_KNOBS: tuple[PolicyKnob, ...] = get_args(PolicyKnob)

@@ -1,33 +1,41 @@
 """The engine of the closed-loop simulator: sampled sharp stages and quasi-steady smooth stages.
 
-A sampled loop at 100 Hz over a 300-h life is 10⁸ controller steps: ≈ 8 min even with the
-closed-form per-sample update below, days with a solve_ivp call per sample. The drive has
-two time scales (MODEL.md), and so does this simulator (≈ 1 s per life):
+A sampled loop at 100 Hz over a 300-h life is 10⁸ controller steps, far too many for a
+solve_ivp call per sample. The drive has two time scales (the mechanics settle in
+seconds, D moves over hours), and so does this simulator:
 
 * **Sharp stages** (every start and every off phase, seconds): the discrete controller
-  runs sample by sample against the drive. Over one sample the current is held (zero-
-  order hold) and α is frozen at its value at the sample start, so the mechanics (eqs.
-  4–5) are linear and are advanced *exactly* with a matrix exponential, and the wear of
-  the sample, ``ΔD = c·α·∫Δv² dt`` (eqs. 13–14), the distance ``r2·∫ω2 dt`` and the energy
-  ``Km·I·∫ω1 dt`` are exact quadratic/linear integrals of the same exponential
-  (:class:`fdlab.fleet.ZeroOrderHold`, the fleet integrator's propagator). α is
-  re-discretised whenever it moved by more than ``1e-4`` relative.
-  The only nonlinearity, α(D), is thus followed sample by sample; tests replay the
-  controller's current through :func:`fdlab.simulate` (solve_ivp) to confirm it.
+  runs sample by sample against the drive (:func:`sharp_stage`). Over one sample the
+  current is held (zero-order hold) and α is frozen at its value at the sample start, so
+  the mechanics (eqs. 4–5) are linear and are advanced *exactly* with a matrix
+  exponential, and the wear of the sample, ``ΔD = c·α·∫Δv² dt`` (eqs. 13–14), the
+  distance ``r2·∫ω2 dt`` and the energy ``Km·I·∫ω1 dt`` (Table 2) are exact
+  quadratic/linear integrals of the same exponential (:class:`fdlab.fleet.ZeroOrderHold`,
+  the fleet integrator's propagator). The only nonlinearity, α(D) (eq. 15), is thus
+  followed sample by sample; tests replay the controller's current through
+  :func:`fdlab.simulate` (solve_ivp) to confirm it.
 * **Smooth stage** (the rest of each on phase, hours): once the loop has settled, v2
   sits on its reference, so the mechanics are quasi-steady and the current is the one
   that holds the reference (:func:`fdlab.loop.steady_current`, the inverse of
   :func:`fdlab.model.steady_state`), capped by ``I_max(D̄)``. Then only D (plus distance,
-  energy and tracking error) is integrated, a 4-state smooth ODE (solve_ivp, LSODA). A
-  test checks this shortcut against a fully sampled simulation of whole cycles.
+  energy, charge and tracking error) is integrated, a smooth ODE (solve_ivp, LSODA)
+  (:func:`smooth_stage`). A test checks this shortcut against a fully sampled simulation
+  of whole cycles.
 
+Each stage returns a :class:`StageResult`: the state it ends in, its :class:`StageTotals`
+(the integrals a life adds up) and the failure time if D reached the failure level.
 Whole lives are built from these stages in :mod:`fdlab.loop.life`.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -37,13 +45,15 @@ from scipy.linalg import solve_discrete_lyapunov
 from .. import model
 from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
-from ..params import DriveParams
-from .pi import PIController
+from ..params import PAPER, DriveParams
+from .pi import PIController, slew
 from .policy import AdaptivePolicy, steady_current
 
 __all__ = [
     "LoopState",
     "StageRecord",
+    "StageTotals",
+    "StageResult",
     "sharp_stage",
     "smooth_stage",
     "averaged_sensors",
@@ -51,15 +61,54 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+RNGLike = int | np.random.Generator | np.random.SeedSequence | None
+"""What every ``rng`` argument accepts (normalised with :func:`numpy.random.default_rng`)."""
+
+
+def _seed_sequence(rng: RNGLike) -> np.random.SeedSequence:
+    """Return the :class:`numpy.random.SeedSequence` behind an ``rng`` argument.
+
+    An int or None gives the seed sequence :func:`numpy.random.default_rng` would use (so
+    ``SeedSequence(S).spawn(N)`` children are reproducible, serial or parallel); a
+    generator gives a fresh child of its own sequence.
+
+    Parameters
+    ----------
+    rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
+        The randomness argument.
+
+    Returns
+    -------
+    numpy.random.SeedSequence
+        The seed sequence to spawn from.
+    """
+    if isinstance(rng, np.random.SeedSequence):
+        return rng
+    gen = rng.spawn(1)[0] if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    ss = gen.bit_generator.seed_seq
+    if not isinstance(ss, np.random.SeedSequence):  # pragma: no cover - numpy's default
+        raise ValueError(f"rng must be seeded by a SeedSequence, got {type(ss).__name__}")
+    return ss
 
 
 @dataclass(frozen=True)
 class LoopState:
     """Everything the loop carries from one stage to the next.
 
-    ``omega_motor, omega_wheel`` [rad/s], ``deterioration`` D [–], ``integral`` (PI state)
-    [A], ``reference`` (slew-limited reference) [m/s], ``current`` (last output) [A],
-    ``t`` [s].
+    Parameters
+    ----------
+    omega_motor, omega_wheel : float
+        Roller and wheel speeds ω1, ω2 [rad/s].
+    deterioration : float
+        D [–].
+    integral : float
+        PI integral state [A].
+    reference : float
+        Slew-limited speed reference [m/s].
+    current : float
+        Last output current [A].
+    t : float
+        Time [s].
     """
 
     omega_motor: float = 0.0
@@ -71,21 +120,71 @@ class LoopState:
     t: float = 0.0
 
 
-@dataclass
-class _Totals:
+@dataclass(frozen=True)
+class StageTotals:
+    """Integrals over a stage, or over several (``a + b``).
+
+    Parameters
+    ----------
+    duration : float
+        Simulated time [s].
+    wear : float
+        Deterioration gained ΔD [–] (eqs. 13–14).
+    sharp_wear : float
+        The part of ``wear`` made in sampled (sharp) stages [–].
+    distance : float
+        Wheel distance ``∫r2·ω2 dt`` [m].
+    energy : float
+        Converted (electrical) energy ``∫Km·I·ω1 dt`` [J] (Table 2, ``Pmotor``).
+    charge : float
+        ``∫I dt`` [A·s].
+    goal_time : float
+        Time during which a goal speed was asked for [s].
+    goal_error : float
+        ``∫(goal − v2)² dt`` over ``goal_time`` [m²/s].
+    """
+
+    duration: float = 0.0
     wear: float = 0.0
+    sharp_wear: float = 0.0
     distance: float = 0.0
     energy: float = 0.0
-    ise_goal: float = 0.0
-    on_time: float = 0.0
-    sharp_wear: float = 0.0
+    charge: float = 0.0
+    goal_time: float = 0.0
+    goal_error: float = 0.0
+
+    def __add__(self, other: StageTotals) -> StageTotals:
+        """Return the totals of both stages."""
+        return StageTotals(
+            *(getattr(self, f.name) + getattr(other, f.name) for f in fields(StageTotals))
+        )
+
+    @property
+    def mean_current(self) -> float:
+        """Mean current ``charge/duration`` [A] (NaN over zero time)."""
+        return self.charge / self.duration if self.duration > 0 else math.nan
 
 
 @dataclass(frozen=True)
 class StageRecord:
-    """Samples of one sharp stage (``record=True``): times [s], ω1, ω2 [rad/s], D [–],
-    current held on ``[t_k, t_k+1)`` [A], slew-limited reference and measured v2 [m/s],
-    PI integral [A].
+    """Samples of one sharp stage (``record=True``).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    omega_motor, omega_wheel : numpy.ndarray
+        ω1, ω2 at the sample times [rad/s].
+    deterioration : numpy.ndarray
+        D [–].
+    current : numpy.ndarray
+        Current held on ``[t_k, t_k+1)`` [A].
+    reference : numpy.ndarray
+        Slew-limited reference [m/s].
+    measured : numpy.ndarray
+        Measured v2 [m/s].
+    integral : numpy.ndarray
+        PI integral before the sample [A].
     """
 
     t: Array
@@ -97,27 +196,64 @@ class StageRecord:
     measured: Array
     integral: Array
 
+    @classmethod
+    def concatenate(cls, records: list[StageRecord]) -> StageRecord:
+        """Return the records one after the other (consecutive stages)."""
+        return cls(*(np.concatenate([getattr(r, f.name) for r in records]) for f in fields(cls)))
+
+
+@dataclass(frozen=True)
+class StageResult:
+    """What a stage ends with.
+
+    Parameters
+    ----------
+    state : LoopState
+        The state at the end of the stage.
+    totals : StageTotals
+        The stage's integrals.
+    failure_time : float or None
+        Time D reached the failure level [s]; None if it did not.
+    record : StageRecord or None
+        Every sample (sharp stage with ``record=True``).
+    """
+
+    state: LoopState
+    totals: StageTotals
+    failure_time: float | None = None
+    record: StageRecord | None = None
+
 
 def averaged_sensors(spec: EncoderSpec, dt: float) -> EncoderSpec:
-    """The encoder as the controller sees it: ``spec.rate`` samples averaged over ``dt``.
+    """Return the encoder as the controller sees it: ``spec.rate`` samples averaged over ``dt``.
 
     Averaging ``n = rate·dt`` independent readings divides the noise σ by √n (a 1-kHz
     encoder read by a 100-Hz loop: σ/√10).
+
+    Parameters
+    ----------
+    spec : EncoderSpec
+        The encoders.
+    dt : float
+        Controller sample interval [s].
+
+    Returns
+    -------
+    EncoderSpec
+        Rate ``1/dt`` [Hz], noise σ/√n [rad/s], quantisation unchanged.
     """
     n = max(spec.rate * dt, 1.0)
-    return EncoderSpec(
+    return replace(
+        spec,
         rate=1.0 / dt,
         sigma_motor=spec.sigma_motor / math.sqrt(n),
         sigma_wheel=spec.sigma_wheel / math.sqrt(n),
-        quantum_motor=spec.quantum_motor,
-        quantum_wheel=spec.quantum_wheel,
     )
 
 
 def sharp_stage(
     state: LoopState,
     ctrl: PIController,
-    params: DriveParams,
     *,
     target: float,
     duration: float,
@@ -128,73 +264,81 @@ def sharp_stage(
     settle: tuple[float, float] | None = None,
     d_fail: float = math.inf,
     sensors: EncoderSpec | None = None,
-    rng: np.random.Generator | None = None,
+    rng: RNGLike = None,
     record: bool = False,
-    disc: ZeroOrderHold | None = None,
-    _totals: _Totals | None = None,
-) -> tuple[LoopState, StageRecord | None, float | None]:
-    """Run the sampled loop for ``duration`` [s] (or until settled / failed).
+    zoh: ZeroOrderHold | None = None,
+    params: DriveParams = PAPER,
+) -> StageResult:
+    """Run the sampled loop for ``duration`` (or until settled / failed).
 
     Parameters
     ----------
     state : LoopState
         Start of the stage.
     ctrl : PIController
-    params : DriveParams
+        The controller (its ``dt`` is the sample interval).
     target : float
         Speed the reference slews to [m/s].
     duration : float
         Longest stage length [s].
     i_max : float
-        Current limit for this stage [A].
+        Current limit for this stage [A] (0: the motor is off).
     rate_up, rate_down : float
-        Reference slew limits [m/s²] (``inf``: steps).
+        Reference slew limits [m/s²] (``inf``: steps), applied by :func:`fdlab.loop.slew`.
     goal : float, optional
         Speed the user wants during this stage [m/s] (for the tracking-error metric).
-    settle : (tol [m/s], hold [s]), optional
-        Stop early once the reference is on target and ``|target − v2| < tol`` for ``hold``.
+    settle : (float, float), optional
+        ``(tol [m/s], hold [s])``: stop early once the reference is on target and
+        ``|target − v2| < tol`` for ``hold`` (or the current is pinned at ``i_max`` with v2
+        at rest for ``hold``).
     d_fail : float
-        Deterioration at failure; the stage stops there.
+        Deterioration at failure [–]; the stage stops there.
     sensors : EncoderSpec, optional
         Noise on the measured wheel speed (as the controller sees it, see
         :func:`averaged_sensors`); ``None``: exact measurement.
-    rng : numpy.random.Generator
-        Required with ``sensors``.
+    rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
+        Randomness of the sensor noise (normalised with :func:`numpy.random.default_rng`).
     record : bool
-        Return every sample as a :class:`StageRecord`.
+        Keep every sample in :attr:`StageResult.record`.
+    zoh : fdlab.fleet.ZeroOrderHold, optional
+        The zero-order-hold maps at ``ctrl.dt`` to reuse (a cache shared by the stages of
+        a life); default a new one.
+    params : DriveParams
+        The drive (Table 3).
 
     Returns
     -------
-    (LoopState, StageRecord or None, failure time [s] or None)
+    StageResult
+        End state, totals, failure time and (``record=True``) the samples.
     """
     p = params
     dt = ctrl.dt
-    disc = disc or ZeroOrderHold(p, dt)
-    tot = _totals if _totals is not None else _Totals()
+    if zoh is None:
+        zoh = ZeroOrderHold(p, dt)
+    elif zoh.dt != dt or zoh.p != p:
+        raise ValueError(f"zoh must be built for these params and dt = {dt} s, got dt = {zoh.dt} s")
     n_max = int(round(duration / dt))
-    sig_w2 = 0.0
-    if sensors is not None:
-        if rng is None:
-            raise ValueError("rng is required when sensors are given")
-        sig_w2 = sensors.sigma_wheel
+    noise = None
+    if sensors is not None and sensors.sigma_wheel > 0:
+        noise = np.random.default_rng(rng).standard_normal(n_max) * sensors.sigma_wheel
     w1, w2, d = state.omega_motor, state.omega_wheel, state.deterioration
     xi, ref, u = state.integral, state.reference, state.current
     r2, c, Km = p.r2, p.c, p.Km
     dmax = p.d_max
-    wear = p.wear
+    wear_law = p.wear
     n_settle = 0 if settle is None else max(int(round(settle[1] / dt)), 1)
     tol = 0.0 if settle is None else settle[0]
     run = run_sat = 0
     v_sat = 0.0
-    noise = rng.standard_normal(n_max) * sig_w2 if sig_w2 > 0 else None
-    rec: list[tuple] = [] if record else []
+    rec: list[tuple[float, ...]] = []
+    wear = distance = energy = charge = goal_err = goal_time = 0.0
     fail_t = None
     k = 0
     for k in range(n_max):
-        alpha = float(wear.alpha(min(max(d, 0.0), dmax)))
-        phi0, phi1, W, s0, s1 = disc.get(alpha)
+        alpha = float(wear_law.alpha(min(max(d, 0.0), dmax)))
+        phi0, phi1, W, s0, s1 = zoh.get(alpha)
         y = r2 * (w2 + (noise[k] if noise is not None else 0.0))
-        ref = min(target, ref + rate_up * dt) if target > ref else max(target, ref - rate_down * dt)
+        ref = slew(ref, target, rate_up, rate_down, dt)
         u, xi_next = ctrl.step(xi, ref, y, i_max, u)
         if record:
             rec.append((state.t + k * dt, w1, w2, d, u, ref, y, xi))
@@ -207,23 +351,22 @@ def sharp_stage(
             + z2 * (W[6] * z0 + W[7] * z1 + W[8] * z2)
         )
         dd = c * alpha * quad
-        tot.distance += r2 * (s1[0] * z0 + s1[1] * z1 + s1[2] * z2)
-        tot.energy += Km * u * (s0[0] * z0 + s0[1] * z1 + s0[2] * z2)
+        distance += r2 * (s1[0] * z0 + s1[1] * z1 + s1[2] * z2)
+        energy += Km * u * (s0[0] * z0 + s0[1] * z1 + s0[2] * z2)
+        charge += u * dt
         if goal is not None:
-            tot.ise_goal += (goal - r2 * w2) ** 2 * dt
-            tot.on_time += dt
+            goal_err += (goal - r2 * w2) ** 2 * dt
+            goal_time += dt
         w1 = phi0[0] * z0 + phi0[1] * z1 + phi0[2] * z2
         w2 = phi1[0] * z0 + phi1[1] * z1 + phi1[2] * z2
         if d + dd >= d_fail:
             fail_t = state.t + k * dt + dt * (d_fail - d) / dd
             d += dd
-            tot.wear += dd
-            tot.sharp_wear += dd
+            wear += dd
             k += 1
             break
         d += dd
-        tot.wear += dd
-        tot.sharp_wear += dd
+        wear += dd
         if settle is not None:
             # settled: reference on target and v2 within tol of it for `hold` seconds, or
             # (current limited by a derated I_max) pinned at the limit with v2 at rest
@@ -247,36 +390,63 @@ def sharp_stage(
     else:
         k = n_max
     new = LoopState(w1, w2, min(d, dmax), xi, ref, u, state.t + k * dt)
+    totals = StageTotals(
+        duration=k * dt,
+        wear=wear,
+        sharp_wear=wear,
+        distance=distance,
+        energy=energy,
+        charge=charge,
+        goal_time=goal_time,
+        goal_error=goal_err,
+    )
     out = None
     if record and rec:
         a = np.array(rec)
         out = StageRecord(*(a[:, j].copy() for j in range(8)))
-    return new, out, fail_t
+    return StageResult(new, totals, fail_t, out)
 
 
 def _saturated_integral(
     ctrl: PIController, u: float, ref: float, y: float, t_sat: float, xi0: float
 ) -> float:
-    """The PI integral after ``t_sat`` [s] at a constant saturated output ``u`` [A]."""
+    """Return the PI integral after ``t_sat`` [s] at a constant saturated output ``u`` [A]."""
     e = ref - y
     if ctrl.anti_windup == "back-calculation":  # equilibrium of ẋ = ki·e + (u − v)/tt
-        return u + ctrl.tt * ctrl.ki * e - ctrl.kp * (ctrl.setpoint_weight * ref - y)
+        return u + ctrl.tracking_time * ctrl.ki * e - ctrl.kp * (ctrl.setpoint_weight * ref - y)
     if ctrl.anti_windup == "conditional":  # integration stops where v reaches the limit
         return ctrl.bumpless_integral(u, ref, y)
     return xi0 + ctrl.ki * e * t_sat  # no anti-windup: the integral ramps without bound
 
 
 def noise_wear_rate(
-    ctrl: PIController, params: DriveParams, alpha: float, sigma_speed: float
+    ctrl: PIController, alpha: float, sigma_speed: float, *, params: DriveParams = PAPER
 ) -> float:
-    """Mean extra wear rate from measurement noise in the settled, unsaturated loop [1/s].
+    """Return the mean extra wear rate from measurement noise in the settled loop [1/s].
 
-    White noise of σ ``sigma_speed`` [m/s] on the measured v2 passes through the PI into the
-    current and makes the slip fluctuate; since ``Ḋ = c·α·Δv²`` is quadratic, the mean
-    wear grows by ``c·α·E[δΔv²]``. The sampled closed loop ``s = (ω1, ω2, x_I)`` is linear
-    around the operating point, ``s⁺ = A·s + G·n``; its stationary covariance comes from
-    :func:`scipy.linalg.solve_discrete_lyapunov`, and the intra-sample slip from the
-    exact quadratic form ``W`` of the zero-order hold.
+    White noise of σ ``sigma_speed`` on the measured v2 passes through the PI into the
+    current and makes the slip fluctuate; since ``Ḋ = c·α·Δv²`` (eq. 14) is quadratic,
+    the mean wear grows by ``c·α·E[δΔv²]``. The sampled closed loop ``s = (ω1, ω2, x_I)``
+    is linear around the operating point, ``s⁺ = A·s + G·n``; its stationary covariance
+    comes from :func:`scipy.linalg.solve_discrete_lyapunov`, and the intra-sample slip
+    from the exact quadratic form ``W`` of the zero-order hold. The loop is assumed not
+    saturated.
+
+    Parameters
+    ----------
+    ctrl : PIController
+        The controller.
+    alpha : float
+        Contact coefficient α [N·s/m].
+    sigma_speed : float
+        Standard deviation of the noise on the measured v2 per controller sample [m/s].
+    params : DriveParams
+        The drive (Table 3).
+
+    Returns
+    -------
+    float
+        Extra ``E[Ḋ]`` [1/s] (0 without noise).
     """
     if sigma_speed <= 0.0:
         return 0.0
@@ -299,32 +469,58 @@ def smooth_stage(
     state: LoopState,
     ctrl: PIController,
     policy: AdaptivePolicy,
-    params: DriveParams,
     *,
     duration: float,
     v_nominal: float,
     dbar_feedback: float | None,
     d_fail: float = math.inf,
     sigma_speed: float = 0.0,
-    _totals: _Totals | None = None,
     rtol: float = 1e-9,
-) -> tuple[LoopState, float | None, float]:
-    """Quasi-steady closed loop for ``duration`` [s]: v2 on its reference, D integrated.
+    params: DriveParams = PAPER,
+) -> StageResult:
+    """Run the quasi-steady closed loop for ``duration``: v2 on its reference, D integrated.
 
-    ``dbar_feedback=None`` means the loop sees the true D̄(t) (state feedback); a number is
-    a frozen estimate for the whole stage. ``sigma_speed`` [m/s]: noise on the measured
-    speed, whose extra wear (:func:`noise_wear_rate`) is added while the loop is not
-    saturated. Returns ``(state, failure time or None, mean current [A])``.
+    The current is the one that holds ``v_ref(D̄)`` (:func:`steady_current`), capped at
+    ``I_max(D̄)``; the speeds are its steady state (eqs. 4–5) and ``Ḋ = c·α·Δv²`` (eq. 14).
+
+    Parameters
+    ----------
+    state : LoopState
+        Start of the stage (settled).
+    ctrl : PIController
+        The controller (for the hand-over integral and the noise wear).
+    policy : AdaptivePolicy
+        The derating laws.
+    duration : float
+        Stage length [s].
+    v_nominal : float
+        Speed the usage asks for [m/s].
+    dbar_feedback : float or None
+        The D̄ [–] the adaptation uses: None for the true D̄(t) (state feedback), a number
+        for a frozen estimate over the whole stage.
+    d_fail : float
+        Deterioration at failure [–]; the stage stops there.
+    sigma_speed : float
+        Noise on the measured speed [m/s]; its extra wear (:func:`noise_wear_rate`) is
+        added while the loop is not saturated.
+    rtol : float
+        Relative tolerance of the LSODA integration [–].
+    params : DriveParams
+        The drive (Table 3).
+
+    Returns
+    -------
+    StageResult
+        End state (with the bumpless or saturated PI integral), totals and failure time.
     """
     p = params
-    tot = _totals if _totals is not None else _Totals()
     dmax, c = p.d_max, p.c
 
     def operating(d: float) -> tuple[float, float, float, float, float]:
         x = d / dmax if dbar_feedback is None else dbar_feedback
         v_ref = policy.speed_reference(v_nominal, x)
         alpha = float(p.alpha(min(max(d, 0.0), dmax)))
-        i = min(float(steady_current(v_ref, alpha, p)), policy.i_max(x))
+        i = min(float(steady_current(v_ref, alpha, params=p)), policy.i_max(x))
         w1, w2 = model.steady_state(i, alpha, p)
         return float(w1), float(w2), i, alpha, v_ref
 
@@ -333,11 +529,11 @@ def smooth_stage(
         dv = p.r1 * w1 - p.r2 * w2
         dd = c * alpha * dv * dv
         if sigma_speed > 0.0 and p.r2 * w2 > v_ref - 1e-9:  # in the loop, not saturated
-            dd += noise_wear_rate(ctrl, p, alpha, sigma_speed)
+            dd += noise_wear_rate(ctrl, alpha, sigma_speed, params=p)
         return [dd, p.r2 * w2, p.Km * i * w1, (v_nominal - p.r2 * w2) ** 2, i]
 
     def event(_t: float, y: Array) -> float:
-        return y[0] - d_fail
+        return float(y[0] - d_fail)
 
     event.terminal = True  # type: ignore[attr-defined]
     event.direction = 1.0  # type: ignore[attr-defined]
@@ -355,16 +551,20 @@ def smooth_stage(
     yend = sol.y[:, -1]
     t_len = float(sol.t[-1])
     fail_t = state.t + float(sol.t_events[0][0]) if sol.t_events[0].size else None
-    tot.wear += yend[0] - state.deterioration
-    tot.distance += yend[1]
-    tot.energy += yend[2]
-    tot.ise_goal += yend[3]
-    tot.on_time += t_len
     w1, w2, i, _, v_ref = operating(yend[0])
     y2 = p.r2 * w2
-    if i < float(steady_current(v_ref, p.alpha(yend[0]), p)) - 1e-12:  # saturated
+    if i < float(steady_current(v_ref, p.alpha(yend[0]), params=p)) - 1e-12:  # saturated
         xi = _saturated_integral(ctrl, i, v_ref, y2, t_len, state.integral)
     else:
         xi = ctrl.bumpless_integral(i, v_ref, y2)
     new = LoopState(w1, w2, min(float(yend[0]), dmax), xi, v_ref, i, state.t + t_len)
-    return new, fail_t, (yend[4] / t_len if t_len > 0 else i)
+    totals = StageTotals(
+        duration=t_len,
+        wear=float(yend[0]) - state.deterioration,
+        distance=float(yend[1]),
+        energy=float(yend[2]),
+        charge=float(yend[4]),
+        goal_time=t_len,
+        goal_error=float(yend[3]),
+    )
+    return StageResult(new, totals, fail_t)
