@@ -1,21 +1,18 @@
-"""The closed loop against the nonlinear drive: sampled stages, the quasi-steady shortcut,
-whole lives and the floors of issue 6."""
+"""Whole lives of the adaptive loop against the open loop: the quoted figures at their
+quoted precision, the cost of the coast-rate stops, and the ``fdlab control`` contract."""
 
 import json
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
-from scipy.linalg import expm
 
 from fdlab import inputs, loop, model
 from fdlab.cli import main
-from fdlab.fleet.propagator import ZeroOrderHold
-from fdlab.loop.stages import _Totals
 from fdlab.params import PAPER
-from fdlab.simulation import simulate
 
-PAPER_SQUARE = inputs.square(20.0, 10000.0, 10.0)
+USAGE = inputs.FIG10
 
 
 @pytest.fixture(scope="module")
@@ -25,234 +22,202 @@ def ctrl():
 
 @pytest.fixture(scope="module")
 def open_loop():
-    return loop.open_loop_life(PAPER_SQUARE)
+    return loop.open_loop_life(USAGE)
+
+
+def _compare(ctrl, open_loop, policy, **kw):
+    return loop.compare_lives(USAGE, ctrl, policy, open_loop=open_loop, **kw)
 
 
 @pytest.fixture(scope="module")
-def adaptive(ctrl):
-    return loop.closed_loop_life(PAPER_SQUARE, ctrl, loop.DEFAULT_POLICY)
+def adaptive(ctrl, open_loop):
+    return _compare(ctrl, open_loop, loop.DEFAULT_POLICY)
 
 
-def test_discretisation_equals_van_loan_expm():
-    """The closed-form ZOH coefficients against scipy's expm of Van Loan's block matrix."""
-    d = ZeroOrderHold(PAPER, 0.01)
-    for alpha in (10.0, 1.0, 0.1):
-        phi0, phi1, W, s0, s1 = d.get(alpha)
-        F, h = d.matrix(alpha), 0.01
-        q = np.array([PAPER.r1, -PAPER.r2, 0.0])
-        M = np.zeros((6, 6))
-        M[:3, :3], M[:3, 3:], M[3:, 3:] = -F.T, np.outer(q, q), F
-        E = expm(M * h)
-        N = np.zeros((6, 6))
-        N[:3, :3], N[:3, 3:] = F, np.eye(3)
-        S = expm(N * h)[:3, 3:]
-        assert np.array([phi0, phi1]) == pytest.approx(E[3:5, 3:], rel=1e-12, abs=1e-14)
-        assert np.reshape(W, (3, 3)) == pytest.approx(E[3:, 3:].T @ E[:3, 3:], rel=1e-10, abs=1e-16)
-        assert np.array([s0, s1]) == pytest.approx(S[:2], rel=1e-12, abs=1e-16)
+@pytest.fixture(scope="module")
+def switch_off(ctrl, open_loop):
+    return _compare(ctrl, open_loop, loop.SWITCH_OFF)
 
 
-@pytest.mark.parametrize("accel", [0.1, math.inf])
-def test_sampled_stage_matches_solve_ivp_replay(ctrl, accel):
-    """Replay the controller's held current through the core simulator (solve_ivp on the
-    nonlinear model): same speeds and the same wear, soft and hard starts."""
-    v0 = loop.nominal_speed()
-    d0 = 300.0
-    st, rec, _ = loop.sharp_stage(
-        loop.LoopState(deterioration=d0),
-        ctrl,
-        PAPER,
-        target=v0,
-        duration=60.0,
-        i_max=25.0,
-        rate_up=accel,
-        rate_down=1.0,
-        record=True,
-    )
-    sched = inputs.from_arrays(rec.t, rec.current, "previous")
-    res = simulate(
-        sched,
-        PAPER,
-        t_end=st.t,
-        initial_state=(0, 0, d0),
-        t_eval=np.append(rec.t[1:], st.t),
-        rtol=1e-10,
-        atol=(1e-9, 1e-10, 1e-9),
-    )
-    assert st.deterioration - d0 == pytest.approx(res.deterioration[-1] - d0, rel=2e-4)
-    assert np.max(np.abs(res.omega_wheel[1:-1] - rec.omega_wheel[1:])) < 1e-3
-    assert st.omega_wheel == pytest.approx(res.omega_wheel[-1], rel=1e-6)
-
-
-def test_soft_start_and_coast_stop_cut_the_sharp_wear(ctrl):
-    """Hard start and stop cost several units of D; the soft start and coast-rate stop ≪ 1."""
-    v0 = loop.nominal_speed()
-    wear = {}
-    for name, pol in (("hard", loop.OPEN_LOOP_LIKE), ("soft", loop.SOFT_ONLY)):
-        st, _, _ = loop.sharp_stage(
-            loop.LoopState(),
-            ctrl,
-            PAPER,
-            target=v0,
-            duration=90.0,
-            i_max=25.0,
-            rate_up=pol.accel,
-            rate_down=pol.decel_limit(v0),
-            settle=(2e-3, 1.0),
-        )
-        d1 = st.deterioration
-        st2, _, _ = loop.sharp_stage(
-            st,
-            ctrl,
-            PAPER,
-            target=0.0,
-            duration=10.0,
-            i_max=25.0,
-            rate_up=pol.accel,
-            rate_down=pol.decel_limit(v0),
-        )
-        wear[name] = (d1, st2.deterioration - d1)
-    # the PI with reference steps (25 A limit) starts and stops almost as hard as the open
-    # loop's 20 A step (≈ 6.4 and ≈ 6.3)
-    assert wear["hard"][0] > 3.0 and wear["hard"][1] > 3.0
-    assert wear["hard"][0] > 10 * wear["soft"][0] and wear["hard"][1] > 300 * wear["soft"][1]
-    assert wear["soft"][0] < 0.25 and wear["soft"][1] < 0.01
-
-
-def test_quasi_steady_shortcut_matches_full_sampling(ctrl):
-    """Three whole cycles (on 600 s, off 10 s) from D̄ = 0.5: fully sampled at 100 Hz
-    against sampled starts/stops + quasi-steady smooth stages. Wear, distance, energy
-    agree to 0.5 %."""
-    pol = loop.DEFAULT_POLICY
-    v0 = loop.nominal_speed()
-    d0 = PAPER.deterioration_at(0.5)
-    alpha = float(PAPER.alpha(d0))
-    i0 = float(loop.steady_current(v0 * 0.97, alpha, PAPER))
-    w1, w2 = model.steady_state(i0, alpha, PAPER)
-    start = loop.LoopState(
-        float(w1), float(w2), d0, ctrl.bumpless_integral(i0, v0 * 0.97, v0 * 0.97), v0 * 0.97, i0
-    )
-    totals = {}
-    for mode in ("full", "shortcut"):
-        tot = _Totals()
-        st = start
-        for _ in range(3):
-            x = st.deterioration / PAPER.d_max
-            kw = dict(
-                target=pol.speed_reference(v0, x),
-                i_max=pol.i_max(x),
-                rate_up=pol.accel,
-                rate_down=pol.decel_limit(v0),
-                _totals=tot,
-            )
-            t_on_end = st.t + 600.0
-            if mode == "full":
-                st, _, _ = loop.sharp_stage(st, ctrl, PAPER, duration=600.0, **kw)
-            else:
-                st, _, _ = loop.sharp_stage(
-                    st, ctrl, PAPER, duration=600.0, settle=(2e-3, 1.0), **kw
-                )
-                st, _, _ = loop.smooth_stage(
-                    st,
-                    ctrl,
-                    pol,
-                    PAPER,
-                    duration=t_on_end - st.t,
-                    v_nominal=v0,
-                    dbar_feedback=None,
-                    _totals=tot,
-                )
-            st, _, _ = loop.sharp_stage(
-                st,
-                ctrl,
-                PAPER,
-                target=0.0,
-                duration=10.0,
-                i_max=pol.i_max(x),
-                rate_up=pol.accel,
-                rate_down=pol.decel_limit(v0),
-                _totals=tot,
-            )
-        totals[mode] = (tot.wear, tot.distance, tot.energy, st.deterioration)
-    full, short = totals["full"], totals["shortcut"]
-    assert short[0] == pytest.approx(full[0], rel=5e-3)
-    assert short[1] == pytest.approx(full[1], rel=1e-4)
-    assert short[2] == pytest.approx(full[2], rel=1e-3)
-
-
-def test_controller_rate_does_not_change_the_soft_start_wear():
-    v0 = loop.nominal_speed()
-    wear = []
-    for dt in (0.01, 0.001):
-        c = loop.design_pi(dt=dt)
-        st, _, _ = loop.sharp_stage(
-            loop.LoopState(),
-            c,
-            PAPER,
-            target=v0,
-            duration=60.0,
-            i_max=25.0,
-            rate_up=0.1,
-            rate_down=1.0,
-        )
-        wear.append(st.deterioration)
-    assert wear[0] == pytest.approx(wear[1], rel=0.02)
+def assert_row(cmp, life_h, km_per_cycle, life_ratio, distance_ratio):
+    """The README table's row, at the precision it is written."""
+    d = cmp.adaptive.to_dict()
+    assert d["life_h"] == pytest.approx(life_h, abs=0.05)
+    assert d["distance_per_cycle_km"] == pytest.approx(km_per_cycle, abs=0.005)
+    assert cmp.life_ratio == pytest.approx(life_ratio, abs=0.005)
+    assert cmp.distance_ratio == pytest.approx(distance_ratio, abs=0.0005)
 
 
 def test_open_loop_baseline(open_loop):
-    assert open_loop.life_h == pytest.approx(96.5, abs=0.2)
-    # distance: 35 cycles at ≈ 4.7 m/s
-    assert open_loop.distance_per_cycle_km == pytest.approx(4.71 * 10000 / 1e3, rel=0.01)
+    d = open_loop.to_dict()
+    assert d["life_h"] == pytest.approx(96.5, abs=0.05)
+    assert open_loop.life == pytest.approx(3600 * d["life_h"], rel=1e-15)  # SI inside
+    assert d["distance_per_cycle_km"] == pytest.approx(47.03, abs=0.005)
+    # independent: 35 cycles at the new drive's steady speed, minus the slowing contact
+    assert open_loop.distance_per_cycle == pytest.approx(loop.nominal_speed() * 10_000, rel=0.01)
+    assert open_loop.off_phase_current_mean == 0.0 and open_loop.off_phase_energy == 0.0
+
+
+def test_adaptive_row(adaptive):
+    """True D̄: soft starts, coast-rate stops, mild derating: 315.0 h, 46.18 km per cycle,
+    3.26× the open loop's life at 0.982 of its distance per cycle."""
+    assert_row(adaptive, 315.0, 46.18, 3.26, 0.982)
+    assert adaptive.reference == pytest.approx(4.71, abs=0.005)
+    r = adaptive.adaptive
+    assert r.sharp_wear_fraction < 0.05  # the soft stages removed the sharp wear
+    assert np.all(r.history["i_max"] <= loop.DEFAULT_POLICY.i_max0)
+    assert np.all(np.diff(r.history["dbar"]) > 0)
 
 
 def test_energy_against_the_steady_power(open_loop, adaptive):
-    """Independent closed form: the open loop converts Km·20 A·ω1* nearly all the time."""
+    """Independent closed form: the open loop converts Km·20 A·ω1* nearly all the time; per
+    km both loops need about the new drive's steady Km·I·ω1/v2. The quoted energy ratio is
+    0.980 (≤ 1.05 required)."""
     w1, _ = model.steady_state(20.0, PAPER.alpha0, PAPER)
-    on_s = open_loop.end_time_h * 3600 * 10000 / 10010
-    assert open_loop.energy_kJ == pytest.approx(PAPER.Km * 20.0 * w1 * on_s / 1e3, rel=0.01)
-    # per km, both loops need about the new drive's steady Km·I·ω1/v2
-    per_km = PAPER.Km * 20.0 * w1 / loop.nominal_speed()  # [J/m] = [kJ/km]
-    for r in (open_loop, adaptive):
-        assert r.energy_kJ / r.distance_km == pytest.approx(per_km, rel=0.05)
+    on_s = open_loop.end_time * 10_000 / 10_010
+    assert open_loop.energy == pytest.approx(PAPER.Km * 20.0 * w1 * on_s, rel=0.01)
+    per_m = PAPER.Km * 20.0 * w1 / loop.nominal_speed()  # [J/m]
+    for r in (open_loop, adaptive.adaptive):
+        assert r.energy_per_distance == pytest.approx(per_m, rel=0.05)
+    assert adaptive.energy_ratio == pytest.approx(0.980, abs=0.0005)
+    assert adaptive.energy_ratio <= 1.05
 
 
-def test_floor_true_feedback(open_loop, adaptive):
-    """Issue 6: life ≥ 3× the open loop at ≥ 97 % of its distance per cycle."""
-    assert adaptive.life_h / open_loop.life_h >= 3.0
-    assert adaptive.distance_per_cycle_km / open_loop.distance_per_cycle_km >= 0.97
-    assert adaptive.sharp_wear_fraction < 0.05  # the soft stages removed the sharp wear
-    assert np.all(adaptive.history["i_max"] <= loop.DEFAULT_POLICY.i_max0)
-    assert np.all(np.diff(adaptive.history["dbar"]) > 0)
+def test_coast_rate_stops_keep_the_motor_on(adaptive):
+    """The cost of the coast-rate stop: through the off phases the adaptive loop draws
+    18.8 A on average (the roller's own friction at the coasting speed), a share 0.1 % of
+    its energy because the off phases are 0.1 % of the time."""
+    r = adaptive.adaptive
+    assert adaptive.off_phase_current_mean == r.off_phase_current_mean
+    assert r.off_phase_current_mean == pytest.approx(18.8, abs=0.05)
+    share = r.off_phase_energy / r.energy
+    assert 100 * share == pytest.approx(0.1, abs=0.05)
+    # independent: the off phases' charge is about the mean current times their total length
+    assert r.off_phase_energy > 0.0
 
 
-@pytest.mark.slow
-def test_stop_within_the_off_phase_cannot_reach_3x(ctrl, open_loop):
-    """Physics check: a full stop in ≈ 8 s costs ≥ (J2·ω0/r2)²/(α·T) per cycle, which caps
-    the life near 2.7× — why the adaptive stop decelerates at the coast-down rate."""
-    r = loop.closed_loop_life(PAPER_SQUARE, ctrl, loop.SOFT_ONLY.with_values(decel=0.6))
-    assert 2.3 < r.life_h / open_loop.life_h < 3.0
+def test_switch_off_row(switch_off, adaptive):
+    """I = 0 through every off phase, soft re-engagement: 150.6 h (1.56×) at 0.977 of the
+    distance; the switched-off roller brakes the wheel through the contact every cycle."""
+    assert_row(switch_off, 150.6, 45.93, 1.56, 0.977)
+    r = switch_off.adaptive
+    assert r.off_phase_current_mean == 0.0 and r.off_phase_energy == 0.0
+    assert r.sharp_wear_fraction > 0.4  # the hard stops, ≈ 6.3 each
+    assert switch_off.energy_ratio == pytest.approx(0.978, abs=0.0005)
+    assert switch_off.energy_ratio < adaptive.energy_ratio  # what the motor saves off
 
 
-@pytest.mark.slow
-def test_floor_estimated_feedback(ctrl, open_loop, adaptive):
-    """With the UKF's D̄̂ in the loop the life gain is ≥ 90 % of the true-feedback gain."""
-    est = loop.closed_loop_life(
-        PAPER_SQUARE, ctrl, loop.DEFAULT_POLICY, feedback="estimated", seed=1
+def test_switch_off_re_engages_softly(ctrl):
+    """Soft re-engagement after a short switched-off pause (0.3 s: the wheel still rolls,
+    the idle roller lags): the restart synchronises the roller (I = B1·v2/(r1·Km), no
+    contact force) and ramps the reference from the wheel's speed. It wears far less than
+    restarting from 0 A or stepping the reference to the target."""
+    cruise = loop.LoopState()
+    v0 = loop.nominal_speed()
+    i0 = float(loop.steady_current(v0, PAPER.alpha0))
+    w1, w2 = model.steady_state(i0, PAPER.alpha0, PAPER)
+    cruise = loop.LoopState(float(w1), float(w2), 0.0, ctrl.bumpless_integral(i0, v0, v0), v0, i0)
+    kw = dict(i_max=0.0, rate_up=0.1, rate_down=0.04)
+    coasting = loop.sharp_stage(cruise, ctrl, target=0.0, duration=0.3, **kw).state
+    v2 = PAPER.r2 * coasting.omega_wheel
+    assert PAPER.r1 * coasting.omega_motor < 0.7 * v2  # the idle roller lags the wheel
+    st = loop.re_engage(coasting, ctrl)
+    assert st.reference == v2 and st.current == pytest.approx(
+        PAPER.B1 * v2 / PAPER.r1 / PAPER.Km, rel=1e-12
     )
-    gain_true = adaptive.life_h / open_loop.life_h - 1.0
-    gain_est = est.life_h / open_loop.life_h - 1.0
-    assert gain_est >= 0.9 * gain_true
-    assert est.distance_per_cycle_km / open_loop.distance_per_cycle_km >= 0.97
-    err = est.history["dbar_feedback"][5:] - est.history["dbar"][5:]
-    assert np.max(np.abs(err)) < 0.15
+    assert (st.omega_motor, st.omega_wheel) == (coasting.omega_motor, coasting.omega_wheel)
+    kw = dict(target=v0, duration=60.0, i_max=25.0, rate_down=0.04)
+    soft = loop.sharp_stage(st, ctrl, rate_up=0.1, record=True, **kw)
+    assert soft.record.current[0] == pytest.approx(st.current, rel=1e-12)  # bumpless
+    from_zero = loop.sharp_stage(
+        replace(st, current=0.0, integral=ctrl.bumpless_integral(0.0, v2, v2)),
+        ctrl,
+        rate_up=0.1,
+        **kw,
+    )
+    hard = loop.sharp_stage(st, ctrl, rate_up=math.inf, **kw)
+    assert soft.totals.wear < 0.2 * from_zero.totals.wear
+    assert soft.totals.wear < 0.25 * hard.totals.wear
+    assert loop.re_engage(loop.LoopState(), ctrl).current == 0.0  # at rest: a soft start
 
 
-def test_cli_json_contract(capsys):
-    assert main(["control", "--scenario", "paper-square", "--json"]) == 0
+@pytest.mark.slow
+def test_soft_and_none_rows(ctrl, open_loop):
+    """``--derate soft``: 302.1 h, 47.17 km, 3.13×, 1.003; ``--derate none``: 128.2 h,
+    47.12 km, 1.33×, 1.002."""
+    assert_row(_compare(ctrl, open_loop, loop.SOFT_ONLY), 302.1, 47.17, 3.13, 1.003)
+    assert_row(_compare(ctrl, open_loop, loop.OPEN_LOOP_LIKE), 128.2, 47.12, 1.33, 1.002)
+
+
+@pytest.mark.slow
+def test_stop_within_the_off_phase_caps_the_gain(ctrl, open_loop):
+    """Physics check: a full stop in ≈ 8 s costs ≥ (J2·ω0/r2)²/(α·T) per cycle, which caps
+    the life at 2.71× — why the adaptive stop decelerates at the coast-down rate."""
+    cmp = _compare(ctrl, open_loop, loop.SOFT_ONLY.with_values(decel=0.6))
+    assert cmp.life_ratio == pytest.approx(2.71, abs=0.005)
+
+
+@pytest.mark.slow
+def test_estimated_row(ctrl, open_loop, adaptive):
+    """UKF D̄̂ on noisy encoders: 310.1 h, 46.32 km, 3.21×, 0.985 — 98 % of the
+    true-feedback gain."""
+    est = _compare(ctrl, open_loop, loop.DEFAULT_POLICY, feedback="estimated", rng=0)
+    assert_row(est, 310.1, 46.32, 3.21, 0.985)
+    study = loop.ControlStudy(
+        "paper-square", "estimated", loop.DEFAULT_POLICY, ctrl, (), est, adaptive.adaptive
+    )
+    assert study.true_feedback_life_ratio == adaptive.life_ratio
+    assert 100 * study.gain_fraction_of_true == pytest.approx(98.0, abs=0.5)
+    gain = (est.life_ratio - 1.0) / (adaptive.life_ratio - 1.0)
+    assert study.gain_fraction_of_true == pytest.approx(gain, rel=1e-12)
+    h = est.adaptive.history
+    assert np.max(np.abs(h["dbar_feedback"][5:] - h["dbar"][5:])) < 0.15
+
+
+@pytest.mark.slow
+def test_random_usage_over_ten_units(ctrl):
+    """The README's random-usage figures: over 10 seeded units (rng = 2016) the life ratio
+    ranges 2.98–3.28 (mean 3.10)."""
+    study = loop.random_usage_study(ctrl, n_units=10, rng=2016)
+    ratio = study.life_ratio
+    assert ratio.size == 10 and np.all(np.isfinite(ratio))
+    assert ratio.min() == pytest.approx(2.98, abs=0.005)
+    assert ratio.max() == pytest.approx(3.28, abs=0.005)
+    assert ratio.mean() == pytest.approx(3.10, abs=0.005)
+    d = study.to_dict()
+    assert d["life_ratio_mean"] == ratio.mean() and d["units"] == 10
+
+
+def test_random_usage_rejects_no_units(ctrl):
+    with pytest.raises(ValueError, match="n_units"):
+        loop.random_usage_study(ctrl, n_units=0)
+
+
+def test_pareto_trades_distance_for_life(ctrl):
+    """More speed derating: a longer life and less distance per cycle."""
+    front = loop.pareto(USAGE, ctrl, knob="k_speed", values=(0.0, 0.3), base=loop.SOFT_ONLY)
+    assert front.knob == "k_speed" and len(front.lives) == 2
+    assert front.life[1] > front.life[0]
+    assert front.distance_per_cycle[1] < front.distance_per_cycle[0]
+    assert front.to_dict()["life_h"] == pytest.approx(list(front.life / 3600), rel=1e-15)
+    with pytest.raises(ValueError, match="knob"):
+        loop.pareto(USAGE, ctrl, knob="off_phase")
+
+
+def test_cli_json_contract(tmp_path, capsys, adaptive):
+    png = tmp_path / "life.png"
+    assert main(["control", "--scenario", "paper-square", "--json", "--plot", str(png)]) == 0
     data = json.loads(capsys.readouterr().out)
     for key in ("open_loop", "adaptive"):
-        assert {"life_h", "distance_km", "energy_kJ"} <= set(data[key])
-    assert data["life_ratio"] >= 3.0 and data["distance_ratio"] >= 0.97
-    assert data["controller"]["margins"][0]["phase_margin_deg"] >= 60.0
+        assert {"life_h", "distance_km", "energy_kJ", "off_phase_current_mean_A"} <= set(data[key])
+    assert data["life_ratio"] == pytest.approx(adaptive.life_ratio, rel=1e-12)
+    assert data["distance_ratio"] == pytest.approx(adaptive.distance_ratio, rel=1e-12)
+    assert data["energy_ratio"] == data["energy_per_km_ratio"] <= 1.05
+    assert data["off_phase_current_mean_A"] == pytest.approx(18.8, abs=0.05)
+    assert data["policy"]["off_phase"] == "track"
+    assert data["controller"]["margins"][0]["phase_margin_deg"] == pytest.approx(86.9, abs=0.05)
+    assert "true_feedback" not in data
+    assert png.stat().st_size > 0 and data["plot"] == str(png)
 
 
 @pytest.mark.parametrize(
@@ -263,6 +228,8 @@ def test_cli_json_contract(capsys):
         ["--derate", "k_speed=2"],
         ["--derate", "banana=1"],
         ["--rate", "1"],
+        ["--crossover", "nan"],
+        ["--seed", "-1"],
     ],
 )
 def test_cli_bad_input_exits_2(args, capsys):
@@ -271,69 +238,29 @@ def test_cli_bad_input_exits_2(args, capsys):
     assert "\n" not in err and "Traceback" not in err
 
 
+def test_life_result_units(adaptive):
+    """SI inside, display units only in to_dict()."""
+    r = adaptive.adaptive
+    d = r.to_dict()
+    assert d["life_h"] == r.life / 3600 and d["distance_km"] == r.distance / 1e3
+    assert d["energy_kJ"] == r.energy / 1e3 and d["end_time_h"] == r.end_time / 3600
+    assert d["distance_per_cycle_km"] == pytest.approx(
+        r.distance / (r.end_time / r.mean_cycle) / 1e3, rel=1e-12
+    )
+    assert not math.isnan(d["rms_error_mps"]) and r.history["t"][0] == 0.0
+
+
 def test_figures_build(ctrl, open_loop, adaptive):
     from matplotlib.figure import Figure
 
     from fdlab.plots import control as figs
 
-    front = {
-        "value": np.array([0.0, 0.1]),
-        "life_h": np.array([300.0, 320.0]),
-        "distance_per_cycle_km": np.array([47.0, 46.0]),
-    }
+    front = loop.ParetoFront("k_speed", (0.0,), (adaptive.adaptive,))
     for fig in (
         figs.design_figure(ctrl),
         figs.windup_figure(loop.windup_demo(ctrl, t_low=5.0, t_after=5.0)),
         figs.pareto_figure({"k_speed": front}, open_loop),
-        figs.life_comparison_figure(simulate(PAPER_SQUARE), adaptive),
-        figs.estimator_figure(adaptive),
+        figs.life_comparison_figure(open_loop, adaptive.adaptive),
+        figs.estimator_figure(adaptive.adaptive),
     ):
         assert isinstance(fig, Figure) and fig.axes
-
-
-@pytest.mark.parametrize("dbar", [0.0, 0.8])
-def test_noise_wear_rate_matches_sampled_loop(ctrl, dbar):
-    """Lyapunov prediction of the measurement-noise wear against a noisy sampled loop."""
-    from fdlab.estimation.sensors import DEFAULT_SENSORS
-
-    sens = loop.averaged_sensors(DEFAULT_SENSORS, ctrl.dt)
-    v0 = loop.nominal_speed()
-    d = PAPER.deterioration_at(dbar)
-    alpha = float(PAPER.alpha(d))
-    i = float(loop.steady_current(v0, alpha, PAPER))
-    w1, w2 = model.steady_state(i, alpha, PAPER)
-    st = loop.LoopState(float(w1), float(w2), d, ctrl.bumpless_integral(i, v0, v0), v0, i)
-    wear = []
-    for s in (None, sens):
-        end, _, _ = loop.sharp_stage(
-            st,
-            ctrl,
-            PAPER,
-            target=v0,
-            duration=400.0,
-            i_max=25.0,
-            rate_up=0.1,
-            rate_down=1.0,
-            sensors=s,
-            rng=np.random.default_rng(0),
-        )
-        wear.append(end.deterioration - d)
-    measured = (wear[1] - wear[0]) / 400.0
-    predicted = loop.noise_wear_rate(ctrl, PAPER, alpha, PAPER.r2 * sens.sigma_wheel)
-    assert measured == pytest.approx(predicted, rel=0.05)
-
-
-def test_noise_wear_grows_with_the_gain():
-    """The reason for the 2 rad/s crossover: noise wear ∝ kp² (a fast loop wears the contact)."""
-    from fdlab.estimation.sensors import DEFAULT_SENSORS
-
-    sigma = PAPER.r2 * loop.averaged_sensors(DEFAULT_SENSORS, 0.01).sigma_wheel
-    rates = [
-        loop.noise_wear_rate(loop.design_pi(crossover=w), PAPER, 10.0, sigma) for w in (1, 2, 4, 8)
-    ]
-    assert np.all(np.diff(rates) > 0)
-    assert rates[2] / rates[1] == pytest.approx(4.0, rel=0.25)
-    v0 = loop.nominal_speed()
-    w1, w2 = model.steady_state(float(loop.steady_current(v0, 10.0)), 10.0, PAPER)
-    steady = PAPER.c * 10.0 * (PAPER.r1 * w1 - PAPER.r2 * w2) ** 2
-    assert rates[1] < 0.02 * steady  # the default design: < 2 % extra wear

@@ -26,7 +26,7 @@ def test_plant_matches_the_model_jacobian():
         alpha = float(PAPER.alpha(d))
         w1, w2 = model.steady_state(20.0, alpha, PAPER)
         a = model.jacobian([w1, w2, d], PAPER)[:2, :2]
-        g = loop.plant(dbar)
+        g = loop.plant(dbar, params=PAPER)
         assert np.sort(g.poles().real) == pytest.approx(
             np.sort(np.linalg.eigvals(a).real), rel=1e-6
         )
@@ -38,6 +38,10 @@ def test_phase_margin_new_drive_and_over_the_wear_path(ctrl):
     assert new["phase_margin_deg"] >= 60.0
     worn = loop.loop_margins(ctrl, np.linspace(0.0, 0.9, 10))
     assert min(m["phase_margin_deg"] for m in worn) >= 45.0
+    # the quoted design figures: 86.9° new, 49.2° at D̄ = 0.9 (the lowest on the path)
+    assert new["phase_margin_deg"] == pytest.approx(86.9, abs=0.05)
+    assert worn[-1]["phase_margin_deg"] == pytest.approx(49.2, abs=0.05)
+    assert min(m["phase_margin_deg"] for m in worn) == worn[-1]["phase_margin_deg"]
     assert min(m["gain_margin"] for m in worn) > 10.0
     # the plant slows down as α falls: the crossover drops along the wear path
     wc = [m["crossover_rad_s"] for m in worn]
@@ -67,7 +71,7 @@ def test_nominal_speed_is_the_open_loop_steady_speed():
 
 def test_steady_current_holds_the_speed():
     p = PAPER.with_values(c=1e-12, b=4.0)  # a worn contact, frozen
-    i = float(loop.steady_current(4.0, p.alpha0, p))
+    i = float(loop.steady_current(4.0, p.alpha0, params=p))
     res = simulate(inputs.step(i), p, t_end=60.0)
     assert p.r2 * res.omega_wheel[-1] == pytest.approx(4.0, rel=1e-6)
 
@@ -112,21 +116,25 @@ def test_integrator_bounded_in_saturation(ctrl, mode):
 
 
 def test_windup_recovery_overshoot(ctrl):
-    """Derating event 25 → 15 → 25 A: overshoot after recovery < 1 % with back-calculation
-    (stated bound), < 5 % conditional; without anti-windup > 20 % and an integral > 300 A."""
+    """Derating event 25 → 15 → 25 A, the quoted figures: the integral peaks at 335 A
+    without anti-windup and 38 A with back-calculation; the recovery overshoot is 25 %
+    without it and 0 % with it (conditional integration: 4 %)."""
     demo = loop.windup_demo(ctrl)
     v0 = loop.nominal_speed()
-    over = {}
-    for mode, r in demo.items():
-        after = r.t >= 35.0
-        over[mode] = (PAPER.r2 * r.omega_wheel[after].max() - v0) / v0
-    assert over["back-calculation"] < 0.01
-    assert over["conditional"] < 0.05
-    assert over["none"] > 0.2
-    assert demo["back-calculation"].integral.max() < 100.0 < 300.0 < demo["none"].integral.max()
+    assert demo.v_nominal == v0 and demo.t_recovery == 35.0
+    # the overshoot is measured independently of WindupDemo.overshoot
+    r = demo.records["none"]
+    over_none = (PAPER.r2 * r.omega_wheel[r.t >= 35.0].max() - v0) / v0
+    assert demo.overshoot("none") == pytest.approx(over_none, rel=1e-12)
+    assert 100 * demo.overshoot("none") == pytest.approx(25.0, abs=0.5)
+    assert 100 * demo.overshoot("back-calculation") == pytest.approx(0.0, abs=0.5)
+    assert 100 * demo.overshoot("conditional") == pytest.approx(4.0, abs=0.5)
+    assert demo.integral_peak("none") == pytest.approx(335.0, abs=0.5)
+    assert demo.integral_peak("back-calculation") == pytest.approx(38.0, abs=0.5)
+    assert demo.to_dict()["modes"]["none"]["integral_peak_A"] == demo.integral_peak("none")
     # the current never leaves [0, I_max] in any mode
-    for r in demo.values():
-        assert r.current.min() >= 0.0 and r.current.max() <= 25.0
+    for rec in demo.records.values():
+        assert rec.current.min() >= 0.0 and rec.current.max() <= 25.0
 
 
 def test_current_slew_limit(ctrl):
@@ -165,13 +173,12 @@ def test_derated_loop_never_draws_more_current(ctrl, dbar):
     ):
         st0 = loop.LoopState(deterioration=d, reference=3.0)
         alpha = float(PAPER.alpha(d))
-        i3 = float(loop.steady_current(3.0, alpha, PAPER))
+        i3 = float(loop.steady_current(3.0, alpha, params=PAPER))
         w1, w2 = model.steady_state(i3, alpha, PAPER)
         st0 = loop.LoopState(float(w1), float(w2), d, ctrl.bumpless_integral(i3, 3.0, 3.0), 3.0, i3)
-        st1, rec, _ = loop.sharp_stage(
+        start = loop.sharp_stage(
             st0,
             ctrl,
-            PAPER,
             target=pol.speed_reference(v0, dbar),
             duration=40.0,
             i_max=pol.i_max(dbar),
@@ -179,9 +186,11 @@ def test_derated_loop_never_draws_more_current(ctrl, dbar):
             rate_down=1.0,
             record=True,
         )
-        _, _, i_smooth = loop.smooth_stage(
-            st1, ctrl, pol, PAPER, duration=100.0, v_nominal=v0, dbar_feedback=dbar
+        rec = start.record
+        smooth = loop.smooth_stage(
+            start.state, ctrl, pol, duration=100.0, v_nominal=v0, dbar_feedback=dbar
         )
+        i_smooth = smooth.totals.mean_current
         out[name] = (rec.current, i_smooth)
         assert rec.current.max() <= pol.i_max(dbar) <= pol.i_max0
     assert np.all(out["derated"][0] <= out["undegraded"][0] + 1e-9)
@@ -214,3 +223,42 @@ def test_bad_policy_raises(kwargs):
 
 def test_linear_plant_is_python_control():
     assert isinstance(loop.plant(0.2), ct.StateSpace)
+
+
+# --- presets and the --derate text ----------------------------------------------------
+def test_every_preset_is_named_once():
+    assert set(loop.PRESETS) == {"default", "soft", "none", "switch-off"}
+    assert loop.PRESETS["default"] is loop.DEFAULT_POLICY
+    assert loop.PRESETS["none"] is loop.OPEN_LOOP_LIKE
+    assert loop.SWITCH_OFF == loop.DEFAULT_POLICY.with_values(off_phase="switch-off")
+    assert loop.DEFAULT_POLICY.off_phase == "track"
+
+
+@pytest.mark.parametrize(
+    ("spec", "expected"),
+    [
+        ("soft", loop.SOFT_ONLY),
+        (" switch-off ", loop.SWITCH_OFF),
+        ("k_speed=0.1", loop.DEFAULT_POLICY.with_values(k_speed=0.1)),
+        ("accel=inf, decel=coast", loop.DEFAULT_POLICY.with_values(accel=math.inf, decel=None)),
+        ("decel=0.6,i_max0=21", loop.DEFAULT_POLICY.with_values(decel=0.6, i_max0=21.0)),
+    ],
+)
+def test_policy_from_spec(spec, expected):
+    assert loop.policy_from_spec(spec) == expected
+
+
+@pytest.mark.parametrize(
+    "spec", ["banana=1", "k_speed", "k_speed=nan", "k_speed=2", "decel=-1", "hard", ""]
+)
+def test_policy_from_spec_rejects_bad_text(spec):
+    with pytest.raises(ValueError) as info:
+        loop.policy_from_spec(spec)
+    assert "\n" not in str(info.value)
+
+
+def test_unknown_policy_field_and_off_phase_raise():
+    with pytest.raises(ValueError, match="unknown AdaptivePolicy field 'speed'"):
+        loop.DEFAULT_POLICY.with_values(speed=1.0)
+    with pytest.raises(ValueError, match="off_phase"):
+        loop.AdaptivePolicy(off_phase="coast")

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -38,6 +38,7 @@ from .stages import (
     StageRecord,
     StageTotals,
     averaged_sensors,
+    re_engage,
     sharp_stage,
     smooth_stage,
 )
@@ -176,7 +177,7 @@ def closed_loop_life(
     ``max_start``), continues quasi-steady (:func:`fdlab.loop.smooth_stage`), and every
     off phase is a sampled stage with target speed 0: the soft stop (``policy.off_phase
     == "track"``) or the motor off, ``I = 0`` (``"switch-off"``; the next start then
-    re-engages bumplessly from the wheel's remaining speed).
+    re-engages from the wheel's remaining speed, :func:`fdlab.loop.re_engage`).
 
     Parameters
     ----------
@@ -264,11 +265,8 @@ def closed_loop_life(
                 hist, (state.t, state.deterioration / params.d_max, x, i_max, target), strict=True
             ):
                 hist[key].append(val)
-            if switch_off:  # re-engage: reference from the wheel's speed, output 0 A
-                y = params.r2 * state.omega_wheel
-                state = replace(
-                    state, reference=y, integral=ctrl.bumpless_integral(0.0, y, y), current=0.0
-                )
+            if switch_off:
+                state = re_engage(state, ctrl, params=params)
             res = sharp_stage(
                 state,
                 ctrl,

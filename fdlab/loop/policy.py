@@ -27,7 +27,7 @@ friction ``B1·ω1`` (eq. 4) then needs almost the whole running current (≈ 19
 the motor stays on through the off phase (``off_phase="track"``). With
 ``off_phase="switch-off"`` the current is zero instead, the roller's friction brakes the
 wheel through the contact (a hard stop, ≈ 6 in D), and the next start re-engages softly
-from whatever speed the wheel has left.
+from whatever speed the wheel has left (:func:`fdlab.loop.re_engage`).
 
 References
 ----------
@@ -167,7 +167,8 @@ class AdaptivePolicy:
         following the slew-limited reference toward 0 (with the coast-rate ``decel`` the
         roller turns in step with the coasting wheel, which needs ≈ the running current).
         ``"switch-off"``: ``I = 0`` through the whole off phase; the next start re-engages
-        bumplessly from the wheel's remaining speed and ramps up at ``accel``.
+        from the wheel's remaining speed with the roller synchronised
+        (:func:`fdlab.loop.re_engage`) and ramps up at ``accel``.
     """
 
     i_max0: float = 25.0

@@ -55,6 +55,7 @@ __all__ = [
     "StageTotals",
     "StageResult",
     "sharp_stage",
+    "re_engage",
     "smooth_stage",
     "averaged_sensors",
     "noise_wear_rate",
@@ -405,6 +406,42 @@ def sharp_stage(
         a = np.array(rec)
         out = StageRecord(*(a[:, j].copy() for j in range(8)))
     return StageResult(new, totals, fail_t, out)
+
+
+def re_engage(state: LoopState, ctrl: PIController, *, params: DriveParams = PAPER) -> LoopState:
+    """Return the state a switched-off loop restarts from: the roller synchronised, bumpless.
+
+    After an off phase with the motor off (``I = 0``) the wheel may still roll while the
+    idle roller, dragged through the contact, turns slower. The restart sets the output
+    to the current that holds the roller at the wheel's speed with no contact force,
+    ``I_sync = B1·v2/(r1·Km)`` (eq. 4 with ``Δv = 0``, ``ω̇1 = 0``): the light roller
+    catches up within tens of milliseconds instead of being pulled up through the
+    contact by a slowly rising current. The reference starts at the wheel's present
+    speed ``v2 = r2·ω2`` and the PI integral makes the first output ``I_sync``
+    (:meth:`PIController.bumpless_integral`); the start stage then ramps the reference up
+    at its slew limit. (The true speed is used; a noisy reading would shift the start of
+    the ramp by the noise.) A wheel at rest restarts from 0 A, as a normal soft start.
+
+    Parameters
+    ----------
+    state : LoopState
+        The state at the end of the off phase.
+    ctrl : PIController
+        The controller.
+    params : DriveParams
+        The drive (Table 3).
+
+    Returns
+    -------
+    LoopState
+        The same speeds and D, with reference, integral and current re-initialised.
+    """
+    p = params
+    y = p.r2 * state.omega_wheel
+    i_sync = max(p.B1 * y / (p.r1 * p.Km), 0.0)
+    return replace(
+        state, reference=y, integral=ctrl.bumpless_integral(i_sync, y, y), current=i_sync
+    )
 
 
 def _saturated_integral(
