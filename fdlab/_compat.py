@@ -92,7 +92,13 @@ TABLE: dict[str, tuple[str, dict[str, str]]] = {
     ),
     "fdlab.rul": ("fdlab.reliability.study", {}),
     "fdlab.controller": ("fdlab.loop", {}),
-    "fdlab.closedloop": ("fdlab.loop", {}),
+    "fdlab.closedloop": (
+        "fdlab.loop",
+        {
+            "compare": "fdlab.loop.comparison:compare_lives",
+            "comparison": "fdlab.loop.comparison:LoopComparison",
+        },
+    ),
     "fdlab.mcpaper": ("fdlab.paper", {"summary": "fdlab.reliability.stats:summary"}),
     "fdlab.plots.series": ("fdlab.plots.analysis", {}),
 }

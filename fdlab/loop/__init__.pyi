@@ -1,6 +1,6 @@
 """Type stub of ``fdlab.loop`` (read by lazy_loader at run time)."""
 
-from . import comparison, life, pi, policy, stages, studies
+from . import comparison, life, noise, pi, policy, stages, studies
 from .comparison import (
     LoopComparison,
     compare_lives,
@@ -15,6 +15,10 @@ from .life import (
     closed_loop_life,
     open_loop_life,
     ukf_feedback,
+)
+from .noise import (
+    averaged_sensors,
+    noise_wear_rate,
 )
 from .pi import (
     ANTI_WINDUP,
@@ -48,8 +52,6 @@ from .stages import (
     sharp_stage,
     re_engage,
     smooth_stage,
-    averaged_sensors,
-    noise_wear_rate,
 )
 from .studies import (
     WindupDemo,
@@ -72,6 +74,8 @@ __all__ = [
     "closed_loop_life",
     "open_loop_life",
     "ukf_feedback",
+    "averaged_sensors",
+    "noise_wear_rate",
     "ANTI_WINDUP",
     "PIController",
     "slew",
@@ -99,8 +103,6 @@ __all__ = [
     "sharp_stage",
     "re_engage",
     "smooth_stage",
-    "averaged_sensors",
-    "noise_wear_rate",
     "WindupDemo",
     "windup_demo",
     "ParetoFront",
@@ -109,6 +111,7 @@ __all__ = [
     "random_usage_study",
     "comparison",
     "life",
+    "noise",
     "pi",
     "policy",
     "stages",

@@ -30,6 +30,7 @@ from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
 from ..inputs import CycleSource, Schedule, as_cycle_source
 from ..params import PAPER, DriveParams
+from .noise import averaged_sensors
 from .pi import PIController
 from .policy import DEFAULT_POLICY, AdaptivePolicy, nominal_speed
 from .stages import (
@@ -37,7 +38,6 @@ from .stages import (
     RNGLike,
     StageRecord,
     StageTotals,
-    averaged_sensors,
     re_engage,
     sharp_stage,
     smooth_stage,

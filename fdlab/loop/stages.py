@@ -40,12 +40,12 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
-from scipy.linalg import solve_discrete_lyapunov
 
 from .. import model
 from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
 from ..params import PAPER, DriveParams
+from .noise import noise_wear_rate
 from .pi import PIController, slew
 from .policy import AdaptivePolicy, steady_current
 
@@ -57,8 +57,6 @@ __all__ = [
     "sharp_stage",
     "re_engage",
     "smooth_stage",
-    "averaged_sensors",
-    "noise_wear_rate",
 ]
 
 Array = NDArray[np.float64]
@@ -225,33 +223,6 @@ class StageResult:
     record: StageRecord | None = None
 
 
-def averaged_sensors(spec: EncoderSpec, dt: float) -> EncoderSpec:
-    """Return the encoder as the controller sees it: ``spec.rate`` samples averaged over ``dt``.
-
-    Averaging ``n = rate·dt`` independent readings divides the noise σ by √n (a 1-kHz
-    encoder read by a 100-Hz loop: σ/√10).
-
-    Parameters
-    ----------
-    spec : EncoderSpec
-        The encoders.
-    dt : float
-        Controller sample interval [s].
-
-    Returns
-    -------
-    EncoderSpec
-        Rate ``1/dt`` [Hz], noise σ/√n [rad/s], quantisation unchanged.
-    """
-    n = max(spec.rate * dt, 1.0)
-    return replace(
-        spec,
-        rate=1.0 / dt,
-        sigma_motor=spec.sigma_motor / math.sqrt(n),
-        sigma_wheel=spec.sigma_wheel / math.sqrt(n),
-    )
-
-
 def sharp_stage(
     state: LoopState,
     ctrl: PIController,
@@ -296,7 +267,7 @@ def sharp_stage(
         Deterioration at failure [–]; the stage stops there.
     sensors : EncoderSpec, optional
         Noise on the measured wheel speed (as the controller sees it, see
-        :func:`averaged_sensors`); ``None``: exact measurement.
+        :func:`fdlab.loop.averaged_sensors`); ``None``: exact measurement.
     rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
         Randomness of the sensor noise (normalised with :func:`numpy.random.default_rng`).
     record : bool
@@ -456,52 +427,6 @@ def _saturated_integral(
     return xi0 + ctrl.ki * e * t_sat  # no anti-windup: the integral ramps without bound
 
 
-def noise_wear_rate(
-    ctrl: PIController, alpha: float, sigma_speed: float, *, params: DriveParams = PAPER
-) -> float:
-    """Return the mean extra wear rate from measurement noise in the settled loop [1/s].
-
-    White noise of σ ``sigma_speed`` on the measured v2 passes through the PI into the
-    current and makes the slip fluctuate; since ``Ḋ = c·α·Δv²`` (eq. 14) is quadratic,
-    the mean wear grows by ``c·α·E[δΔv²]``. The sampled closed loop ``s = (ω1, ω2, x_I)``
-    is linear around the operating point, ``s⁺ = A·s + G·n``; its stationary covariance
-    comes from :func:`scipy.linalg.solve_discrete_lyapunov`, and the intra-sample slip
-    from the exact quadratic form ``W`` of the zero-order hold. The loop is assumed not
-    saturated.
-
-    Parameters
-    ----------
-    ctrl : PIController
-        The controller.
-    alpha : float
-        Contact coefficient α [N·s/m].
-    sigma_speed : float
-        Standard deviation of the noise on the measured v2 per controller sample [m/s].
-    params : DriveParams
-        The drive (Table 3).
-
-    Returns
-    -------
-    float
-        Extra ``E[Ḋ]`` [1/s] (0 without noise).
-    """
-    if sigma_speed <= 0.0:
-        return 0.0
-    p, dt, kp, ki = params, ctrl.dt, ctrl.kp, ctrl.ki
-    phi0, phi1, W, _, _ = ZeroOrderHold(p, dt).get(alpha)
-    Phi = np.array([phi0, phi1])  # (2, 3): [Φ | Γ] acting on (ω1, ω2, I)
-    # u = −kp·(r2·ω2 + n) + x_I (β·r is constant), x_I⁺ = x_I − dt·ki·(r2·ω2 + n)
-    T = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -kp * p.r2, 1.0]])  # s → z
-    e = np.array([0.0, 0.0, -kp])  # n → z
-    A = np.zeros((3, 3))
-    A[:2] = Phi @ T
-    A[2] = [0.0, -dt * ki * p.r2, 1.0]
-    G = np.append(Phi @ e, -dt * ki)
-    Sigma = solve_discrete_lyapunov(A, np.outer(G, G) * sigma_speed**2)
-    Z = T @ Sigma @ T.T + np.outer(e, e) * sigma_speed**2
-    return float(p.c * alpha * np.trace(np.reshape(W, (3, 3)) @ Z) / dt)
-
-
 def smooth_stage(
     state: LoopState,
     ctrl: PIController,
@@ -538,8 +463,8 @@ def smooth_stage(
     d_fail : float
         Deterioration at failure [–]; the stage stops there.
     sigma_speed : float
-        Noise on the measured speed [m/s]; its extra wear (:func:`noise_wear_rate`) is
-        added while the loop is not saturated.
+        Noise on the measured speed [m/s]; its extra wear (:func:`fdlab.loop.noise_wear_rate`)
+        is added while the loop is not saturated.
     rtol : float
         Relative tolerance of the LSODA integration [–].
     params : DriveParams
