@@ -39,13 +39,15 @@ def switch_off(ctrl, open_loop):
     return _compare(ctrl, open_loop, loop.SWITCH_OFF)
 
 
-def assert_row(cmp, life_h, km_per_cycle, life_ratio, distance_ratio):
+def assert_row(cmp, life_h, km_per_cycle, life_ratio, distance_ratio, energy_ratio, off_a):
     """The README table's row, at the precision it is written."""
     d = cmp.adaptive.to_dict()
     assert d["life_h"] == pytest.approx(life_h, abs=0.05)
     assert d["distance_per_cycle_km"] == pytest.approx(km_per_cycle, abs=0.005)
     assert cmp.life_ratio == pytest.approx(life_ratio, abs=0.005)
     assert cmp.distance_ratio == pytest.approx(distance_ratio, abs=0.0005)
+    assert cmp.energy_ratio == pytest.approx(energy_ratio, abs=0.0005)
+    assert cmp.off_phase_current_mean == pytest.approx(off_a, abs=0.05)
 
 
 def test_open_loop_baseline(open_loop):
@@ -61,7 +63,7 @@ def test_open_loop_baseline(open_loop):
 def test_adaptive_row(adaptive):
     """True D̄: soft starts, coast-rate stops, mild derating: 315.0 h, 46.18 km per cycle,
     3.26× the open loop's life at 0.982 of its distance per cycle."""
-    assert_row(adaptive, 315.0, 46.18, 3.26, 0.982)
+    assert_row(adaptive, 315.0, 46.18, 3.26, 0.982, 0.980, 18.8)
     assert adaptive.reference == pytest.approx(4.71, abs=0.005)
     r = adaptive.adaptive
     assert r.sharp_wear_fraction < 0.05  # the soft stages removed the sharp wear
@@ -99,10 +101,10 @@ def test_coast_rate_stops_keep_the_motor_on(adaptive):
 def test_switch_off_row(switch_off, adaptive):
     """I = 0 through every off phase, soft re-engagement: 150.6 h (1.56×) at 0.977 of the
     distance; the switched-off roller brakes the wheel through the contact every cycle."""
-    assert_row(switch_off, 150.6, 45.93, 1.56, 0.977)
+    assert_row(switch_off, 150.6, 45.93, 1.56, 0.977, 0.978, 0.0)
     r = switch_off.adaptive
     assert r.off_phase_current_mean == 0.0 and r.off_phase_energy == 0.0
-    assert r.sharp_wear_fraction > 0.4  # the hard stops, ≈ 6.3 each
+    assert r.sharp_wear_fraction == pytest.approx(0.47, abs=0.005)  # the hard stops
     assert switch_off.energy_ratio == pytest.approx(0.978, abs=0.0005)
     assert switch_off.energy_ratio < adaptive.energy_ratio  # what the motor saves off
 
@@ -143,26 +145,29 @@ def test_switch_off_re_engages_softly(ctrl):
 
 @pytest.mark.slow
 def test_soft_and_none_rows(ctrl, open_loop):
-    """``--derate soft``: 302.1 h, 47.17 km, 3.13×, 1.003; ``--derate none``: 128.2 h,
-    47.12 km, 1.33×, 1.002."""
-    assert_row(_compare(ctrl, open_loop, loop.SOFT_ONLY), 302.1, 47.17, 3.13, 1.003)
-    assert_row(_compare(ctrl, open_loop, loop.OPEN_LOOP_LIKE), 128.2, 47.12, 1.33, 1.002)
+    """``--derate soft``: 302.1 h, 47.17 km, 3.13×, 1.003, energy 1.001, 19.2 A in the
+    pauses; ``--derate none``: 128.2 h, 47.12 km, 1.33×, 1.002, energy 1.001, 0.8 A."""
+    soft = _compare(ctrl, open_loop, loop.SOFT_ONLY)
+    assert_row(soft, 302.1, 47.17, 3.13, 1.003, 1.001, 19.2)
+    assert_row(
+        _compare(ctrl, open_loop, loop.OPEN_LOOP_LIKE), 128.2, 47.12, 1.33, 1.002, 1.001, 0.8
+    )
 
 
 @pytest.mark.slow
 def test_stop_within_the_off_phase_caps_the_gain(ctrl, open_loop):
     """Physics check: a full stop in ≈ 8 s costs ≥ (J2·ω0/r2)²/(α·T) per cycle, which caps
-    the life at 2.71× — why the adaptive stop decelerates at the coast-down rate."""
+    the life at 2.68× — why the adaptive stop decelerates at the coast-down rate."""
     cmp = _compare(ctrl, open_loop, loop.SOFT_ONLY.with_values(decel=0.6))
-    assert cmp.life_ratio == pytest.approx(2.71, abs=0.005)
+    assert cmp.life_ratio == pytest.approx(2.68, abs=0.005)
 
 
 @pytest.mark.slow
 def test_estimated_row(ctrl, open_loop, adaptive):
-    """UKF D̄̂ on noisy encoders: 310.1 h, 46.32 km, 3.21×, 0.985 — 98 % of the
-    true-feedback gain."""
+    """UKF D̄̂ on noisy encoders: 310.1 h, 46.32 km, 3.21×, 0.985, energy 0.983, 18.9 A in
+    the pauses — 98 % of the true-feedback gain."""
     est = _compare(ctrl, open_loop, loop.DEFAULT_POLICY, feedback="estimated", rng=0)
-    assert_row(est, 310.1, 46.32, 3.21, 0.985)
+    assert_row(est, 310.1, 46.32, 3.21, 0.985, 0.983, 18.9)
     study = loop.ControlStudy(
         "paper-square", "estimated", loop.DEFAULT_POLICY, ctrl, (), est, adaptive.adaptive
     )
@@ -177,13 +182,14 @@ def test_estimated_row(ctrl, open_loop, adaptive):
 @pytest.mark.slow
 def test_random_usage_over_ten_units(ctrl):
     """The README's random-usage figures: over 10 seeded units (rng = 2016) the life ratio
-    ranges 2.98–3.28 (mean 3.10)."""
+    ranges 2.81–4.16 (mean 3.33) at 0.982 of the distance per cycle."""
     study = loop.random_usage_study(ctrl, n_units=10, rng=2016)
     ratio = study.life_ratio
     assert ratio.size == 10 and np.all(np.isfinite(ratio))
-    assert ratio.min() == pytest.approx(2.98, abs=0.005)
-    assert ratio.max() == pytest.approx(3.28, abs=0.005)
-    assert ratio.mean() == pytest.approx(3.10, abs=0.005)
+    assert ratio.min() == pytest.approx(2.81, abs=0.005)
+    assert ratio.max() == pytest.approx(4.16, abs=0.005)
+    assert ratio.mean() == pytest.approx(3.33, abs=0.005)
+    assert study.distance_ratio.mean() == pytest.approx(0.982, abs=0.0005)
     d = study.to_dict()
     assert d["life_ratio_mean"] == ratio.mean() and d["units"] == 10
 
