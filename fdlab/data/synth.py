@@ -1,8 +1,8 @@
 """Drive logs from any scenario, through the sensor model, with a logger's irregular sampling.
 
-The truth is :func:`fdlab.simulate.simulate` (the full nonlinear model, eqs. 4, 5, 14, 15)
+The truth is :func:`fdlab.simulate` (the full nonlinear model, eqs. 4, 5, 14, 15)
 saved at the logger's sample instants; the readings go through the encoder model
-(:func:`fdlab.sensors.corrupt`: Gaussian noise, optional quantisation) plus what real
+(:func:`fdlab.estimation.corrupt`: Gaussian noise, optional quantisation) plus what real
 loggers add: lost rows (dropouts and gaps) and occasional outliers (spikes). The
 sampling is what a trigger-on-switch logger records: a row at every switch of the current,
 a 1-kHz burst after it, a slow base rate in between.
@@ -19,10 +19,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from ..estimation.sensors import DEFAULT_SENSORS, EncoderSpec, corrupt
 from ..inputs import Schedule
 from ..params import PAPER, DriveParams, check_positive
-from ..sensors import DEFAULT_SENSORS, EncoderSpec, corrupt
-from ..simulate import simulate
+from ..simulation import simulate
 from .schema import DriveLog
 
 __all__ = ["LogSampling", "SyntheticLog", "sample_instants", "synthesize_log", "DEFAULT_SAMPLING"]
@@ -100,7 +100,7 @@ DEFAULT_SAMPLING = LogSampling()
 def sample_instants(
     schedule: Schedule, t_end: float, sampling: LogSampling = DEFAULT_SAMPLING
 ) -> tuple[Array, NDArray[np.bool_]]:
-    """The logger's sample instants on ``[0, t_end)`` [s] and a mask of the switch rows.
+    """Draw the logger's sample instants on ``[0, t_end)`` [s] and a mask of the switch rows.
 
     A row at t = 0 and at every breakpoint of ``schedule``, a burst at ``burst_rate`` for
     ``burst_s`` after it, then ``base_rate`` until the next switch.
@@ -159,6 +159,7 @@ class SyntheticLog:
         return self.states[:, 2] / self.params.d_max
 
     def to_dict(self) -> dict[str, object]:
+        """Return the log's summary and how it was made, as JSON-ready values."""
         return {
             "rows": self.log.n,
             "duration_h": self.log.duration / 3600.0,
