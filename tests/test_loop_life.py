@@ -200,8 +200,10 @@ def test_random_usage_rejects_no_units(ctrl):
 
 
 def test_pareto_trades_distance_for_life(ctrl):
-    """More speed derating: a longer life and less distance per cycle."""
-    front = loop.pareto(USAGE, ctrl, knob="k_speed", values=(0.0, 0.3), base=loop.SOFT_ONLY)
+    """More speed derating: a longer life and less distance per cycle (on 100000-s on
+    phases: a dozen cycles a life, so the sampled stages stay cheap)."""
+    usage = inputs.square(20.0, 100_000.0, 10.0)
+    front = loop.pareto(usage, ctrl, knob="k_speed", values=(0.0, 0.3), base=loop.SOFT_ONLY)
     assert front.knob == "k_speed" and len(front.lives) == 2
     assert front.life[1] > front.life[0]
     assert front.distance_per_cycle[1] < front.distance_per_cycle[0]
