@@ -35,6 +35,7 @@ friction drive system", ESREL 2016.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
@@ -44,7 +45,7 @@ from scipy.integrate import solve_ivp
 from .. import model
 from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
-from ..params import PAPER, DriveParams
+from ..params import PAPER, DriveParams, LinearWear
 from .noise import noise_wear_rate
 from .pi import PIController, slew
 from .policy import AdaptivePolicy, steady_current
@@ -223,6 +224,20 @@ class StageResult:
     record: StageRecord | None = None
 
 
+def _scalar_alpha(params: DriveParams) -> Callable[[float], float]:
+    """Return ``D ↦ α(D)`` on Python floats (the wear law, eq. 15 for the linear one).
+
+    The linear law ``α = b − m·D`` in plain float arithmetic gives bit for bit what its
+    array method gives (the same IEEE operations) without the per-call array overhead;
+    other laws use their own method.
+    """
+    law = params.wear
+    if type(law) is LinearWear:
+        b, m = law.b, law.m
+        return lambda d: b - m * d
+    return lambda d: float(law.alpha(d))
+
+
 def sharp_stage(
     state: LoopState,
     ctrl: PIController,
@@ -297,7 +312,7 @@ def sharp_stage(
     xi, ref, u = state.integral, state.reference, state.current
     r2, c, Km = p.r2, p.c, p.Km
     dmax = p.d_max
-    wear_law = p.wear
+    alpha_of = _scalar_alpha(p)
     n_settle = 0 if settle is None else max(int(round(settle[1] / dt)), 1)
     tol = 0.0 if settle is None else settle[0]
     run = run_sat = 0
@@ -307,7 +322,7 @@ def sharp_stage(
     fail_t = None
     k = 0
     for k in range(n_max):
-        alpha = float(wear_law.alpha(min(max(d, 0.0), dmax)))
+        alpha = alpha_of(min(max(d, 0.0), dmax))
         phi0, phi1, W, s0, s1 = zoh.get(alpha)
         y = r2 * (w2 + (noise[k] if noise is not None else 0.0))
         ref = slew(ref, target, rate_up, rate_down, dt)
