@@ -11,6 +11,7 @@ Generated at build time (never edited, ignored by git): ``api/`` (the reference,
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -18,6 +19,11 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "_ext"))
 
 import fdlab  # noqa: E402
+
+# A static page cannot run sliders: the course's explorers draw their default figure
+# (the notebooks' kernels inherit this environment).
+os.environ.setdefault("FDLAB_WIDGETS", "0")
+os.environ.setdefault("MPLBACKEND", "Agg")
 
 project = "fdlab"
 author = "the fdlab authors"
@@ -70,7 +76,10 @@ numpydoc_xref_param_type = False
 nb_execution_mode = "cache"  # jupyter-cache: a notebook re-runs only when its code changes
 nb_execution_cache_path = str(HERE / "_build" / ".jupyter_cache")
 nb_execution_timeout = 300
-nb_execution_raise_on_error = True  # a failing cell fails the build
+# A failing cell is a warning naming the notebook, with its traceback: under -W the build
+# fails, and --keep-going still executes every other notebook (the test suite reports each).
+nb_execution_raise_on_error = False
+nb_execution_show_tb = True
 nb_merge_streams = True
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist", "substitution"]
 myst_heading_anchors = 3

@@ -8,6 +8,7 @@ README's command (warnings are errors) and opens it in headless Chromium. Both n
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib.util
 import os
 import re
@@ -152,35 +153,69 @@ def test_default_pages_are_home_and_a_course_page(tmp_path: Path) -> None:
     assert site.default_pages(tmp_path) == ["index.html", "course/01-model.html"]
 
 
+@dataclasses.dataclass(frozen=True)
+class Build:
+    """One build of the site by the README's command, with a fresh notebook cache."""
+
+    html: Path
+    cache: Path
+    returncode: int
+    log: str
+
+
 @pytest.fixture(scope="session")
-def built_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("site") / "html"
-    env = {**os.environ, "MPLBACKEND": "Agg"}
+def build(tmp_path_factory: pytest.TempPathFactory) -> Build:
+    root = tmp_path_factory.mktemp("site")
+    html, cache = root / "html", root / "jupyter_cache"
+    env = {**os.environ, "MPLBACKEND": "Agg", "FDLAB_WIDGETS": "0"}
     cmd = [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html"]
+    # a fresh cache: every notebook is executed by this build, never read from an old run
+    cmd += ["-D", f"nb_execution_cache_path={cache}"]
     proc = subprocess.run(
-        [*cmd, "docs", str(out)], cwd=ROOT, env=env, capture_output=True, text=True
+        [*cmd, "docs", str(html)], cwd=ROOT, env=env, capture_output=True, text=True
     )
-    assert proc.returncode == 0, proc.stderr[-4000:]
-    return out
+    return Build(html, cache, proc.returncode, proc.stdout + proc.stderr)
+
+
+@pytest.fixture(scope="session")
+def built_site(build: Build) -> Path:
+    if build.returncode != 0:
+        pytest.fail(f"the docs build failed:\n{build.log[-4000:]}")
+    return build.html
 
 
 def _created(record):
     return record.created
 
 
+def _course_stems() -> list[str]:
+    return [Path(f).stem for f in ext.course_files(ROOT) if f != "index.rst"]
+
+
 @pytest.mark.slow
-def test_docs_build_is_clean_and_complete(built_site: Path) -> None:
+@pytest.mark.parametrize("stem", _course_stems())
+def test_every_notebook_executes_top_to_bottom(build: Build, stem: str) -> None:
+    """The course's notebook test: the build executed it, every cell, without an error."""
+    cache = get_cache(build.cache)
+    executed = {Path(r.uri).stem for r in cache.list_cache_records()}
+    if stem not in executed:
+        failed = [r for r in cache.list_project_records() if Path(r.uri).stem == stem]
+        tb = failed[0].traceback if failed else "(not executed)"
+        pytest.fail(f"{stem} did not execute cleanly:\n{(tb or '')[-4000:]}")
+
+
+@pytest.mark.slow
+def test_docs_build_is_clean_and_complete(build: Build, built_site: Path) -> None:
     import fdlab
 
     generated = {p.name for p in (built_site / "api" / "generated").glob("*.html")}
     for name in fdlab.__all__:
         module_page = (built_site / "api" / f"fdlab.{name}.html").is_file()
         assert module_page or any(g.endswith(f".{name}.html") for g in generated), name
-    stems = [Path(f).stem for f in ext.course_files(ROOT) if f != "index.rst"]
-    cache = get_cache(DOCS / "_build" / ".jupyter_cache")  # where the build executed them
+    cache = get_cache(build.cache)  # where the build executed them
     latest = {Path(r.uri).stem: r.pk for r in sorted(cache.list_cache_records(), key=_created)}
     figures = 0
-    for stem in stems:
+    for stem in _course_stems():
         html = (built_site / "course" / f"{stem}.html").read_text(encoding="utf-8")
         shown = len(re.findall(r"<img[^>]+src=\"[^\"]*_images/(?!colab-badge)", html))
         nb = cache.get_cache_bundle(latest[stem]).nb
@@ -191,7 +226,7 @@ def test_docs_build_is_clean_and_complete(built_site: Path) -> None:
         )
         assert shown == made, (stem, shown, made)  # every figure the notebook draws is shown
         figures += shown
-    assert figures > 0
+    assert figures >= 30, figures
     for page in ("model", "symbols", "teacher", "install", "cli", "changelog"):
         assert (built_site / f"{page}.html").is_file(), page
     assert len(list((built_site / "auto_examples").glob("plot_*.html"))) == 5
