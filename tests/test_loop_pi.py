@@ -232,6 +232,8 @@ def test_every_preset_is_named_once():
     assert loop.PRESETS["none"] is loop.OPEN_LOOP_LIKE
     assert loop.SWITCH_OFF == loop.DEFAULT_POLICY.with_values(off_phase="switch-off")
     assert loop.DEFAULT_POLICY.off_phase == "track"
+    with pytest.raises(TypeError):
+        loop.PRESETS["default"] = loop.SOFT_ONLY
 
 
 @pytest.mark.parametrize(

@@ -38,7 +38,9 @@ friction drive system", ESREL 2016.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
+from types import MappingProxyType
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -305,13 +307,15 @@ SWITCH_OFF = DEFAULT_POLICY.with_values(off_phase="switch-off")
 """:data:`DEFAULT_POLICY` with the motor really off (``I = 0``) through every off phase and
 a soft re-engagement at the next start: what the coast-rate stop's off-phase current buys."""
 
-PRESETS: dict[PolicyName, AdaptivePolicy] = {
-    "default": DEFAULT_POLICY,
-    "soft": SOFT_ONLY,
-    "none": OPEN_LOOP_LIKE,
-    "switch-off": SWITCH_OFF,
-}
-"""Every named policy (``fdlab control --derate NAME``)."""
+PRESETS: Mapping[PolicyName, AdaptivePolicy] = MappingProxyType(
+    {
+        "default": DEFAULT_POLICY,
+        "soft": SOFT_ONLY,
+        "none": OPEN_LOOP_LIKE,
+        "switch-off": SWITCH_OFF,
+    }
+)
+"""Every named policy (``fdlab control --derate NAME``; read-only)."""
 
 
 def _knob_value(name: str, text: str) -> float | None:
