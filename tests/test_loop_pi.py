@@ -48,6 +48,19 @@ def test_phase_margin_new_drive_and_over_the_wear_path(ctrl):
     assert wc[0] > wc[-1] > 0.5
 
 
+def test_sampled_margins_equal_the_frequency_grid_method(ctrl):
+    """The polynomial method behind loop_margins against python-control's frequency-grid
+    method on the sampled loop, at the worn end of the path (D̄ = 0.9)."""
+    w = np.logspace(-3.0, math.log10(math.pi / ctrl.dt) - 1e-6, 6000)
+    gm, pm, _, _, wc, _ = ct.stability_margins(
+        ct.frd(loop.loop_transfer_function(ctrl, 0.9), w), method="frd"
+    )
+    m = loop.loop_margins(ctrl, [0.9])[0]
+    assert m["phase_margin_deg"] == pytest.approx(pm, abs=1e-4)
+    assert m["crossover_rad_s"] == pytest.approx(wc, rel=1e-5)
+    assert m["gain_margin"] == pytest.approx(gm, rel=1e-6)
+
+
 def test_discrete_margins_close_to_continuous(ctrl):
     """At 100 Hz the sampled loop loses only the ZOH's half-sample delay (≈ ωc·dt/2)."""
     d = loop.loop_margins(ctrl, [0.0], discrete=True)[0]

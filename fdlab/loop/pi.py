@@ -367,13 +367,18 @@ def loop_margins(
         reaches −180°), ``phase_margin_deg`` [°], ``crossover_rad_s`` [rad/s].
     """
     out = []
-    # python-control's default ("best") method warns on the sampled loop and falls back
-    # to "frd"; ask for the frequency-response method on a dense grid directly.
-    w_top = math.pi / ctrl.dt if discrete else 1e4
-    w = np.logspace(-3.0, math.log10(w_top) - 1e-6, 6000)
+    # The sampled loop: python-control's polynomial method (the crossings are roots of
+    # polynomials in z on the unit circle; its default "best" method warns here and falls
+    # back to interpolating a frequency grid, some 50 times slower, which agrees to 1e-4°).
+    # The continuous loop: the frequency-response method on a dense grid (the polynomial
+    # method reports this loop's infinite gain margin as a finite ~1e15).
+    w = np.logspace(-3.0, 4.0 - 1e-6, 6000)
     for x in np.atleast_1d(np.asarray(dbars, dtype=float)):
-        loop = ct.frd(loop_transfer_function(ctrl, float(x), discrete=discrete, params=params), w)
-        gm, pm, _, _, wc, _ = ct.stability_margins(loop, method="frd")
+        lti = loop_transfer_function(ctrl, float(x), discrete=discrete, params=params)
+        if discrete:
+            gm, pm, _, _, wc, _ = ct.stability_margins(lti, method="poly")
+        else:
+            gm, pm, _, _, wc, _ = ct.stability_margins(ct.frd(lti, w), method="frd")
         out.append(
             {
                 "dbar": float(x),
