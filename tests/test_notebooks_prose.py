@@ -166,12 +166,8 @@ def test_a_changed_model_constant_makes_the_notebook_fail() -> None:
 
     source = NOTEBOOKS / "01-model-and-sharp-stage.md"
     rhs_check = next(k for k, cell, _ in _check_cells(source) if "model.rhs" in cell.source)
-    imports = "from fdlab.params import PAPER\n"
-    perturbed = (
-        "from dataclasses import replace\n"
-        "from fdlab.params import PAPER\n"
-        "PAPER = replace(PAPER, B1=1.1 * PAPER.B1)\n"
-    )
+    imports = "PAPER = fd.PAPER"
+    perturbed = "from dataclasses import replace\nPAPER = replace(fd.PAPER, B1=1.1 * fd.PAPER.B1)"
 
     def run(substitute: str) -> None:
         nb = jupytext.read(source)
