@@ -33,6 +33,8 @@ __all__ = [
     "peak_loss_curve",
     "quasi_steady_life",
     "quasi_steady_trajectory",
+    "SingleCallRun",
+    "single_call_run",
     "single_call_failure_time",
     "WearBudget",
     "wear_budget",
@@ -83,15 +85,42 @@ def energy_balance(result: SimulationResult) -> EnergyBalance:
     return EnergyBalance(e_in, kin, b1, b2, ec, res, rel)
 
 
-def peak_loss_curve(alphas: ArrayLike, *, n_points: int = 2001) -> Array:
-    """Peak contact loss ``max Pc(t)`` [W] of a 20 A start-up for each frozen α [N·s/m].
+def peak_loss_curve(
+    alphas: ArrayLike,
+    *,
+    current: float = 20.0,
+    params: DriveParams = PAPER,
+    n_points: int = 2001,
+) -> Array:
+    """Peak contact loss ``max Pc(t)`` [W] of a start-up for each frozen α [N·s/m].
 
     One :func:`fdlab.paper.peak_contact_loss` per α (Fig. 6 generalised to a curve).
+
+    Parameters
+    ----------
+    alphas : array_like
+        Frozen contact coefficients [N·s/m], each > 0.
+    current : float
+        The current step of the start-up [A] (Fig. 6: 20 A). At a frozen α the mechanics
+        are linear in I, so the whole curve scales as I².
+    params : DriveParams
+        Table 3 (the wear law is replaced by the frozen α).
+    n_points : int
+        Samples of the 5-s start-up.
+
+    Returns
+    -------
+    ndarray
+        ``max Pc`` [W] per α.
     """
     from .paper.claims import peak_contact_loss
 
+    i = check_current("current", current)
     return np.array(
-        [peak_contact_loss(float(a), n_points=n_points)[0] for a in np.atleast_1d(alphas)]
+        [
+            peak_contact_loss(float(a), n_points=n_points, current=i, params=params)[0]
+            for a in np.atleast_1d(alphas)
+        ]
     )
 
 
@@ -166,22 +195,74 @@ def quasi_steady_trajectory(
     return np.concatenate(([0.0], np.cumsum(pieces))), d
 
 
-def single_call_failure_time(
+@dataclass(frozen=True)
+class SingleCallRun:
+    """What ONE ``solve_ivp`` call over a whole schedule saw (:func:`single_call_run`).
+
+    ``failure_time`` [s] is None when D̄ stayed below the threshold until ``t_end``;
+    ``deterioration`` is D at the failure or at ``t_end`` [–]; ``n_steps`` counts the
+    solver's accepted steps; ``max_step`` [s] is the cap passed to ``solve_ivp``.
+    """
+
+    t_end: float
+    max_step: float
+    failure_time: float | None
+    deterioration: float
+    n_steps: int
+
+    def to_dict(self) -> dict[str, float | int | None]:
+        """Plain-data form; ``failure_time_h`` in hours."""
+        ft = self.failure_time
+        return {
+            "t_end_s": self.t_end,
+            "max_step_s": self.max_step,
+            "failure_time_h": None if ft is None else ft / 3600.0,
+            "deterioration": self.deterioration,
+            "n_steps": self.n_steps,
+        }
+
+
+def single_call_run(
     schedule: Schedule,
     params: DriveParams = PAPER,
     *,
     t_end: float = 500 * 3600.0,
+    max_step: float = math.inf,
     threshold: float = 0.99,
     method: str = "LSODA",
-) -> float | None:
-    """The trap the simulator avoids: ONE ``solve_ivp`` call over the whole schedule [s].
+) -> SingleCallRun:
+    """The trap the simulator avoids: ONE ``solve_ivp`` call over the whole schedule.
 
-    An adaptive implicit method takes steps of hours in the smooth stage and steps straight
+    An adaptive stiff solver takes steps of hours in the smooth stage and steps straight
     over short off phases it never samples, so a square duty cycle looks like a single step
-    (≈ 300 h instead of ≈ 96.5 h). Compare with :func:`fdlab.simulate`, which
-    restarts the solver at every breakpoint. Returns the failure time, or None.
+    (≈ 300 h instead of ≈ 96.5 h). A ``max_step`` shorter than the off phases makes it
+    sample every switch, at the price of ``t_end/max_step`` steps or more. Compare with
+    :func:`fdlab.simulate`, which restarts the solver at every breakpoint.
+
+    Parameters
+    ----------
+    schedule : Schedule
+        The current I(t) [A].
+    params : DriveParams
+        Table 3 and the wear law.
+    t_end : float
+        End of the integration [s], > 0.
+    max_step : float
+        Largest step ``solve_ivp`` may take [s], > 0 (``inf``: no cap, scipy's default).
+    threshold : float
+        Failure at D̄ = threshold (eq. 22), in (0, 1).
+    method : str
+        The ``solve_ivp`` method; the analytic Jacobian is passed.
+
+    Returns
+    -------
+    SingleCallRun
+        The failure time (or None), D at the end and the number of steps.
     """
     threshold = check_threshold(threshold)
+    t_end = check_positive("t_end", t_end)
+    if not (max_step > 0.0):
+        raise ValueError(f"max_step must be > 0 s (inf for no cap), got {max_step!r}")
     d_fail = threshold * params.d_max
 
     def event(_t: float, x: Array) -> float:
@@ -190,16 +271,32 @@ def single_call_failure_time(
     event.terminal = True  # type: ignore[attr-defined]
     sol = solve_ivp(
         lambda t, x: model.rhs(x, schedule.current(t), params),
-        (0.0, check_positive("t_end", t_end)),
+        (0.0, t_end),
         [0.0, 0.0, 0.0],
         method=method,
         jac=lambda _t, x: model.jacobian(x, params),
         rtol=1e-7,
         atol=(1e-6, 1e-7, 1e-6),
         events=event,
+        max_step=max_step,
     )
     hits = sol.t_events[0] if sol.t_events else np.array([])
-    return float(hits[0]) if hits.size else None
+    failure = float(hits[0]) if hits.size else None
+    return SingleCallRun(t_end, float(max_step), failure, float(sol.y[2, -1]), int(sol.t.size - 1))
+
+
+def single_call_failure_time(
+    schedule: Schedule,
+    params: DriveParams = PAPER,
+    *,
+    t_end: float = 500 * 3600.0,
+    threshold: float = 0.99,
+    method: str = "LSODA",
+) -> float | None:
+    """The failure time [s] ONE ``solve_ivp`` call reports, or None (:func:`single_call_run`)."""
+    return single_call_run(
+        schedule, params, t_end=t_end, threshold=threshold, method=method
+    ).failure_time
 
 
 @dataclass(frozen=True)

@@ -140,16 +140,25 @@ def peak_contact_loss(alpha: float, *, n_points: int = 5001, **kwargs: Any) -> t
 
 
 def alpha_at_peak_loss(
-    bounds: tuple[float, float] = (1.0, 100.0), *, xatol: float = 1e-3, n_points: int = 5001
+    bounds: tuple[float, float] = (1.0, 100.0),
+    *,
+    xatol: float = 1e-3,
+    n_points: int = 5001,
+    current: float = 20.0,
+    params: DriveParams = PAPER,
 ) -> tuple[float, float]:
-    """α maximising the peak contact loss of a 20 A start-up (Fig. 6) [N·s/m], and that peak [W].
+    """α maximising the peak contact loss of a start-up (Fig. 6) [N·s/m], and that peak [W].
 
     Bounded scalar search on ``log α``. Why an interior maximum exists: small α transmits
     little force (Pc = α·Δv² with Δv bounded by v1), large α locks the surfaces (Δv → 0).
+    ``current`` is the step [A] (Fig. 6: 20 A), ``params`` Table 3 (its wear law is
+    replaced by the frozen α).
     """
 
     def neg_peak(log_alpha: float) -> float:
-        return -peak_contact_loss(math.exp(log_alpha), n_points=n_points)[0]
+        return -peak_contact_loss(
+            math.exp(log_alpha), n_points=n_points, current=current, params=params
+        )[0]
 
     lo, hi = (math.log(b) for b in bounds)
     opt = minimize_scalar(neg_peak, bounds=(lo, hi), method="bounded", options={"xatol": xatol})

@@ -2,6 +2,7 @@
 
 from . import (
     analysis,
+    concepts,
     control,
     core,
     data,
@@ -17,6 +18,13 @@ from .analysis import (
     peak_loss_figure,
     restart_figure,
     quasi_steady_figure,
+)
+from .concepts import (
+    drive_figure,
+    alpha_law_figure,
+    time_scales_figure,
+    sharp_stage_figure,
+    duty_cycle_figure,
 )
 from .control import (
     design_figure,
@@ -73,6 +81,11 @@ __all__ = [
     "peak_loss_figure",
     "restart_figure",
     "quasi_steady_figure",
+    "drive_figure",
+    "alpha_law_figure",
+    "time_scales_figure",
+    "sharp_stage_figure",
+    "duty_cycle_figure",
     "design_figure",
     "windup_figure",
     "pareto_figure",
@@ -105,6 +118,7 @@ __all__ = [
     "rul_figure",
     "wear_law_figure",
     "analysis",
+    "concepts",
     "control",
     "core",
     "data",
