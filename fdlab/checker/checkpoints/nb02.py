@@ -19,7 +19,7 @@ def _cycle_increment_1s() -> float:
         p,
         t_start=t_high,
         t_end=t_high + t_low + window,
-        initial_state=(w1, w2, 0.0),
+        initial_state=(float(w1), float(w2), 0.0),
     )
     slow = float(fd.quasi_steady_wear_rate(current, p.alpha0, p))
     return float(run.deterioration[-1] - slow * window)
