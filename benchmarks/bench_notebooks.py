@@ -3,7 +3,7 @@
     MPLBACKEND=Agg python benchmarks/bench_notebooks.py                 # every notebook
     MPLBACKEND=Agg python benchmarks/bench_notebooks.py 01 02           # by number prefix
 
-The budget is 90 s per notebook on a 2-core machine (the test suite executes them through the docs build).
+The budget is 90 s per notebook on a 2-core machine (the suite executes them in the docs build).
 The time includes starting the kernel and importing fdlab, numpy, scipy and matplotlib.
 """
 
