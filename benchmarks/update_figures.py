@@ -13,7 +13,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import lookup  # noqa: E402
 
-MARKER = re.compile(r"<!--fig (\S+) (\S+) (\S+)-->(.*?)<!--/fig-->")
+MARKER = re.compile(r"<!--fig (\S+) (\S+) (\S+?)-->(.*?)<!--/fig-->")
 
 
 def render(match: re.Match[str]) -> str:

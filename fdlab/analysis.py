@@ -23,7 +23,7 @@ from scipy.integrate import quad, solve_ivp, trapezoid
 
 from . import model
 from .inputs import Schedule, check_current
-from .params import PAPER, DriveParams, check_positive
+from .params import PAPER, DriveParams, InputError, check_positive
 from .simulation import SimulationResult, check_threshold
 
 __all__ = [
@@ -133,7 +133,7 @@ def quasi_steady_life(
     d_fail = threshold * params.d_max
     d0 = float(initial_deterioration)
     if not (math.isfinite(d0) and 0.0 <= d0 <= params.d_max):
-        raise ValueError(
+        raise InputError(
             f"initial_deterioration must be in [0, Dmax] = [0, {params.d_max}], got {d0!r}"
         )
     if d0 >= d_fail:
@@ -159,7 +159,7 @@ def quasi_steady_trajectory(
         current, params, initial_deterioration=initial_deterioration, threshold=threshold
     )
     if not math.isfinite(t_f):
-        raise ValueError("current must be > 0 A for a finite quasi-steady life")
+        raise InputError("current must be > 0 A for a finite quasi-steady life")
     d = np.linspace(float(initial_deterioration), threshold * params.d_max, int(n_points))
     rate = lambda x: 1.0 / _rate_at(x, current, params)  # noqa: E731
     pieces = [quad(rate, a, b)[0] for a, b in zip(d[:-1], d[1:], strict=True)]

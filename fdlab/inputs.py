@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._choices import INTERPOLATIONS, USAGES, Interpolation, UsageKind
-from .params import check_positive
+from .params import InputError, check_positive
 
 __all__ = [
     "Schedule",
@@ -55,9 +55,9 @@ def check_current(name: str, value: float) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a current in [0, inf) A, got {value!r}") from None
+        raise InputError(f"{name} must be a current in [0, inf) A, got {value!r}") from None
     if not math.isfinite(v) or v < 0.0:
-        raise ValueError(
+        raise InputError(
             f"{name} must be finite and in [0, inf) A (the model assumes no motion reversal), "
             f"got {value!r}"
         )
@@ -110,26 +110,26 @@ class PiecewiseSchedule:
         times = np.atleast_1d(np.asarray(self.times, dtype=float))
         values = np.atleast_1d(np.asarray(self.values, dtype=float))
         if times.ndim != 1 or times.shape != values.shape or times.size == 0:
-            raise ValueError(
+            raise InputError(
                 f"times and values must be 1-D arrays of the same non-zero length, got "
                 f"shapes {times.shape} and {values.shape}"
             )
         if not np.all(np.isfinite(times)):
-            raise ValueError("times must be finite")
+            raise InputError("times must be finite")
         if times[0] != 0.0:
-            raise ValueError(f"times must start at 0 s, got times[0] = {times[0]!r}")
+            raise InputError(f"times must start at 0 s, got times[0] = {times[0]!r}")
         if np.any(np.diff(times) <= 0):
-            raise ValueError("times must be strictly increasing")
+            raise InputError("times must be strictly increasing")
         for k, v in enumerate(values):
             check_current(f"values[{k}]", v)
         if self.interpolation not in INTERPOLATIONS:
-            raise ValueError(
+            raise InputError(
                 f"interpolation must be one of {INTERPOLATIONS}, got {self.interpolation!r}"
             )
         if self.period is not None:
             period = check_positive("period", self.period)
             if period <= times[-1]:
-                raise ValueError(
+                raise InputError(
                     f"period must exceed the last knot time {times[-1]!r} s, got {period!r}"
                 )
             object.__setattr__(self, "period", period)
@@ -225,7 +225,7 @@ def square(
         )
     ramp_time = check_positive("ramp_time", ramp_time)
     if ramp_time > min(t_high, t_low):
-        raise ValueError(
+        raise InputError(
             f"ramp_time must be in (0, min(t_high, t_low)] = (0, {min(t_high, t_low)}] s, "
             f"got {ramp_time!r}"
         )
@@ -263,7 +263,7 @@ def from_arrays(
 # --- usage: on/off duty cycles as cycle sources ---------------------------------------
 def _check_cycle_range(k0: int, k1: int) -> None:
     if not 0 <= k0 <= k1:
-        raise ValueError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
+        raise InputError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
 
 
 def _rows(x: Array, units: int | None) -> Array:
@@ -324,7 +324,7 @@ class DutyCycle:
     def __post_init__(self) -> None:
         object.__setattr__(self, "amplitude", check_current("amplitude", self.amplitude))
         if not (float(self.t_high) > 0.0):  # also rejects NaN
-            raise ValueError(f"t_high must be in (0, inf] s, got {self.t_high!r}")
+            raise InputError(f"t_high must be in (0, inf] s, got {self.t_high!r}")
         object.__setattr__(self, "t_high", float(self.t_high))
         object.__setattr__(self, "t_low", check_positive("t_low", self.t_low))
         sched = (
@@ -409,7 +409,7 @@ class ExponentialSquare:
         """Fresh exponential ``(th, tl)`` [s] for ``k1 - k0`` cycles (``units`` rows)."""
         _check_cycle_range(k0, k1)
         if rng is None:
-            raise ValueError("rng is required to draw cycles of a random usage")
+            raise InputError("rng is required to draw cycles of a random usage")
         shape = (k1 - k0,) if units is None else (int(units), k1 - k0)
         return rng.exponential(self.mean_high, shape), rng.exponential(self.mean_low, shape)
 
@@ -435,7 +435,7 @@ def usage(
         On and off durations, or their means for ``"stochastic"`` [s].
     """
     if kind not in USAGES:
-        raise ValueError(f"usage kind must be one of {USAGES}, got {kind!r}")
+        raise InputError(f"usage kind must be one of {USAGES}, got {kind!r}")
     if kind == "stochastic":
         return ExponentialSquare(amplitude, t_high, t_low)
     return DutyCycle(amplitude, math.inf if kind == "step" else t_high, t_low)

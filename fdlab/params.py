@@ -18,7 +18,10 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._errors import InputError
+
 __all__ = [
+    "InputError",
     "WearLaw",
     "LinearWear",
     "ExponentialWear",
@@ -43,9 +46,9 @@ def check_positive(name: str, value: float) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in (0, inf), got {value!r}") from None
+        raise InputError(f"{name} must be a number in (0, inf), got {value!r}") from None
     if not math.isfinite(v) or v <= 0.0:
-        raise ValueError(f"{name} must be finite and in (0, inf), got {value!r}")
+        raise InputError(f"{name} must be finite and in (0, inf), got {value!r}")
     return v
 
 
@@ -258,7 +261,7 @@ class DriveParams:
         for name in DRIVE_FIELDS:
             object.__setattr__(self, name, check_positive(name, getattr(self, name)))
         if not isinstance(self.wear, WearLaw):
-            raise ValueError(
+            raise InputError(
                 f"wear must implement fdlab.params.WearLaw (alpha0, d_max, alpha, dalpha_dD, "
                 f"deterioration), got {type(self.wear).__name__}"
             )
@@ -292,7 +295,7 @@ class DriveParams:
     def deterioration_at(self, dbar: float) -> float:
         """D for a normalised deterioration D̄ in [0, 1]."""
         if not (math.isfinite(dbar) and 0.0 <= dbar <= 1.0):
-            raise ValueError(f"dbar must be in [0, 1], got {dbar!r}")
+            raise InputError(f"dbar must be in [0, 1], got {dbar!r}")
         return dbar * self.d_max
 
     def with_values(self, **values: float) -> DriveParams:
@@ -305,7 +308,7 @@ class DriveParams:
         """
         unknown = sorted(set(values) - set(SETTABLE_FIELDS))
         if unknown:
-            raise ValueError(
+            raise InputError(
                 f"unknown parameter {unknown[0]!r}; valid names: {', '.join(SETTABLE_FIELDS)}"
             )
         drive = {k: v for k, v in values.items() if k in DRIVE_FIELDS}
@@ -313,7 +316,7 @@ class DriveParams:
         wear = self.wear
         if wear_vals:
             if not isinstance(wear, LinearWear):
-                raise ValueError(
+                raise InputError(
                     f"m and b belong to the linear wear law; this drive uses "
                     f"{type(wear).__name__}: replace its wear law instead"
                 )

@@ -20,7 +20,7 @@ from scipy.integrate import solve_ivp
 from . import model
 from ._choices import METHODS
 from .inputs import Schedule
-from .params import PAPER, DriveParams
+from .params import PAPER, DriveParams, InputError
 
 __all__ = [
     "METHODS",
@@ -32,6 +32,7 @@ __all__ = [
     "simulate",
     "check_threshold",
     "check_state",
+    "keep_deterioration_physical",
 ]
 
 DEFAULT_RTOL = 1e-7
@@ -44,19 +45,40 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class SolverStats:
-    """Work done by the integrator over a whole simulation."""
+    """Work done by the integrator over a whole simulation, and how far its output was moved.
+
+    Attributes
+    ----------
+    method : str
+        The ``solve_ivp`` method.
+    rtol : float
+        Its relative tolerance [–].
+    n_segments : int
+        ``solve_ivp`` calls, one per piece of the schedule.
+    n_steps : int
+        Accepted solver steps (counted only when no ``t_eval`` grid is given).
+    nfev, njev, nlu : int
+        Right-hand-side evaluations, Jacobian evaluations and LU decompositions.
+    wall_s : float
+        Wall time of the simulation [s].
+    max_clip_correction : float
+        The largest change [units of D] that keeping the saved D non-decreasing and in
+        ``[0, Dmax]`` made to the solver's raw states: the size of the solver's violation
+        of those invariants (0 when it kept them by itself).
+    """
 
     method: str
     rtol: float
     n_segments: int
     n_steps: int
-    """Accepted solver steps (counted only when no ``t_eval`` grid is given)."""
     nfev: int
     njev: int
     nlu: int
     wall_s: float
+    max_clip_correction: float = 0.0
 
     def as_dict(self) -> dict[str, float | int | str]:
+        """Every field, for JSON output."""
         return dict(self.__dict__)
 
 
@@ -139,9 +161,9 @@ def check_threshold(threshold: float) -> float:
     try:
         x = float(threshold)
     except (TypeError, ValueError):
-        raise ValueError(f"threshold must be a number in (0, 1), got {threshold!r}") from None
+        raise InputError(f"threshold must be a number in (0, 1), got {threshold!r}") from None
     if not (math.isfinite(x) and 0.0 < x < 1.0):
-        raise ValueError(f"threshold must be in (0, 1), got {threshold!r}")
+        raise InputError(f"threshold must be in (0, 1), got {threshold!r}")
     return x
 
 
@@ -149,24 +171,57 @@ def check_state(state: ArrayLike, params: DriveParams) -> Array:
     """Validate an initial state ``(ω1, ω2, D)``: finite, speeds ≥ 0, 0 ≤ D ≤ Dmax."""
     x = np.asarray(state, dtype=float)
     if x.shape != (3,):
-        raise ValueError(
+        raise InputError(
             f"initial_state must be (omega_motor, omega_wheel, D), got shape {x.shape}"
         )
     for name, value in zip(model.STATE_NAMES, x, strict=True):
         if not math.isfinite(value):
-            raise ValueError(f"initial_state.{name} must be finite, got {value!r}")
+            raise InputError(f"initial_state.{name} must be finite, got {value!r}")
     if x[0] < 0 or x[1] < 0:
-        raise ValueError("initial_state speeds must be in [0, inf) rad/s (no motion reversal)")
+        raise InputError("initial_state speeds must be in [0, inf) rad/s (no motion reversal)")
     if not 0.0 <= x[2] <= params.d_max:
-        raise ValueError(
+        raise InputError(
             f"initial_state.deterioration must be in [0, Dmax] = [0, {params.d_max}], got {x[2]!r}"
         )
     return x
 
 
+def keep_deterioration_physical(deterioration: ArrayLike, d_max: float) -> tuple[Array, float]:
+    """Make a saved D non-decreasing and confined to ``[0, Dmax]``; say how far it moved.
+
+    The model keeps ``α ≥ 0`` and ``Ḋ = c·α·Δv² ≥ 0`` by construction (D is clipped to
+    ``[0, Dmax]`` before α is evaluated, eq. 15), so the exact D is non-decreasing and
+    stays in ``[0, Dmax]``; the solver's states may leave that set by its error. This is
+    the one place the saved D is corrected, and the correction is measured, not assumed.
+
+    Parameters
+    ----------
+    deterioration : array_like, shape (n,)
+        The solver's raw D along the trajectory [units of D].
+    d_max : float
+        Dmax [units of D].
+
+    Returns
+    -------
+    corrected : ndarray, shape (n,)
+        ``clip(running maximum of D, 0, Dmax)`` [units of D].
+    max_correction : float
+        ``max |corrected − raw|`` [units of D] (0 for an empty trajectory).
+
+    Examples
+    --------
+    >>> d, moved = keep_deterioration_physical([0.0, 2.0, 1.5, 1000.25], 1000.0)
+    >>> d.tolist(), moved
+    ([0.0, 2.0, 2.0, 1000.0], 0.5)
+    """
+    raw = np.asarray(deterioration, dtype=float)
+    corrected = np.clip(np.maximum.accumulate(raw), 0.0, d_max) if raw.size else raw.copy()
+    return corrected, float(np.max(np.abs(corrected - raw))) if raw.size else 0.0
+
+
 def _check_method(method: str) -> str:
     if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        raise InputError(f"method must be one of {METHODS}, got {method!r}")
     return method
 
 
@@ -239,15 +294,15 @@ def simulate(
     x0 = check_state(initial_state, params)
     if t_end is None:
         if not stop_at_failure:
-            raise ValueError("t_end is required when stop_at_failure is False")
+            raise InputError("t_end is required when stop_at_failure is False")
         t_stop = t_start + DEFAULT_MAX_TIME
     else:
         t_stop = float(t_end)
         if not (math.isfinite(t_stop) and t_stop > t_start):
-            raise ValueError(f"t_end must be finite and > t_start = {t_start} s, got {t_end!r}")
+            raise InputError(f"t_end must be finite and > t_start = {t_start} s, got {t_end!r}")
     grid = None if t_eval is None else np.asarray(t_eval, dtype=float)
     if grid is not None and (np.any(np.diff(grid) < 0) or not np.all(np.isfinite(grid))):
-        raise ValueError("t_eval must be finite and sorted")
+        raise InputError("t_eval must be finite and sorted")
 
     d_fail = threshold * params.d_max
     wall0 = time.perf_counter()
@@ -318,9 +373,7 @@ def simulate(
             x = sol.y[:, -1]
     t = np.concatenate(ts)
     states = np.vstack(xs)
-    # invariants by construction: the wear law maps D ∈ [0, Dmax] → α ≥ 0, so Ḋ ≥ 0; clip
-    # the solver's round-off (never more than its tolerance) so D stays in [0, Dmax].
-    states[:, 2] = np.clip(np.maximum.accumulate(states[:, 2]), 0.0, params.d_max)
+    states[:, 2], clip_correction = keep_deterioration_physical(states[:, 2], params.d_max)
     stats = SolverStats(
         method=method,
         rtol=float(rtol),
@@ -330,6 +383,7 @@ def simulate(
         njev=njev,
         nlu=nlu,
         wall_s=time.perf_counter() - wall0,
+        max_clip_correction=clip_correction,
     )
     return SimulationResult(
         t, states, params, schedule, threshold, failure_time, stats, np.concatenate(cs)

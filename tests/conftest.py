@@ -1,13 +1,16 @@
 """Shared test configuration.
 
-Under CI (``CI=true``) hypothesis runs derandomized, so a CI run is repeatable; locally it
-explores new examples on every run (and keeps failures in ``.hypothesis/``).
+Hypothesis always runs derandomized (the ``fdlab`` profile, loaded for every run, local or
+CI): the examples are drawn from a seed fixed by each test's source, so a run is
+repeatable and a failure seen once is seen again. To explore fresh examples on purpose,
+run with ``--hypothesis-profile explore``; the example database is off in both profiles,
+so a pass never depends on what an earlier run found.
 """
 
-import os
+from __future__ import annotations
 
 from hypothesis import settings
 
-settings.register_profile("ci", derandomize=True, print_blob=True)
-if os.environ.get("CI"):
-    settings.load_profile("ci")
+settings.register_profile("fdlab", derandomize=True, database=None, print_blob=True)
+settings.register_profile("explore", derandomize=False, database=None, print_blob=True)
+settings.load_profile("fdlab")

@@ -10,6 +10,7 @@ import warnings
 import control as ct
 import numpy as np
 import pytest
+from quoted import assert_quoted
 
 from fdlab import linear, model
 from fdlab.params import PAPER
@@ -41,8 +42,8 @@ def test_operating_point_matches_closed_form(current, dbar):
 
 
 def test_operating_point_paper_smooth_stage_slip():
-    # MODEL.md: "between them is a smooth stage with slip near 7 mm/s" (new drive, 20 A)
-    assert linear.operating_point(20.0, 0.0).slip_speed == pytest.approx(6.77e-3, rel=1e-2)
+    """The paper: between the sharp stages "a smooth stage with slip near 7 mm/s" (20 A, new)."""
+    assert round(1e3 * linear.operating_point(20.0, 0.0).slip_speed) == 7  # the paper's digit
 
 
 @pytest.mark.parametrize(
@@ -63,36 +64,18 @@ def test_operating_point_failure_is_an_error_not_none():
         linear.operating_point(20.0, 0.5, initial_guess=(np.nan, np.nan))
 
 
-def test_python_control_traps_still_exist():
-    """The traps linear.py works around (control 0.10.2); if one disappears, simplify."""
-    sys = linear.drive_system()
-    x0 = [0.0, 0.0, 500.0]
-    # state_indices + input_indices without deriv_indices: shape error inside scipy root
-    with pytest.raises(TypeError, match="shape"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # it also warns about the count
-        ct.find_operating_point(sys, x0, [20.0], state_indices=[2], input_indices=[0])
-    # the right indices still warn (unused outputs are counted as constraints)
-    with pytest.warns(UserWarning, match="number of constraints"):
-        op = ct.find_operating_point(
-            sys, x0, [20.0], state_indices=[2], input_indices=[0], deriv_indices=[0, 1]
-        )
-    assert op.states[0] == pytest.approx(linear.operating_point(20.0, 0.5).omega_motor)
-    # signal names are not accepted as indices
-    with pytest.raises(IndexError), warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        ct.find_operating_point(
-            sys,
-            x0,
-            [20.0],
-            state_indices=["deterioration"],
-            input_indices=["current"],
-            deriv_indices=["omega_motor", "omega_wheel"],
-        )
-    # a failed search returns None silently unless return_result=True
+def test_operating_point_relies_on_return_result_not_on_states_being_none():
+    """What operating_point needs from python-control: ``return_result=True`` gives the
+    root-finder's verdict beside the states, on the mechanical subsystem (no indices)."""
+    sys = linear.mechanical_system(PAPER, 500.0)
+    op = ct.find_operating_point(sys, [0.0, 0.0], [20.0], return_result=True)
+    assert op.result.success
+    w1, w2 = model.steady_state(20.0, PAPER.alpha(500.0), PAPER)
+    np.testing.assert_allclose(op.states, [w1, w2], rtol=1e-9)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        bad = ct.find_operating_point(linear.mechanical_system(), [np.nan, np.nan], [20.0])
-    assert bad.states is None
+        bad = ct.find_operating_point(sys, [np.nan, np.nan], [20.0], return_result=True)
+    assert not bad.result.success
 
 
 # --- linearization -------------------------------------------------------------------------
@@ -108,45 +91,65 @@ def test_linearization_names_and_shapes():
     assert g.B[:, 0] == pytest.approx([PAPER.Km / PAPER.J1, 0.0, 0.0], rel=1e-9)
 
 
-def test_poles_match_analytic_jacobian():
-    g = linear.linearize_at(20.0, 0.5)
-    ev = np.sort(
-        np.linalg.eigvals(model.jacobian(linear.operating_point(20.0, 0.5).states, PAPER)).real
-    )
-    poles = np.sort(g.poles().real)
-    assert np.all(np.abs(g.poles().imag) == 0)
-    np.testing.assert_allclose(poles, ev, rtol=1e-5)
+def _one_sided_wear_pole_error(dbar: float, eps: float) -> float:
+    """Relative error of the wear pole of a one-sided difference Jacobian with step ``eps``.
+
+    The difference quotient ``(f(x + eps·e_k) − f(x))/eps`` is what ``control.linearize``
+    computes (its default step is 1e-6); written here so that the figure does not depend
+    on python-control keeping that scheme.
+    """
+    x = linear.operating_point(20.0, dbar).states
+    f0 = model.rhs(x, 20.0, PAPER)
+    jac = np.column_stack([(model.rhs(x + eps * e, 20.0, PAPER) - f0) / eps for e in np.eye(3)])
+    approx, exact = (np.linalg.eigvals(j).real for j in (jac, model.jacobian(x, PAPER)))
+    wear, wear_exact = (float(v[np.argmin(np.abs(v))]) for v in (approx, exact))
+    return abs(wear / wear_exact - 1.0)
+
+
+def test_poles_match_analytic_jacobian_at_the_quoted_precision():
+    """Richardson-extrapolated linearize_at against the analytic Jacobian over the wear path."""
+    errors = []
+    for dbar in np.linspace(0.0, 0.99, 34):  # benchmarks/bench_linear.py's grid
+        g = linear.linearize_at(20.0, float(dbar))
+        assert np.all(g.poles().imag == 0)
+        poles = np.sort(g.poles().real)
+        exact = np.sort(np.linalg.eigvals(linear.jacobian_at(20.0, float(dbar))).real)
+        errors.append(np.max(np.abs(poles / exact - 1.0)))
+    assert_quoted(max(errors), "linear", "pole_error_max")
+    poles = np.sort(linear.linearize_at(20.0, 0.5).poles().real)
+    for key, value in zip(("fast", "wheel", "wear"), poles, strict=True):
+        assert_quoted(value, "linear", f"poles_at_dbar_05.{key}")
 
 
 def test_wear_pole_sign_and_value_at_dbar_09():
     pm = linear.pole_migration(20.0, [0.9])
     lam = pm.wear[0]
     assert lam > 0  # self-accelerating: less α → more slip → more wear
-    assert lam == pytest.approx(_wear_pole_formula(20.0, 0.9), rel=1e-2)
-    assert lam == pytest.approx(4.34e-5, rel=1e-2)
+    # the 3-state pole and the slow-manifold rate differ by about |λ_wear/λ_wheel| ≈ 1e-4
+    assert lam == pytest.approx(_wear_pole_formula(20.0, 0.9), rel=1e-3)
     assert np.all(pm.mechanical < 0)
 
 
-def test_too_coarse_difference_step_gets_the_wear_pole_wrong():
-    op = linear.operating_point(20.0, 0.9)
-    sys = linear.drive_system()
-    exact = _wear_pole_formula(20.0, 0.9)
-
-    def wear(lin):
-        return float(np.min(np.abs(lin.poles().real)))
-
-    coarse = wear(ct.linearize(sys, op.states, [20.0], eps=1e-2))
-    assert abs(coarse / exact - 1) > 0.03  # one-sided error eps·r2/(2Δv) on ∂Ḋ/∂ω2
-    fine = wear(linear.linearize_at(20.0, 0.9, eps=1e-2))  # Richardson cancels it
-    assert fine == pytest.approx(exact, rel=1e-3)
+def test_doubling_times_of_the_wear_pole():
+    pm = linear.pole_migration(20.0, [0.0, 0.9])
+    assert_quoted(pm.wear_doubling_time_h[0], "linear", "doubling_time_h.dbar_0")
+    assert_quoted(pm.wear_doubling_time_h[1], "linear", "doubling_time_h.dbar_09")
+    np.testing.assert_allclose(pm.wear_doubling_time_h, np.log(2) / pm.wear / 3600.0, rtol=1e-15)
 
 
-def test_default_python_control_step_is_not_enough_at_dbar_05():
-    op = linear.operating_point(20.0, 0.5)
-    plain = ct.linearize(linear.drive_system(), op.states, [20.0])  # eps = 1e-6
-    ev = np.sort(np.linalg.eigvals(model.jacobian(op.states, PAPER)).real)
-    err = np.abs(np.sort(plain.poles().real) / ev - 1)
-    assert err.max() > 1e-5
+def test_one_sided_differences_get_the_wear_pole_wrong_and_richardson_does_not():
+    """A one-sided step of 1e-6 (python-control's default) or 1e-2 against the exact pole.
+
+    Its error is ``eps·f''/2``: at 1e-2 it is dominated by ``eps·r2/(2·Δv)`` on ∂Ḋ/∂ω2,
+    which is why linearize_at combines two steps. The figures are the README's.
+    """
+    assert_quoted(_one_sided_wear_pole_error(0.5, 1e-6), "linear", "one_sided.eps_1e-6")
+    assert_quoted(_one_sided_wear_pole_error(0.5, 1e-2), "linear", "one_sided.eps_1e-2")
+    exact = float(np.min(np.abs(np.linalg.eigvals(linear.jacobian_at(20.0, 0.9)).real)))
+    fine = float(np.min(np.abs(linear.linearize_at(20.0, 0.9, eps=1e-2).poles().real)))
+    assert fine == pytest.approx(exact, rel=1e-6)  # Richardson cancels it even at 1e-2
+    plain = linear.linearize_at(20.0, 0.9, eps=1e-2, richardson=False)
+    assert abs(float(np.min(np.abs(plain.poles().real))) / exact - 1) > 0.03
 
 
 def test_wear_pole_positive_and_growing_along_the_wear_path():
@@ -203,6 +206,9 @@ def test_speed_channel_is_low_pass_and_slows_with_wear():
     wheel = -linear.pole_migration(20.0, [0.0]).mechanical[0, 1]
     assert new.bandwidth == pytest.approx(wheel, rel=0.05)
     assert new.step["Overshoot"] == 0.0
+    assert_quoted(new.dc_gain, "linear", "v2.dc_gain_m_s_per_A")
+    assert_quoted(new.bandwidth, "linear", "v2.bandwidth_rad_s_dbar_0")
+    assert_quoted(worn.bandwidth, "linear", "v2.bandwidth_rad_s_dbar_09")
 
 
 def test_frequency_responses_are_python_control_objects():
@@ -235,13 +241,21 @@ def test_cli_json_contract(capsys):
     a = np.array(data["A"])
     assert a.shape == (3, 3) and np.array(data["B"]).shape == (3, 1)
     assert np.array(data["C"]).shape == (5, 3) and np.array(data["D"]).shape == (5, 1)
-    ev = np.linalg.eigvals(linear.jacobian_at(20.0, 0.5))
-    np.testing.assert_allclose(sorted(p[0] for p in data["poles"]), np.sort(ev.real), rtol=1e-5)
+    # the numbers are the library's (the command only prints them)
+    lib = np.sort(linear.linearize_at(20.0, 0.5).poles().real)
+    np.testing.assert_array_equal([p[0] for p in data["poles"]], lib)
     assert all(p[1] == 0.0 for p in data["poles"])
-    assert data["operating_point"]["omega_wheel"] == pytest.approx(13.4444, rel=1e-5)
-    assert data["wear_pole"] > 0
+    ev = np.linalg.eigvals(linear.jacobian_at(20.0, 0.5))
+    np.testing.assert_allclose(lib, np.sort(ev.real), rtol=1e-8)
+    w2 = float(model.steady_state(20.0, PAPER.alpha(500.0), PAPER)[1])  # closed form, eqs. 4-5
+    assert data["operating_point"]["omega_wheel"] == pytest.approx(w2, rel=1e-9)
+    wear = linear.pole_migration(20.0, [0.5])
+    assert data["wear_pole"] == pytest.approx(wear.wear[0], rel=1e-12)
+    assert data["wear_doubling_time_h"] == pytest.approx(wear.wear_doubling_time_h[0], rel=1e-12)
     assert data["channels"]["slip_speed"]["bandwidth_rad_s"] is None  # inf → null
-    assert data["channels"]["v2"]["bandwidth_rad_s"] == pytest.approx(1.65, rel=0.01)
+    v2 = linear.channel_summary(20.0, 0.5, "v2")
+    assert data["channels"]["v2"]["bandwidth_rad_s"] == pytest.approx(v2.bandwidth, rel=1e-12)
+    assert data["channels"]["v2"]["dc_gain"] == pytest.approx(v2.dc_gain, rel=1e-12)
 
 
 def test_cli_mechanical_and_bode(tmp_path, capsys):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from quoted import assert_quoted
 
 from fdlab import inputs, model
 from fdlab.estimation import DEFAULT_SENSORS, EncoderSpec
@@ -64,12 +65,13 @@ def test_startup_sensitivity_matches_perturbed_simulations():
     np.testing.assert_allclose(g.sensitivities[idx, :, 2], empirical, rtol=1e-4, atol=1e-6)
 
 
-def test_crb_orientation_numbers_of_the_issue():
-    steady = ob.steady_gramian(20.0, 0.0)  # 2 s at 1 kHz, σ = 0.5 / 0.05 rad/s
+def test_crb_sigmas_at_the_quoted_precision():
+    """2 s of 1-kHz encoders (σ = 0.5 / 0.05 rad/s) at D̄ = 0: steady state against a start-up."""
+    steady = ob.steady_gramian(20.0, 0.0)
     assert steady.t.size == 2000
-    assert steady.sigma_dbar == pytest.approx(0.07, rel=0.1)
+    assert_quoted(steady.sigma_dbar, "linear", "crb_sigma_dbar.steady_2s")
     start = ob.startup_gramian(20.0, 0.0)
-    assert start.sigma_dbar < 1e-3
+    assert_quoted(start.sigma_dbar, "linear", "crb_sigma_dbar.startup_2s")
     # information is additive and the bound cannot beat the known-speeds bound
     assert steady.sigma_dbar >= steady.sigma_dbar_known_speeds
 

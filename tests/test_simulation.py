@@ -2,11 +2,12 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from quoted import assert_quoted
 from scipy.integrate import cumulative_simpson, quad, solve_ivp
 
-from fdlab import inputs, model
+from fdlab import analysis, inputs, model, paper
 from fdlab.params import PAPER, DriveParams, ExponentialWear
-from fdlab.simulation import simulate
+from fdlab.simulation import DEFAULT_ATOL, DEFAULT_RTOL, keep_deterioration_physical, simulate
 
 HOUR = 3600.0
 
@@ -68,22 +69,29 @@ def test_energy_balance_over_a_whole_life():
     assert res.deterioration[-1] == pytest.approx(sol.y[2, 0], rel=1e-5)
 
 
-def test_fig8_and_fig10_failure_times():
-    assert simulate(inputs.step(20.0)).failure_time_h == pytest.approx(300.0, rel=0.01)
-    assert simulate(inputs.square(20.0, 10000.0, 10.0)).failure_time_h == pytest.approx(
-        96.7, rel=0.01
-    )
+LIVES = {"fig08": inputs.step(20.0), "fig10": inputs.FIG10}
+"""The paper's two lives: a 20 A step (Fig. 8) and the duty cycle of Fig. 10."""
+REFERENCE = {"rtol": 1e-10, "atol": (1e-9, 1e-10, 1e-9)}
+"""Tolerances of the tight reference (benchmarks/bench_core.py uses the same)."""
 
 
-@pytest.mark.parametrize(
-    "schedule", [inputs.step(20.0), inputs.square(20.0, 10000.0, 10.0)], ids=["step", "square"]
-)
-def test_failure_time_is_converged(schedule):
-    coarse = simulate(schedule).failure_time
-    fine = simulate(
-        schedule, rtol=1e-7 / 2, atol=tuple(a / 2 for a in (1e-6, 1e-7, 1e-6))
-    ).failure_time
-    assert abs(coarse - fine) / fine < 5e-4
+@pytest.mark.parametrize("name", LIVES)
+def test_paper_lives_at_the_quoted_precision(name):
+    """300.00 h and 96.51 h as the README prints them; the paper's ≈ 300 h and 96.7 h to 1 %."""
+    res = simulate(LIVES[name])
+    assert_quoted(res.failure_time_h, "core", f"{name}.failure_time_h")
+    paper_h = {"fig08": 300.0, "fig10": 96.7}[name]  # the paper's text (Figs. 8 and 10)
+    assert res.failure_time_h == pytest.approx(paper_h, rel=0.01)
+
+
+@pytest.mark.parametrize("name", LIVES)
+def test_failure_time_is_converged_against_a_tight_reference(name):
+    """The default tolerances against rtol = 1e-10: the error the README quotes."""
+    default = simulate(LIVES[name]).failure_time
+    reference = simulate(LIVES[name], **REFERENCE).failure_time
+    error = abs(default / reference - 1.0)
+    assert error < 5e-4  # the accuracy the simulator promises (0.05 %)
+    assert_quoted(error, "core", f"{name}.rel_error_vs_reference")
 
 
 def test_methods_agree():
@@ -95,12 +103,13 @@ def test_methods_agree():
     assert max(lives) - min(lives) < 1e-5
 
 
-def test_quasi_steady_quadrature_agrees_with_full_simulation():
-    """The slow-manifold life T = ∫ dD / (c·α·Δv*(α)²) matches the full model within 2%.
+def test_quasi_steady_quadrature_against_the_full_simulation():
+    """The slow-manifold life ∫ dD / (c·α·Δv*(α)²) of a new drive: 303.8 h against 300.0 h.
 
     They differ because the quadrature ignores the start-up sharp stage: the transient
-    slip of the first second deposits ≈ 6.3 units of D (0.6% of Dmax) that the
-    quasi-steady slip would take ~4 h to deposit.
+    slip of the first second deposits ≈ 6.3 units of D (0.6 % of Dmax) that the
+    quasi-steady slip takes ~4 h to deposit. The exercise 02 statement quotes both lives
+    to one decimal (from benchmarks/results/core.json).
     """
     p = PAPER
 
@@ -112,7 +121,9 @@ def test_quasi_steady_quadrature_agrees_with_full_simulation():
 
     t_qs, _ = quad(dt_dd, 0.0, 0.99 * p.d_max, limit=200)
     t_full = simulate(inputs.step(20.0)).failure_time
-    assert abs(t_qs - t_full) / t_full < 0.02
+    assert t_qs == pytest.approx(analysis.quasi_steady_life(), rel=1e-9)
+    assert_quoted(t_qs / HOUR, "core", "quasi_steady.life_new_h", ".1f")
+    assert_quoted(t_full / HOUR, "core", "quasi_steady.step_life_h", ".1f")
     assert t_qs > t_full  # the neglected start-up wear only shortens the life
 
 
@@ -133,11 +144,19 @@ def test_bounded_output_size():
 
 
 def test_starting_from_a_worn_state():
+    """A half-worn drive started from rest: its start-up deposit, then the slow manifold.
+
+    The life left is the quasi-steady quadrature from D0 plus what the start-up at
+    α(D0) = 5 deposits (≈ 9.4 units of D), to 1e-4; shorter than what the new drive had
+    left when it passed D0 (it passed without a start-up).
+    """
     d0 = 0.5 * PAPER.d_max
     res = simulate(inputs.step(20.0), initial_state=(0.0, 0.0, d0))
+    deposit = float(paper.sharp_stage(float(PAPER.alpha(d0))).deterioration[-1])
+    left = analysis.quasi_steady_life(initial_deterioration=d0 + deposit)
+    assert res.failure_time == pytest.approx(left, rel=1e-4)
     full = simulate(inputs.step(20.0))
-    # a half-worn drive has less life left than a new one has in total, and more than half of it
-    assert 0.0 < res.failure_time < full.failure_time
+    assert res.failure_time < full.failure_time - np.interp(d0, full.deterioration, full.t)
 
 
 @pytest.mark.parametrize(
@@ -157,6 +176,45 @@ def test_bad_arguments(kwargs, match):
         simulate(inputs.step(20.0), **kwargs)
 
 
+def test_the_model_keeps_alpha_and_the_wear_rate_non_negative_outside_the_range():
+    """α ≥ 0 and Ḋ ≥ 0 by construction: D is clipped to [0, Dmax] before α is evaluated.
+
+    At D < 0 or D > Dmax (where a solver may wander by its error) the vectorised model and
+    the simulator's fast closures both see α(0) or α(Dmax) = 0. The exponential law
+    itself turns negative past Dmax, so without the clip this fails.
+    """
+    convex = DriveParams(wear=ExponentialWear(b=10.0, d_max=1000.0, k=2.0))
+    assert np.all(np.asarray(convex.wear.alpha([1000.1, 1500.0])) < 0.0)  # the raw law
+    for params in (PAPER, convex):
+        d = np.array([-5.0, 0.0, 0.5, 1.0, 1.0001, 1.5]) * params.d_max
+        states = np.vstack([np.full(d.size, 150.0), np.full(d.size, 10.0), d])
+        rate = model.rhs(states, 20.0, params)[2]
+        assert np.all(model.contact_alpha(d, params) >= 0.0) and np.all(rate >= 0.0)
+        assert rate[-1] == rate[-2] == 0.0 and rate[0] == rate[1] > 0.0
+        f, _ = model.make_rhs(params, 20.0, 0.0, 0.0)
+        np.testing.assert_allclose([f(0.0, x)[2] for x in states.T], rate, rtol=1e-12)
+
+
+def test_the_correction_of_the_saved_deterioration_is_measured():
+    d, moved = keep_deterioration_physical([-1e-3, 5.0, 4.9, 6.0, 1000.0 + 2e-4], 1000.0)
+    np.testing.assert_array_equal(d, [0.0, 5.0, 5.0, 6.0, 1000.0])
+    assert moved == pytest.approx(0.1)
+    assert keep_deterioration_physical([], 1000.0)[1] == 0.0
+
+
+@pytest.mark.parametrize("name", LIVES)
+def test_the_solver_keeps_the_invariants_itself_on_the_paper_lives(name):
+    """The raw D needs (almost) no correction: what the README quotes, and past failure ≤ tol."""
+    res = simulate(LIVES[name])
+    spec = ".0e"  # the README quotes Fig. 10's (Fig. 8's is 0: no correction at all)
+    assert_quoted(res.stats.max_clip_correction, "core", f"{name}.max_clip_correction", spec)
+    tolerance = DEFAULT_RTOL * PAPER.d_max + DEFAULT_ATOL[2]  # the solver's error bound on D
+    if name == "fig08":
+        past = simulate(LIVES[name], t_end=310 * HOUR, stop_at_failure=False)
+        assert 0.0 < past.stats.max_clip_correction <= tolerance
+        assert_quoted(past.stats.max_clip_correction, "core", "fig08.max_clip_correction_to_310h")
+
+
 param_factor = st.floats(0.5, 2.0)
 
 
@@ -173,6 +231,13 @@ param_factor = st.floats(0.5, 2.0)
     exponential=st.booleans(),
 )
 def test_invariants_over_random_parameters(b1, b2, j1, j2, km, m, b, amplitude, exponential):
+    """The solver's raw states keep 0 ≤ D ≤ Dmax and D non-decreasing up to its error.
+
+    ``stats.max_clip_correction`` is how far simulate() had to move the raw D to make the
+    saved D satisfy them. It is a global error (D overshooting Dmax after many steps of a
+    fast approach), so the bound is ten times the local tolerance ``rtol·Dmax + atol``:
+    the worst drive drawn here needs under twice it, the paper's lives far less.
+    """
     p0 = PAPER
     params = DriveParams(B1=p0.B1 * b1, B2=p0.B2 * b2, J1=p0.J1 * j1, J2=p0.J2 * j2, Km=p0.Km * km)
     params = (
@@ -192,12 +257,7 @@ def test_invariants_over_random_parameters(b1, b2, j1, j2, km, m, b, amplitude, 
     res = simulate(
         inputs.square(amplitude, 300.0, 5.0), params, t_end=30 * 305.0, stop_at_failure=False
     )
-    d = res.deterioration
-    assert np.all(d >= 0.0) and np.all(d <= params.d_max)
-    assert np.all(np.diff(d) >= 0.0)
-    s = res.signals()
-    assert np.all(s["alpha"] >= 0.0)
-    assert np.all(model.rhs(res.states.T, res.current, params)[2] >= 0.0)
+    assert res.stats.max_clip_correction <= 10 * (DEFAULT_RTOL * params.d_max + DEFAULT_ATOL[2])
     # no motion reversal: at rest the speeds decay to 0, and the solver may cross it by its
     # absolute tolerance (atol = 1e-6 rad/s on ω1), never by more than a few times that
     assert np.all(res.states[:, :2] >= -1e-5)

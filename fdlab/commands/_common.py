@@ -7,6 +7,8 @@ import math
 import sys
 from typing import Any
 
+from .._errors import InputError
+
 __all__ = ["to_jsonable", "emit_json", "parse_set", "finite_float", "bounded_int"]
 
 
@@ -34,9 +36,9 @@ def finite_float(text: str, name: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise ValueError(f"{name} must be a number, got {text!r}") from None
+        raise InputError(f"{name} must be a number, got {text!r}") from None
     if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {text!r}")
+        raise InputError(f"{name} must be finite, got {text!r}")
     return value
 
 
@@ -46,9 +48,9 @@ def bounded_int(text: str, name: str, lo: int, hi: int | None = None) -> int:
     try:
         value = int(text)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an integer {allowed}, got {text!r}") from None
+        raise InputError(f"{name} must be an integer {allowed}, got {text!r}") from None
     if value < lo or (hi is not None and value > hi):
-        raise ValueError(f"{name} must be an integer {allowed}, got {value}")
+        raise InputError(f"{name} must be an integer {allowed}, got {value}")
     return value
 
 
@@ -61,9 +63,9 @@ def parse_set(items: list[str] | None) -> dict[str, float]:
         name, sep, value = item.partition("=")
         name = name.strip()
         if not sep:
-            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
+            raise InputError(f"--set expects NAME=VALUE, got {item!r}")
         if name not in SETTABLE_FIELDS:
-            raise ValueError(
+            raise InputError(
                 f"--set: unknown parameter {name!r}; valid names: {', '.join(SETTABLE_FIELDS)}"
             )
         out[name] = finite_float(value, name)

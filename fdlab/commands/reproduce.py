@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from .._errors import InputError
 from ._common import emit_json
 
 HELP = "reproduce the paper's results (Figs. 5-13) into a folder: PNGs, numbers.json, report.md"
@@ -27,10 +28,11 @@ def run(args: argparse.Namespace) -> int:
     import os
 
     os.environ.setdefault("MPLBACKEND", "Agg")
-    from ..paper.report import reproduce
+    from ..paper.report import check_out_dir, reproduce
 
     if args.seed < 0:
-        raise ValueError(f"--seed must be ≥ 0, got {args.seed}")
+        raise InputError(f"--seed must be ≥ 0, got {args.seed}")
+    check_out_dir(args.out, "--out")  # before the minutes of computing, not after
     numbers = reproduce(
         args.out,
         quick=args.quick,

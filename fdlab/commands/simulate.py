@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from .._errors import InputError
 from .._choices import METHODS
 from ._common import bounded_int, emit_json, finite_float, parse_set
 
@@ -63,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         th = finite_float(args.square[0], "--square TH")
         tl = finite_float(args.square[1], "--square TL")
         if th <= 0 or tl <= 0:
-            raise ValueError(f"--square TH TL must both be > 0 s, got {th!r} {tl!r}")
+            raise InputError(f"--square TH TL must both be > 0 s, got {th!r} {tl!r}")
         if args.stochastic:
             from ..sampling import random_square
 
@@ -76,14 +77,14 @@ def run(args: argparse.Namespace) -> int:
             scenario = {"kind": "square", "amplitude_A": amplitude, "t_high_s": th, "t_low_s": tl}
     else:
         if args.stochastic:
-            raise ValueError("--stochastic needs --square TH TL (the mean on and off times)")
+            raise InputError("--stochastic needs --square TH TL (the mean on and off times)")
         schedule = inputs.step(amplitude)
         scenario = {"kind": "step", "amplitude_A": amplitude}
     t_end = None
     if args.t_end_h is not None:
         t_end_h = finite_float(args.t_end_h, "--t-end-h")
         if t_end_h <= 0:
-            raise ValueError(f"--t-end-h must be > 0, got {t_end_h!r}")
+            raise InputError(f"--t-end-h must be > 0, got {t_end_h!r}")
         t_end = t_end_h * 3600.0
     result = simulate(schedule, params, t_end=t_end, threshold=threshold, method=args.method)
     written = _write_log(args, schedule, params, t_end, threshold) if args.log else None

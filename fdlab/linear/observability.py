@@ -21,11 +21,15 @@ Two measures, from coarse to quantitative:
    W is then the Fisher information of θ and ``W⁻¹`` the Cramér–Rao bound: no unbiased
    estimator of D̄ from that window can have a smaller variance than ``[W⁻¹]_D̄D̄``.
 
-Measured (20 A, paper parameters; see the tests and notebook 04): 2 s at steady state at
-D̄ = 0 give σ(D̄) ≥ 0.070 (10 s: 0.027, 100 s: 0.0082; better as the contact wears, 8.3e-4 at
-D̄ = 0.95), a 2-s start-up from rest σ(D̄) ≥ 8.8e-4 (its first 0.1 s: 2.8e-3). The scaled
-condition number of O is ≈ 1000 at steady state for a new contact and 3–5 at 50 ms into a
-start-up at every D̄.
+At 20 A on the paper's drive the bound from 2 s of steady running is wider by more than an
+order of magnitude than from a 2-s start-up, and it narrows as the contact wears; the
+scaled condition number of O is large (> 300) at steady state for a new contact and below
+10 shortly into a start-up at every D̄.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -43,7 +47,7 @@ from .. import model
 from .._choices import OBSERVABILITY_MODES
 from ..estimation.sensors import DEFAULT_SENSORS, EncoderSpec
 from ..inputs import check_current
-from ..params import PAPER, DriveParams, check_positive
+from ..params import PAPER, DriveParams, InputError, check_positive
 from .system import check_dbar, operating_point
 
 __all__ = [
@@ -184,7 +188,7 @@ def observability_vs_dbar(
         seconds after switching I on from rest (default 50 ms, near the slip peak).
     """
     if mode not in OBSERVABILITY_MODES:
-        raise ValueError(f"mode must be one of {OBSERVABILITY_MODES}, got {mode!r}")
+        raise InputError(f"mode must be one of {OBSERVABILITY_MODES}, got {mode!r}")
     i = check_current("current", current)
     out = []
     for x in np.atleast_1d(np.asarray(dbars, dtype=float)):
@@ -280,7 +284,7 @@ def observability_gramian(
     sigma = _sigma(sensors)
     n = int(round(window * rate))
     if n < 3:
-        raise ValueError(f"window·rate must give ≥ 3 samples, got {n}")
+        raise InputError(f"window·rate must give ≥ 3 samples, got {n}")
     x0 = np.asarray(initial_state, dtype=float)
     f, jac = model.make_rhs(params, i, 0.0, 0.0)
 
@@ -330,7 +334,7 @@ def crb_vs_dbar(
 ) -> Array:
     """Cramér–Rao σ(D̄) [–] (speeds unknown too) along the wear path, shape (n,)."""
     if mode not in OBSERVABILITY_MODES:
-        raise ValueError(f"mode must be one of {OBSERVABILITY_MODES}, got {mode!r}")
+        raise InputError(f"mode must be one of {OBSERVABILITY_MODES}, got {mode!r}")
     fn = steady_gramian if mode == "steady" else startup_gramian
     return np.array(
         [fn(current, float(x), params, window=window).sigma_dbar for x in np.atleast_1d(dbars)]

@@ -18,7 +18,7 @@ import control as ct
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..params import PAPER, DriveParams, check_positive
+from ..params import PAPER, DriveParams, InputError, check_positive
 from .system import (
     INPUT_NAME,
     MECH_OUTPUT_NAMES,
@@ -64,7 +64,7 @@ def frequency_responses(
     ``control.bode_plot(responses, label=[...])``. Frequencies [rad/s].
     """
     if output not in MECH_OUTPUT_NAMES:
-        raise ValueError(f"output must be one of {MECH_OUTPUT_NAMES}, got {output!r}")
+        raise InputError(f"output must be one of {MECH_OUTPUT_NAMES}, got {output!r}")
     w = default_frequencies() if omega is None else np.asarray(omega, dtype=float)
     out = []
     for x in np.atleast_1d(np.asarray(dbars, dtype=float)):
@@ -122,7 +122,7 @@ def channel_summary(
     from scipy.optimize import brentq
 
     if output not in MECH_OUTPUT_NAMES:
-        raise ValueError(f"output must be one of {MECH_OUTPUT_NAMES}, got {output!r}")
+        raise InputError(f"output must be one of {MECH_OUTPUT_NAMES}, got {output!r}")
     plant = linearize_at(current, dbar, params, mechanical_only=True)
     g = plant[output, INPUT_NAME]
     dc = float(np.real(g.dcgain()))
@@ -220,7 +220,7 @@ def compare_small_steps(
     """
     s = np.atleast_1d(np.asarray(steps, dtype=float))
     if s.size < 2 or np.any(s <= 0) or np.any(~np.isfinite(s)):
-        raise ValueError(f"steps must be ≥ 2 finite currents > 0 A, got {steps!r}")
+        raise InputError(f"steps must be ≥ 2 finite currents > 0 A, got {steps!r}")
     check_positive("t_end", t_end)
     op = operating_point(current, dbar, params)
     sys = drive_system(params)

@@ -19,8 +19,9 @@ Sign of the wear mode. On the quasi-steady manifold ``Δv* = Km·I·r1·B2 / (B1
 with ``S = B1·r2² + B2·r1²``, so ``Ḋ* = c·α·Δv*²`` falls with α for ``α > B1·B2/S ≈
 0.014 N·s/m``. Wear lowers α (``dα/dD = −m``), so ``∂Ḋ*/∂D > 0``: the wear pole is real
 and **positive** (self-accelerating: less α → more slip → more wear) on the whole range
-D̄ ∈ [0, 0.99] of the paper's drive. At 20 A it grows from ≈ 4.6e-7 1/s (D̄ = 0, time
-constant ≈ 600 h) to ≈ 4.3e-5 1/s at D̄ = 0.9.
+D̄ ∈ [0, 0.99] of the paper's drive. At 20 A it grows about a hundredfold from D̄ = 0 to
+D̄ = 0.9: the doubling time of a small D perturbation falls from hundreds of hours to a
+few.
 
 python-control traps handled here (measured with control 0.10.2):
 
@@ -34,9 +35,8 @@ python-control traps handled here (measured with control 0.10.2):
   counts the unused outputs. We therefore solve on the mechanical subsystem (its plain
   equilibrium, no indices) with D as a parameter.
 * ``linearize`` uses one-sided differences with one absolute step ``eps`` (default 1e-6)
-  for every state. Its O(eps) error corrupts the tiny wear pole (2.6e-5 relative at the
-  default step, 26 % at 1e-2); :func:`linearize_at` cancels it by Richardson extrapolation
-  of two calls (exact here, see its docstring).
+  for every state. Its O(eps) error corrupts the tiny wear pole; :func:`linearize_at`
+  cancels it by Richardson extrapolation of two calls (exact here, see its docstring).
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import model
 from ..inputs import check_current
 from ..model import quasi_steady_wear_rate
-from ..params import PAPER, DriveParams, check_positive
+from ..params import PAPER, DriveParams, InputError, check_positive
 
 __all__ = [
     "INPUT_NAME",
@@ -92,9 +92,9 @@ def check_dbar(name: str, value: float, upper: float = 0.999) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in [0, {upper}], got {value!r}") from None
+        raise InputError(f"{name} must be a number in [0, {upper}], got {value!r}") from None
     if not (math.isfinite(v) and 0.0 <= v <= upper):
-        raise ValueError(
+        raise InputError(
             f"{name} must be in [0, {upper}] (D̄ = 1 is total failure, α = 0), got {value!r}"
         )
     return v
@@ -311,7 +311,7 @@ def linearize_at(
         python-control differences one-sidedly, with an error ``eps·f''/2`` that is
         exactly linear in eps here (the model is at most quadratic in each state, eqs.
         4, 5, 14 with the linear law 15), so the combination is exact up to rounding:
-        poles agree with :func:`fdlab.model.jacobian` to ~1e-10. A single call with
+        poles agree with :func:`fdlab.model.jacobian` to ~1e-9 relative. A single call with
         python-control's default ``eps=1e-6`` is off by 2.6e-5 (relative) on the wear
         pole at (20 A, D̄ = 0.5), and with ``eps=1e-2`` by 26 %: the wear pole is a small
         difference of the ``∂Ḋ/∂ω`` entries, whose one-sided error is ``eps·r2/(2·Δv)``.
@@ -416,7 +416,7 @@ class PoleMigration:
 def _split_poles(poles: Array) -> tuple[Array, float]:
     poles = np.asarray(poles)
     if np.max(np.abs(poles.imag)) > 1e-9 * np.max(np.abs(poles)):
-        raise ValueError(f"expected real poles, got {poles}")
+        raise InputError(f"expected real poles, got {poles}")
     re = np.sort(poles.real)
     # wear pole: smallest in magnitude (|λ_wear| ≪ |λ_mech|)
     k = int(np.argmin(np.abs(re)))

@@ -25,6 +25,7 @@ from .report import (
     MC_RUNS,
     write_report,
     monte_carlo_figure,
+    check_out_dir,
     reproduce,
 )
 
@@ -48,6 +49,7 @@ __all__ = [
     "MC_RUNS",
     "write_report",
     "monte_carlo_figure",
+    "check_out_dir",
     "reproduce",
     "claims",
     "montecarlo",

@@ -231,6 +231,7 @@ def figure_numbers(quick: bool = False) -> tuple[dict[str, Any], dict[str, Any]]
     numbers["fig09"] = {
         "eta_steady_new": _steady_efficiency(PAPER.alpha0),
         "eta_at_1s": float(np.interp(1.0, s10["t"], s10["efficiency"])),
+        "eta_at_failure": float(step.signals()["efficiency"][-1]),
         "eta_at_290h": float(eta_near[0]) if eta_near.size else None,
         "eta_at_310h": float(eta_near[-1]) if eta_near.size else None,
     }

@@ -9,13 +9,15 @@ Monte Carlo figures of :mod:`fdlab.paper.montecarlo`, saves ``fig05.png`` …
 from __future__ import annotations
 
 import json
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
+from ..params import InputError
 from .claims import CLAIMS, HOUR, figure_numbers
 
-__all__ = ["MC_RUNS", "write_report", "monte_carlo_figure", "reproduce"]
+__all__ = ["MC_RUNS", "write_report", "monte_carlo_figure", "check_out_dir", "reproduce"]
 
 
 def _lookup(numbers: dict[str, Any], key: str) -> Any:
@@ -33,6 +35,18 @@ def _fmt(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:.4g}"
     return str(value)
+
+
+def _fig10_note(numbers: dict[str, Any]) -> str:
+    claim = next(c for c in CLAIMS if c.key == "fig10.failure_time_h")
+    value = _lookup(numbers, claim.key)
+    if claim.target is None or claim.rel_tol is None or not isinstance(value, float):
+        return "- Fig. 10: no failure time."
+    return (
+        f"- Fig. 10: fdlab gives {_fmt(value)} h against the paper's {claim.target:g} h, "
+        f"{100 * (value / claim.target - 1):+.2f} % from it; the check's tolerance is "
+        f"{100 * claim.rel_tol:g} %, about the reading accuracy of the published figure."
+    )
 
 
 def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
@@ -63,17 +77,19 @@ def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
         f"({_fmt(_lookup(numbers, 'fig06.peak_loss_W'))} W): small α transmits little force, "
         "large α locks the surfaces.",
         f"- Fig. 9: in the smooth stage of a new drive η = "
-        f"{_fmt(_lookup(numbers, 'fig09.eta_steady_new'))}; near failure η falls to "
-        f"{_fmt(_lookup(numbers, 'fig09.eta_at_310h'))} at 310 h.",
+        f"{_fmt(_lookup(numbers, 'fig09.eta_steady_new'))}; near failure it falls to "
+        f"{_fmt(_lookup(numbers, 'fig09.eta_at_290h'))} at 290 h and "
+        f"{_fmt(_lookup(numbers, 'fig09.eta_at_failure'))} at the failure instant "
+        f"({_fmt(_lookup(numbers, 'fig08.failure_time_h'))} h, D̄ = 0.99). After failure α "
+        "decays to 0 within seconds (α̇ = −m·c·α·Δv²) and the wheel coasts to rest, so η → 0; "
+        "the run to 310 h resolves it only to the solver's tolerance on ω2.",
         f"- Fig. 11: fdlab's α stays ≥ 0 (minimum {_fmt(f11.get('alpha_min'))} N·s/m over "
         "0–140 h). "
         "The paper's axis dips below zero: in the exact model α → 0⁺ (Ḋ = c·α·Δv² vanishes "
         "with α), so a negative α is a numerical artifact of the paper's solver overshooting "
         "Dmax; fdlab clips D to [0, Dmax] before evaluating α, which keeps α ≥ 0 and Ḋ ≥ 0 by "
         "construction.",
-        f"- Fig. 10: fdlab gives {_fmt(_lookup(numbers, 'fig10.failure_time_h'))} h against "
-        "the paper's 96.7 h; the difference (≈ 0.2%) is within the reading accuracy of the "
-        "published figure and the 1% floor.",
+        _fig10_note(numbers),
     ]
     for fig in ("fig12", "fig13"):
         stats = numbers.get(fig, {}).get("failure_time_h")
@@ -126,6 +142,40 @@ def monte_carlo_figure(
     return numbers, fan_figure(result, title=f"{label}, {runs} runs")
 
 
+def check_out_dir(out_dir: str | Path, name: str = "out_dir") -> Path:
+    """Create ``out_dir`` if needed and check that a file can be written in it.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The output folder.
+    name : str
+        How the message names it (``"--out"`` on the command line).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+
+    Raises
+    ------
+    InputError
+        The folder cannot be created or written (e.g. its parent is a file, or no write
+        permission): one line naming ``name``, the folder and the system's reason.
+    """
+    path = Path(out_dir)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".fdlab-write-test-"):
+            pass
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise InputError(
+            f"{name} must be a folder fdlab can write to, got {str(out_dir)!r} ({reason})"
+        ) from None
+    return path
+
+
 def reproduce(
     out_dir: str | Path = "fdlab-results",
     *,
@@ -141,8 +191,7 @@ def reproduce(
     """
     from ..plots import paper as paper_plots
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_out_dir(out_dir)
     wall0 = time.perf_counter()
     numbers, data = figure_numbers(quick=quick)
     files = []
