@@ -14,8 +14,9 @@ which the README quotes its figures:
   (interpreter start included);
 * the largest correction ``simulate`` made to the solver's raw D
   (``SolverStats.max_clip_correction``), until failure and past it;
-* Fig. 6's α at the peak contact loss and that peak, and the quasi-steady life of a new
-  contact beside the full model's.
+* Fig. 6's α at the peak contact loss and that peak, and its matched-load estimate;
+* how Fig. 10's wear splits between the sharp stages and the smooth ones, and the
+  quasi-steady life of a new contact beside the full model's.
 
 The tests pin the same figures at the README's precision (``tests/quoted.py`` reads this
 file); wall times are recorded with the machine's load average and asserted nowhere.
@@ -96,6 +97,13 @@ def main() -> None:
     figures["process"] = process_wall(repeats=5)
     alpha, peak = paper.alpha_at_peak_loss()
     figures["fig06"] = {"alpha_at_peak_loss": alpha, "peak_loss_W": peak, "paper_alpha": 5.25}
+    budget = analysis.wear_budget(simulate(inputs.FIG10))
+    figures["wear_budget_fig10"] = {
+        "sharp_fraction": budget.sharp_fraction,
+        "sharp_time_fraction": budget.sharp_time_fraction,
+        "window_s": budget.window,
+    }
+    figures["matched_load_alpha"] = analysis.matched_load_alpha(PAPER)
     figures["quasi_steady"] = {
         "life_new_h": analysis.quasi_steady_life() / HOUR,
         "step_life_h": figures["fig08"]["failure_time_h"],

@@ -10,6 +10,11 @@ smooth stages of a duty cycle (:func:`wear_budget`), the two time scales themsel
 here (the figures are in :mod:`fdlab.plots.analysis`).
 
 SI inside: time [s], speeds [rad/s] or [m/s], power [W], energy [J]; ``*_h`` is hours.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -48,7 +53,22 @@ class EnergyBalance:
     """Energy flows of a trajectory (Table 2 integrated over time) [J].
 
     ``electric_in = kinetic_gain + damping_motor + damping_wheel + contact``, up to
-    ``residual`` (quadrature and solver error); ``relative_residual = residual/electric_in``.
+    ``residual`` (quadrature and solver error).
+
+    Attributes
+    ----------
+    electric_in : float
+        ∫Pmotor dt [J].
+    kinetic_gain : float
+        Gain of kinetic energy of roller and wheel [J].
+    damping_motor, damping_wheel : float
+        ∫PB1 dt and ∫PB2 dt [J].
+    contact : float
+        Contact energy Ec = ΔD/c [J] (eq. 13).
+    residual : float
+        What the other terms leave of ``electric_in`` [J].
+    relative_residual : float
+        ``residual/electric_in`` [–].
     """
 
     electric_in: float
@@ -60,6 +80,7 @@ class EnergyBalance:
     relative_residual: float
 
     def as_dict(self) -> dict[str, float]:
+        """Return every field, for JSON output."""
         return dict(self.__dict__)
 
 
@@ -70,6 +91,15 @@ def energy_balance(result: SimulationResult) -> EnergyBalance:
     contact energy Ec is read from the deterioration state (``Ec = ΔD/c``, eq. 13), the
     others by trapezoidal quadrature on the saved grid, so the residual measures both the
     solver and the quadrature: use a fine ``t_eval`` (e.g. :func:`fdlab.paper.sharp_stage`).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The trajectory.
+
+    Returns
+    -------
+    EnergyBalance
     """
     s = result.signals()
     t = result.t
@@ -87,6 +117,18 @@ def peak_loss_curve(alphas: ArrayLike, *, n_points: int = 2001) -> Array:
     """Peak contact loss ``max Pc(t)`` [W] of a 20 A start-up for each frozen α [N·s/m].
 
     One :func:`fdlab.paper.peak_contact_loss` per α (Fig. 6 generalised to a curve).
+
+    Parameters
+    ----------
+    alphas : array_like
+        Frozen contact coefficients [N·s/m].
+    n_points : int
+        Points of each 5-s start-up's save grid.
+
+    Returns
+    -------
+    ndarray
+        Peak Pc per α [W].
     """
     from .paper.claims import peak_contact_loss
 
@@ -102,6 +144,22 @@ def matched_load_alpha(params: DriveParams = PAPER) -> float:
     and the contact would dissipate ``Pc = α·r1²·(Km·I)²/(B1 + α·r1²)²``: largest when the
     contact's damping ``α·r1²`` equals the motor's own ``B1`` (maximum power transfer, like a
     matched resistor). The wheel picks up speed during the start-up and lowers the optimum.
+
+    Parameters
+    ----------
+    params : DriveParams
+        Table 3.
+
+    Returns
+    -------
+    float
+        ``B1/r1²`` [N·s/m].
+
+    Examples
+    --------
+    >>> from fdlab.params import PAPER
+    >>> round(matched_load_alpha(PAPER), 2)
+    6.41
     """
     return params.B1 / params.r1**2
 
@@ -125,6 +183,27 @@ def quasi_steady_life(
     from D = 0 ignores the
     sharp stage: the start-up deposits several units of D in its first second (Fig. 7), so
     pass the deposit of a :func:`fdlab.paper.sharp_stage` run as ``initial_deterioration``.
+
+    Parameters
+    ----------
+    current : float
+        Constant motor current [A], ≥ 0 (0: an infinite life).
+    params : DriveParams
+        Table 3 and the wear law.
+    initial_deterioration : float
+        D at the start [–], in ``[0, Dmax]``.
+    threshold : float
+        D̄ at failure [–], in (0, 1).
+
+    Returns
+    -------
+    float
+        Time to failure [s].
+
+    Examples
+    --------
+    >>> round(quasi_steady_life(20.0) / 3600, 1)  # a new drive, the start-up ignored
+    303.8
     """
     i = check_current("current", current)
     if i == 0.0:
@@ -154,6 +233,26 @@ def quasi_steady_trajectory(
 
     The inverse of :func:`quasi_steady_life`: ``t(D)`` by quadrature on ``n_points`` values
     of D (piecewise ``quad`` between consecutive points, so each is accurate).
+
+    Parameters
+    ----------
+    current : float
+        Constant motor current [A], > 0.
+    params : DriveParams
+        Table 3 and the wear law.
+    initial_deterioration : float
+        D at the start [–].
+    threshold : float
+        D̄ at the end [–], in (0, 1).
+    n_points : int
+        Number of values of D, from the start to failure.
+
+    Returns
+    -------
+    t : ndarray
+        Time since the start [s].
+    deterioration : ndarray
+        D [–].
     """
     t_f = quasi_steady_life(
         current, params, initial_deterioration=initial_deterioration, threshold=threshold
@@ -178,8 +277,26 @@ def single_call_failure_time(
 
     An adaptive implicit method takes steps of hours in the smooth stage and steps straight
     over short off phases it never samples, so a square duty cycle looks like a single step
-    (≈ 300 h instead of ≈ 96.5 h). Compare with :func:`fdlab.simulate`, which
-    restarts the solver at every breakpoint. Returns the failure time, or None.
+    (about the step's life). Compare with :func:`fdlab.simulate`, which restarts the
+    solver at every breakpoint.
+
+    Parameters
+    ----------
+    schedule : Schedule
+        The current.
+    params : DriveParams
+        Table 3 and the wear law.
+    t_end : float
+        Horizon of the single call [s].
+    threshold : float
+        D̄ at failure [–].
+    method : {"LSODA", "BDF", "Radau"}
+        The ``solve_ivp`` method.
+
+    Returns
+    -------
+    float or None
+        The failure time [s], or None if not reached by ``t_end``.
     """
     threshold = check_threshold(threshold)
     d_fail = threshold * params.d_max
@@ -206,8 +323,19 @@ def single_call_failure_time(
 class WearBudget:
     """How a duty cycle's deterioration splits between sharp and smooth stages.
 
-    ``sharp`` is the D gained in the first ``window`` seconds after each switch of the
-    current plus the whole of each off phase; ``smooth`` the rest (units of D).
+    Attributes
+    ----------
+    window : float
+        How long after a switch counts as sharp [s].
+    n_switches : int
+        Switches of the current (the start included).
+    sharp : float
+        D gained in the first ``window`` seconds after each switch, plus the whole of
+        each off phase [–].
+    smooth : float
+        The rest of the D gained [–].
+    sharp_time_fraction : float
+        Share of the time spent in sharp stages [–].
     """
 
     window: float
@@ -223,6 +351,7 @@ class WearBudget:
         return self.sharp / total if total > 0 else math.nan
 
     def as_dict(self) -> dict[str, float]:
+        """Return every field and :attr:`sharp_fraction`, for JSON output."""
         out = dict(self.__dict__)
         out["sharp_fraction"] = self.sharp_fraction
         return out
@@ -232,8 +361,18 @@ def wear_budget(result: SimulationResult, window: float = 5.0) -> WearBudget:
     """Split ``result``'s deterioration into sharp-stage and smooth-stage shares.
 
     The sharp stage after a switch of the current lasts about a second (the slowest
-    mechanical mode, ~0.45 s, see :func:`time_scales`); ``window`` [s] is how long after
-    each switch counts as sharp. D is read by interpolation on the saved grid.
+    mechanical mode, see :func:`time_scales`). D is read by interpolation on the saved grid.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The trajectory.
+    window : float
+        How long after each switch counts as sharp [s].
+
+    Returns
+    -------
+    WearBudget
     """
     window = check_positive("window", window)
     t = result.t
@@ -256,7 +395,17 @@ def wear_budget(result: SimulationResult, window: float = 5.0) -> WearBudget:
 
 @dataclass(frozen=True)
 class TimeScales:
-    """The fast (mechanical) and slow (deterioration) time scales at an operating point [s]."""
+    """The fast (mechanical) and slow (deterioration) time scales at an operating point.
+
+    Attributes
+    ----------
+    mechanical : (float, float)
+        Time constants of the roller and the wheel modes [s].
+    deterioration : float
+        ``Dmax/Ḋ`` on the slow manifold [s].
+    quasi_steady_slip : float
+        Δv* at the point [m/s].
+    """
 
     mechanical: tuple[float, float]
     deterioration: float
@@ -268,6 +417,7 @@ class TimeScales:
         return self.deterioration / min(self.mechanical)
 
     def as_dict(self) -> dict[str, float]:
+        """Return the time scales and their ratio, for JSON output."""
         return {
             "tau_fast_s": self.mechanical[0],
             "tau_slow_mech_s": self.mechanical[1],
@@ -285,6 +435,19 @@ def time_scales(
     The mechanical ones are ``−1/λ`` of the eigenvalues of the 2×2 speed block of
     :func:`fdlab.model.jacobian`; the deterioration time scale is ``Dmax/Ḋ`` on the slow
     manifold (how long the present rate would take to use up the whole contact).
+
+    Parameters
+    ----------
+    current : float
+        Motor current [A].
+    deterioration : float
+        D [–].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    TimeScales
     """
     i = check_current("current", current)
     a = float(params.alpha(deterioration))

@@ -43,7 +43,13 @@ class OneLineErrorParser(argparse.ArgumentParser):
     """An ``ArgumentParser`` whose errors are one line on stderr (no usage block), exit 2."""
 
     def error(self, message: str) -> NoReturn:
-        """Print ``message`` on one line and exit with code 2."""
+        """Print ``message`` on one line and exit with code 2.
+
+        Parameters
+        ----------
+        message : str
+            What argparse rejected.
+        """
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 

@@ -16,6 +16,12 @@ its seeded realisations (:class:`fdlab.reliability.RandomSquare`). Every
 ``cycles(k0, k1, rng=None, units=None)`` has the same signature; randomness comes from
 the ``rng`` argument or, for a realisation, from its own seed. :func:`usage` builds one
 by name and :func:`as_cycle_source` reads a hard :func:`square` or :func:`step` as one.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016 (the inputs of Figs. 5–13, the random usage of
+Section 2.4).
 """
 
 from __future__ import annotations
@@ -51,7 +57,20 @@ Array = NDArray[np.float64]
 
 
 def check_current(name: str, value: float) -> float:
-    """Return ``value`` if it is a finite current ≥ 0 [A], else raise ValueError."""
+    """Return ``value`` as a float if it is a finite current ≥ 0, else raise InputError.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : float
+        The current [A].
+
+    Returns
+    -------
+    float
+        ``value``.
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -69,15 +88,33 @@ class Schedule(Protocol):
     """What the simulator needs from a current schedule."""
 
     def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
-        """Motor current I(t) [A], right-continuous at breakpoints."""
+        """Motor current I(t) [A], right-continuous at breakpoints.
+
+        Parameters
+        ----------
+        t : array_like
+            Time [s].
+        """
         ...
 
     def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
-        """Sorted instants strictly inside ``(t_start, t_stop)`` where I or dI/dt jumps [s]."""
+        """Sorted instants strictly inside ``(t_start, t_stop)`` where I or dI/dt jumps [s].
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The window [s].
+        """
         ...
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
-        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no breakpoint inside."""
+        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no breakpoint inside.
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The piece [s].
+        """
         ...
 
 
@@ -150,7 +187,13 @@ class PiecewiseSchedule:
         return np.mod(t, self.period)
 
     def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
-        """Motor current I(t) [A]; zero before t = 0."""
+        """Motor current I(t) [A]; zero before t = 0.
+
+        Parameters
+        ----------
+        t : array_like
+            Time [s].
+        """
         t_arr = np.asarray(t, dtype=float)
         tau = self._phase(np.maximum(t_arr, 0.0))
         knots_t, knots_v = self._knots()
@@ -163,7 +206,13 @@ class PiecewiseSchedule:
         return float(out) if out.ndim == 0 else out
 
     def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
-        """Knot instants strictly inside ``(t_start, t_stop)``, every period [s]."""
+        """Knot instants strictly inside ``(t_start, t_stop)``, every period [s].
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The window [s].
+        """
         knots_t, _ = self._knots()
         if self.period is None:
             bp = knots_t
@@ -175,7 +224,13 @@ class PiecewiseSchedule:
         return np.unique(bp[(bp > t_start) & (bp < t_stop)])
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
-        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no knot inside."""
+        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no knot inside.
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The piece [s].
+        """
         # Evaluate strictly inside the piece: at the breakpoint itself, round-off in
         # ``t mod period`` can put t_start on the wrong side of a switch.
         width = t_stop - t_start
@@ -193,7 +248,25 @@ class PiecewiseSchedule:
 
 
 def step(amplitude: float, t_on: float = 0.0) -> PiecewiseSchedule:
-    """Step the current to ``amplitude`` [A] at ``t_on`` [s] (Figs. 5–9: 20 A at 0 s)."""
+    """Step the current to ``amplitude`` at ``t_on`` (Figs. 5–9: 20 A at 0 s).
+
+    Parameters
+    ----------
+    amplitude : float
+        Current after the step [A], ≥ 0.
+    t_on : float
+        Instant of the step [s], ≥ 0 (zero current before it).
+
+    Returns
+    -------
+    PiecewiseSchedule
+
+    Examples
+    --------
+    >>> s = step(20.0, t_on=2.0)
+    >>> s.current([1.0, 2.0]).tolist(), s.breakpoints(0.0, 10.0).tolist()
+    ([0.0, 20.0], [2.0])
+    """
     amplitude = check_current("amplitude", amplitude)
     if t_on == 0.0:
         return PiecewiseSchedule(np.array([0.0]), np.array([amplitude]))
@@ -215,6 +288,17 @@ def square(
     ramp_time : float
         Optional soft start/stop: the current ramps linearly over ``ramp_time`` [s] at
         each switch (0 = hard square wave). Must not exceed ``t_high`` or ``t_low``.
+
+    Returns
+    -------
+    PiecewiseSchedule
+        Periodic, with period ``t_high + t_low``.
+
+    Examples
+    --------
+    >>> sq = square(20.0, 100.0, 10.0)
+    >>> sq.current([0.0, 99.0, 100.0, 110.0]).tolist()
+    [20.0, 20.0, 0.0, 20.0]
     """
     amplitude = check_current("amplitude", amplitude)
     t_high = check_positive("t_high", t_high)
@@ -237,7 +321,21 @@ def square(
 
 
 def ramp(amplitude: float, t_rise: float, t_start: float = 0.0) -> PiecewiseSchedule:
-    """Zero until ``t_start``, then a linear rise to ``amplitude`` over ``t_rise``, then hold."""
+    """Zero until ``t_start``, then a linear rise to ``amplitude`` over ``t_rise``, then hold.
+
+    Parameters
+    ----------
+    amplitude : float
+        Final current [A], ≥ 0.
+    t_rise : float
+        Duration of the rise [s], > 0.
+    t_start : float
+        Start of the rise [s], ≥ 0.
+
+    Returns
+    -------
+    PiecewiseSchedule
+    """
     amplitude = check_current("amplitude", amplitude)
     t_rise = check_positive("t_rise", t_rise)
     if t_start == 0.0:
@@ -254,7 +352,23 @@ def from_arrays(
     interpolation: Interpolation = "previous",
     period: float | None = None,
 ) -> PiecewiseSchedule:
-    """Build a schedule from arrays of knot times [s] and currents [A] (PiecewiseSchedule)."""
+    """Build a schedule from arrays of knot times and currents.
+
+    Parameters
+    ----------
+    times : array_like
+        Knot instants [s], strictly increasing from 0.
+    values : array_like
+        Current at each knot [A], ≥ 0.
+    interpolation : {"previous", "linear"}
+        Held or interpolated between knots (see :class:`PiecewiseSchedule`).
+    period : float, optional
+        Repeat the pattern every ``period`` [s].
+
+    Returns
+    -------
+    PiecewiseSchedule
+    """
     return PiecewiseSchedule(
         np.asarray(times, dtype=float), np.asarray(values, dtype=float), interpolation, period
     )
@@ -297,6 +411,15 @@ class CycleSource(Protocol):
 
         Shape ``(k1 - k0,)``, or ``(units, k1 - k0)`` with ``units`` (independent draws
         per row where the usage is random). Random usages draw from ``rng``.
+
+        Parameters
+        ----------
+        k0, k1 : int
+            First and one-past-last cycle index, ``0 <= k0 <= k1``.
+        rng : numpy.random.Generator, optional
+            Where a random usage draws from (required for one).
+        units : int, optional
+            Number of rows (units), each its own draw.
         """
         ...
 
@@ -346,21 +469,49 @@ class DutyCycle:
         rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
         units: int | None = None,
     ) -> tuple[Array, Array]:
-        """``(th, tl)`` [s] of cycles ``k0 .. k1-1``: all equal (``rng`` is not used)."""
+        """``(th, tl)`` [s] of cycles ``k0 .. k1-1``: all equal (``rng`` is not used).
+
+        Parameters
+        ----------
+        k0, k1 : int
+            First and one-past-last cycle index, ``0 <= k0 <= k1``.
+        rng : numpy.random.Generator, optional
+            Not used (the :class:`CycleSource` signature).
+        units : int, optional
+            Number of rows (units).
+        """
         _check_cycle_range(k0, k1)
         shape = (k1 - k0,) if units is None else (int(units), k1 - k0)
         return np.full(shape, self.t_high), np.full(shape, self.t_low)
 
     def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
-        """Motor current I(t) [A]."""
+        """Motor current I(t) [A].
+
+        Parameters
+        ----------
+        t : array_like
+            Time [s].
+        """
         return self.schedule.current(t)
 
     def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
-        """Switch instants strictly inside ``(t_start, t_stop)`` [s]."""
+        """Switch instants strictly inside ``(t_start, t_stop)`` [s].
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The window [s].
+        """
         return self.schedule.breakpoints(t_start, t_stop)
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
-        """``(I [A], dI/dt [A/s])`` on a piece with no switch inside."""
+        """``(I [A], dI/dt [A/s])`` on a piece with no switch inside.
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The piece [s].
+        """
         return self.schedule.piece(t_start, t_stop)
 
     @property
@@ -406,7 +557,17 @@ class ExponentialSquare:
     def cycles(
         self, k0: int, k1: int, rng: np.random.Generator | None = None, units: int | None = None
     ) -> tuple[Array, Array]:
-        """Fresh exponential ``(th, tl)`` [s] for ``k1 - k0`` cycles (``units`` rows)."""
+        """Fresh exponential ``(th, tl)`` [s] for ``k1 - k0`` cycles (``units`` rows).
+
+        Parameters
+        ----------
+        k0, k1 : int
+            First and one-past-last cycle index, ``0 <= k0 <= k1``.
+        rng : numpy.random.Generator
+            Where the durations are drawn from (required).
+        units : int, optional
+            Number of rows (units), each its own draw.
+        """
         _check_cycle_range(k0, k1)
         if rng is None:
             raise InputError("rng is required to draw cycles of a random usage")
@@ -429,6 +590,7 @@ def usage(
     Parameters
     ----------
     kind : {"square", "step", "stochastic"}
+        Which usage.
     amplitude : float
         Current while on [A].
     t_high, t_low : float
@@ -442,11 +604,25 @@ def usage(
 
 
 def as_cycle_source(schedule: object) -> CycleSource | None:
-    """``schedule`` as a :class:`CycleSource`, or None if it is not an on/off current.
+    """Read ``schedule`` as a :class:`CycleSource`, or None if it is not an on/off current.
 
     A cycle source is returned as is; a :class:`PiecewiseSchedule` that holds one
     current (a :func:`step` at t = 0) or switches between a current and 0 (a hard
     :func:`square`) becomes the equivalent :class:`DutyCycle`.
+
+    Parameters
+    ----------
+    schedule : object
+        A schedule or a cycle source.
+
+    Returns
+    -------
+    CycleSource or None
+
+    Examples
+    --------
+    >>> as_cycle_source(square(20.0, 10000.0, 10.0)) == FIG10
+    True
     """
     if isinstance(schedule, CycleSource):
         return schedule

@@ -5,7 +5,12 @@ input ``u = I`` [A] (eqs. 31–33). All functions are vectorised: pass floats or
 of equal shape (e.g. the columns of a simulation result).
 
 The deterioration is clipped to ``[0, Dmax]`` before α is evaluated, so ``α ≥ 0`` and
-``Ḋ ≥ 0`` hold by construction.
+``Ḋ = c·α·Δv² ≥ 0`` hold by construction, whatever state a solver hands in.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -48,77 +53,263 @@ Array = NDArray[np.float64]
 
 
 def slip_speed(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
-    """Slip speed ``Δv = v1 − v2 = r1·ω1 − r2·ω2`` [m/s] (eq. 1)."""
+    """Slip speed ``Δv = v1 − v2 = r1·ω1 − r2·ω2`` [m/s] (eq. 1).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        Δv [m/s].
+    """
     return params.r1 * np.asarray(omega_motor) - params.r2 * np.asarray(omega_wheel)
 
 
 def contact_alpha(deterioration: ArrayLike, params: DriveParams) -> Array:
-    """Contact coefficient ``α(D)`` [N·s/m] (eq. 15), D clipped to ``[0, Dmax]``."""
+    """Contact coefficient ``α(D)`` [N·s/m] (eq. 15), D clipped to ``[0, Dmax]``.
+
+    Parameters
+    ----------
+    deterioration : array_like
+        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        α [N·s/m], ≥ 0.
+    """
     return np.asarray(params.alpha(deterioration), dtype=float)
 
 
 def contact_force(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
-    """Contact force ``Fc = α·Δv`` [N] (eq. 1)."""
+    """Contact force ``Fc = α·Δv`` [N] (eq. 1).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    deterioration : array_like
+        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        Fc [N].
+    """
     return contact_alpha(deterioration, params) * slip_speed(omega_motor, omega_wheel, params)
 
 
 def torque_load(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
-    """Load torque seen by the motor ``TL = Fc·r1`` [N·m] (eq. 2)."""
+    """Load torque seen by the motor ``TL = Fc·r1`` [N·m] (eq. 2).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    deterioration : array_like
+        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        TL [N·m].
+    """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r1
 
 
 def torque_load_wheel(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
-    """Source torque seen by the wheel ``TL* = Fc·r2`` [N·m] (eq. 3)."""
+    """Source torque seen by the wheel ``TL* = Fc·r2`` [N·m] (eq. 3).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    deterioration : array_like
+        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        TL* [N·m].
+    """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r2
 
 
 def power_motor(current: ArrayLike, omega_motor: ArrayLike, params: DriveParams) -> Array:
-    """Electric power converted by the motor ``Pmotor = Km·I·ω1`` [W] (Table 2)."""
+    """Electric power converted by the motor ``Pmotor = Km·I·ω1`` [W] (Table 2).
+
+    Parameters
+    ----------
+    current : array_like
+        Motor current I [A].
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        Pmotor [W].
+    """
     return params.Km * np.asarray(current) * np.asarray(omega_motor)
 
 
 def power_load(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
-    """Power transferred to the load ``PL = TL·ω1`` [W] (Table 2, eq. 6)."""
+    """Power transferred to the load ``PL = TL·ω1`` [W] (Table 2, eq. 6).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    deterioration : array_like
+        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        PL [W].
+    """
     return torque_load(omega_motor, omega_wheel, deterioration, params) * np.asarray(omega_motor)
 
 
 def power_load_wheel(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
-    """Power received by the wheel through the contact ``PL* = TL*·ω2`` [W] (Table 2, eq. 7)."""
+    """Power received by the wheel through the contact ``PL* = TL*·ω2`` [W] (Table 2, eq. 7).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    deterioration : array_like
+        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        PL* [W].
+    """
     return torque_load_wheel(omega_motor, omega_wheel, deterioration, params) * np.asarray(
         omega_wheel
     )
 
 
 def power_damping_motor(omega_motor: ArrayLike, params: DriveParams) -> Array:
-    """Motor viscous loss ``PB1 = B1·ω1²`` [W] (Table 2)."""
+    """Motor viscous loss ``PB1 = B1·ω1²`` [W] (Table 2).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        PB1 [W].
+    """
     return params.B1 * np.asarray(omega_motor) ** 2
 
 
 def power_damping_wheel(omega_wheel: ArrayLike, params: DriveParams) -> Array:
-    """Wheel viscous loss ``PB2 = B2·ω2²`` [W] (Table 2)."""
+    """Wheel viscous loss ``PB2 = B2·ω2²`` [W] (Table 2).
+
+    Parameters
+    ----------
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        PB2 [W].
+    """
     return params.B2 * np.asarray(omega_wheel) ** 2
 
 
 def power_contact(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
-    """Power dissipated in the contact ``Pc = PL − PL* = α·Δv²`` [W] (eqs. 8–9)."""
+    """Power dissipated in the contact ``Pc = PL − PL* = α·Δv²`` [W] (eqs. 8–9).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    deterioration : array_like
+        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        Pc [W], ≥ 0.
+    """
     dv = slip_speed(omega_motor, omega_wheel, params)
     return contact_alpha(deterioration, params) * dv * dv
 
 
 def efficiency(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
-    """Transmission efficiency ``η = PL*/PL = v2/v1`` [–] (eqs. 10–11); NaN where v1 = 0."""
+    """Transmission efficiency ``η = PL*/PL = v2/v1`` [–] (eqs. 10–11); NaN where v1 = 0.
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        η [–].
+    """
     v1 = params.r1 * np.asarray(omega_motor, dtype=float)
     v2 = params.r2 * np.asarray(omega_wheel, dtype=float)
     out = np.full(np.broadcast(v1, v2).shape, np.nan)
@@ -127,7 +318,22 @@ def efficiency(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DrivePara
 
 
 def kinetic_energy(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
-    """Kinetic energy of roller and wheel ``½J1ω1² + ½J2ω2²`` [J]."""
+    """Kinetic energy of roller and wheel ``½J1ω1² + ½J2ω2²`` [J].
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray
+        Kinetic energy [J].
+    """
     w1 = np.asarray(omega_motor)
     w2 = np.asarray(omega_wheel)
     return 0.5 * params.J1 * w1 * w1 + 0.5 * params.J2 * w2 * w2
@@ -143,8 +349,21 @@ def rhs_at_alpha(
     """Eqs. 4, 5 and 14 for a given contact coefficient α, stacked on the last axis.
 
     The one place the drive's equations are written (vectorised): :func:`rhs` supplies
-    α = α(D) clipped to the physical range, the filters (:mod:`fdlab.estimation.process`) supply the
-    unclipped law or α as a state.
+    α = α(D) clipped to the physical range, the filters (:mod:`fdlab.estimation.process`)
+    supply the unclipped law or α as a state.
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    alpha : array_like
+        Contact coefficient α [N·s/m].
+    current : array_like
+        Motor current I [A].
+    params : DriveParams
+        Table 3 (the wear law is not used: α is given).
 
     Returns
     -------
@@ -175,6 +394,24 @@ def jacobian_at_alpha(
 
     ``x3`` is the third state: D with ``dalpha = dα/dD``, or α itself with ``dalpha = 1``.
     The current enters linearly (``∂f/∂I = (Km/J1, 0, 0)``, the B of eq. 32).
+
+    Parameters
+    ----------
+    omega_motor : array_like
+        Roller (motor) speed ω1 [rad/s].
+    omega_wheel : array_like
+        Wheel speed ω2 [rad/s].
+    alpha : array_like
+        Contact coefficient α [N·s/m].
+    dalpha : array_like
+        ``∂α/∂x3`` [N·s/m per unit of x3].
+    params : DriveParams
+        Table 3 (the wear law is not used: α and its slope are given).
+
+    Returns
+    -------
+    ndarray, shape ``broadcast(...) + (3, 3)``
+        Row i, column j: ``∂ẋ_i/∂x_j`` in the units of the states and of time [s].
     """
     p = params
     w1 = np.asarray(omega_motor, dtype=float)
@@ -205,11 +442,18 @@ def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
     current : array_like
         Motor current I [A], scalar or shape (n,).
     params : DriveParams
+        Table 3 and the wear law.
 
     Returns
     -------
     ndarray, shape like ``state``
         ``(ω̇1 [rad/s²], ω̇2 [rad/s²], Ḋ [1/s])``.
+
+    Examples
+    --------
+    >>> from fdlab.params import PAPER
+    >>> rhs((0.0, 0.0, 0.0), 20.0, PAPER).round(1).tolist()  # at rest: only Km·I/J1
+    [2752.0, 0.0, 0.0]
     """
     w1, w2, d = np.asarray(state, dtype=float)
     out = rhs_at_alpha(w1, w2, contact_alpha(d, params), current, params)
@@ -221,6 +465,18 @@ def jacobian(state: ArrayLike, params: DriveParams) -> Array:
 
     The current enters linearly (``∂f/∂I = (Km/J1, 0, 0)``, the B of eq. 32), so it does
     not appear. At ``D`` outside ``[0, Dmax]`` α is clipped and ``∂α/∂D`` is taken as 0.
+
+    Parameters
+    ----------
+    state : array_like, shape (3,)
+        ω1 [rad/s], ω2 [rad/s], D [–].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        ``∂ẋ_i/∂x_j``.
     """
     w1, w2, d = (float(v) for v in np.asarray(state, dtype=float))
     p = params
@@ -233,6 +489,27 @@ def steady_state(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> t
     """Quasi-steady speeds ``(ω1*, ω2*)`` [rad/s] at frozen α (ω̇1 = ω̇2 = 0 in eqs. 4–5).
 
     Closed form of the 2×2 linear system; vectorised over ``current`` and ``alpha``.
+
+    Parameters
+    ----------
+    current : array_like
+        Motor current I [A].
+    alpha : array_like
+        Contact coefficient α [N·s/m].
+    params : DriveParams
+        Table 3 (the wear law is not used: α is given).
+
+    Returns
+    -------
+    omega_motor, omega_wheel : ndarray
+        ω1*, ω2* [rad/s].
+
+    Examples
+    --------
+    >>> from fdlab.params import PAPER
+    >>> w1, w2 = steady_state(20.0, 10.0, PAPER)
+    >>> round(float(w1), 3), round(float(w2), 3)
+    (149.811, 13.464)
     """
     p = params
     i = np.asarray(current, dtype=float)
@@ -249,6 +526,20 @@ def quasi_steady_wear_rate(current: ArrayLike, alpha: ArrayLike, params: DrivePa
 
     In the smooth stage the mechanics settle in < 1 s while α changes over hours, so Ḋ
     depends on I and α alone; this is the rate that the reduced model integrates.
+
+    Parameters
+    ----------
+    current : array_like
+        Motor current I [A].
+    alpha : array_like
+        Contact coefficient α [N·s/m].
+    params : DriveParams
+        Table 3 and c (the wear law is not used: α is given).
+
+    Returns
+    -------
+    ndarray
+        Ḋ* [1/s].
     """
     a = np.asarray(alpha, dtype=float)
     w1, w2 = steady_state(current, a, params)
@@ -269,6 +560,8 @@ def signals(
         Columns ω1 [rad/s], ω2 [rad/s], D [–].
     current : array_like, shape (n,)
         I [A].
+    params : DriveParams
+        Table 3 and the wear law.
 
     Returns
     -------
@@ -312,6 +605,24 @@ def make_rhs(
 
     The current on the piece is ``I(t) = i_start + slope·(t − t_start)``. Plain float
     arithmetic: solve_ivp calls these thousands of times per life.
+
+    Parameters
+    ----------
+    params : DriveParams
+        Table 3 and the wear law.
+    i_start : float
+        Current at the start of the piece [A].
+    slope : float
+        dI/dt on the piece [A/s].
+    t_start : float
+        Start of the piece [s].
+
+    Returns
+    -------
+    f : callable
+        ``f(t, x) -> [ω̇1, ω̇2, Ḋ]`` (eqs. 4, 5, 14).
+    jac : callable
+        ``jac(t, x) -> ndarray (3, 3)``, the analytic Jacobian.
     """
     p = params
     r1, r2, J1, J2, B1, B2, Km, c = p.r1, p.r2, p.J1, p.J2, p.B1, p.B2, p.Km, p.c

@@ -1,12 +1,18 @@
 """Parameters of the roller-on-tire drive (Table 3) and the wear law α(D) (eq. 15).
 
-Everything is SI. Values are validated on construction: a bad value raises
-:class:`ValueError` naming the field, the value and the allowed range.
+Everything is SI; the deterioration D (eq. 13, ``D = c·Ec``) is dimensionless. Values are
+validated on construction: a bad value raises :class:`InputError` (a ``ValueError``)
+naming the field, the value and the allowed range.
 
 The wear law is pluggable: anything that satisfies :class:`WearLaw` (a monotone
 decreasing map from deterioration ``D`` on ``[0, d_max]`` onto contact coefficient
 ``α`` on ``[0, α(0)]``) can be passed as ``DriveParams(wear=...)``; the simulator only
 calls ``alpha``, ``dalpha_dD`` and ``d_max``.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -42,7 +48,29 @@ def _out(x: NDArray[np.float64]) -> NDArray[np.float64] | float:
 
 
 def check_positive(name: str, value: float) -> float:
-    """Return ``value`` as float if it is finite and > 0, else raise a clear ValueError."""
+    """Return ``value`` as a float if it is finite and > 0, else raise :class:`InputError`.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, for the message.
+    value : float
+        The value to check [any unit].
+
+    Returns
+    -------
+    float
+        ``value``.
+
+    Examples
+    --------
+    >>> check_positive("J1", 2)
+    2.0
+    >>> check_positive("J1", -1)
+    Traceback (most recent call last):
+    ...
+    fdlab._errors.InputError: J1 must be finite and in (0, inf), got -1
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -68,19 +96,37 @@ class WearLaw(Protocol):
 
     @property
     def d_max(self) -> float:
-        """Deterioration at which α reaches 0, i.e. total failure [J·c]."""
+        """Deterioration at which α reaches 0, i.e. total failure [–]."""
         ...
 
     def alpha(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
-        """Contact coefficient α(D) [N·s/m]."""
+        """Contact coefficient α(D) [N·s/m].
+
+        Parameters
+        ----------
+        deterioration : array_like
+            D in ``[0, d_max]`` [–].
+        """
         ...
 
     def dalpha_dD(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
-        """Slope dα/dD [N·s/m per unit of D] (≤ 0)."""
+        """Slope dα/dD [N·s/m per unit of D] (≤ 0).
+
+        Parameters
+        ----------
+        deterioration : array_like
+            D in ``[0, d_max]`` [–].
+        """
         ...
 
     def deterioration(self, alpha: ArrayLike) -> NDArray[np.float64] | float:
-        """Inverse law D(α) (eq. 23 for the linear law)."""
+        """Inverse law D(α) [–] (eq. 23 for the linear law).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Contact coefficient in ``[0, alpha0]`` [N·s/m].
+        """
         ...
 
 
@@ -94,6 +140,12 @@ class LinearWear:
         α(0), contact coefficient of a new drive [N·s/m]; > 0. Paper: 10.
     m : float
         Slope of α with respect to D [N·s/m per unit of D]; > 0. Paper: 0.01.
+
+    Examples
+    --------
+    >>> law = LinearWear(b=10.0, m=0.01)
+    >>> law.d_max, law.alpha(250.0), law.deterioration(7.5)
+    (1000.0, 7.5, 250.0)
     """
 
     b: float = 10.0
@@ -105,21 +157,42 @@ class LinearWear:
 
     @property
     def alpha0(self) -> float:
+        """α(0) = b [N·s/m]."""
         return self.b
 
     @property
     def d_max(self) -> float:
-        """Maximum deterioration ``Dmax = b/m`` (eq. 21)."""
+        """Maximum deterioration ``Dmax = b/m`` [–] (eq. 21)."""
         return self.b / self.m
 
     def alpha(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
+        """``α = b − m·D`` [N·s/m] (eq. 15).
+
+        Parameters
+        ----------
+        deterioration : array_like
+            D [–].
+        """
         return _out(self.b - self.m * np.asarray(deterioration, dtype=float))
 
     def dalpha_dD(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
+        """``dα/dD = −m`` [N·s/m per unit of D], shaped like ``deterioration``.
+
+        Parameters
+        ----------
+        deterioration : array_like
+            D [–] (only its shape is used).
+        """
         return _out(np.full(np.shape(deterioration), -self.m))
 
     def deterioration(self, alpha: ArrayLike) -> NDArray[np.float64] | float:
-        """``D = (α(0) − α)/m`` (eq. 23)."""
+        """``D = (α(0) − α)/m`` [–] (eq. 23).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Contact coefficient [N·s/m].
+        """
         return _out((self.b - np.asarray(alpha, dtype=float)) / self.m)
 
 
@@ -135,9 +208,15 @@ class ExponentialWear:
     b : float
         α(0) [N·s/m]; > 0.
     d_max : float
-        Deterioration at total failure [same unit as D]; > 0.
+        Deterioration at total failure [–]; > 0.
     k : float
-        Shape (dimensionless); > 0. Larger k: faster early loss of α.
+        Shape [–]; > 0. Larger k: faster early loss of α.
+
+    Examples
+    --------
+    >>> law = ExponentialWear(b=10.0, d_max=1000.0, k=2.0)
+    >>> float(law.alpha(0.0)), float(law.alpha(1000.0))
+    (10.0, 0.0)
     """
 
     b: float = 10.0
@@ -150,20 +229,42 @@ class ExponentialWear:
 
     @property
     def alpha0(self) -> float:
+        """α(0) = b [N·s/m]."""
         return self.b
 
     def _scale(self) -> float:
         return self.b / (1.0 - math.exp(-self.k))
 
     def alpha(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
+        """Contact coefficient α(D) [N·s/m].
+
+        Parameters
+        ----------
+        deterioration : array_like
+            D [–].
+        """
         x = np.asarray(deterioration, dtype=float) / self.d_max
         return _out(self._scale() * (np.exp(-self.k * x) - math.exp(-self.k)))
 
     def dalpha_dD(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
+        """Slope dα/dD [N·s/m per unit of D] (< 0).
+
+        Parameters
+        ----------
+        deterioration : array_like
+            D [–].
+        """
         x = np.asarray(deterioration, dtype=float) / self.d_max
         return _out(-self._scale() * self.k / self.d_max * np.exp(-self.k * x))
 
     def deterioration(self, alpha: ArrayLike) -> NDArray[np.float64] | float:
+        """Inverse law D(α) [–].
+
+        Parameters
+        ----------
+        alpha : array_like
+            Contact coefficient in ``[0, b]`` [N·s/m].
+        """
         a = np.asarray(alpha, dtype=float)
         return _out(-self.d_max / self.k * np.log(a / self._scale() + math.exp(-self.k)))
 
@@ -274,32 +375,60 @@ class DriveParams:
 
     @property
     def d_max(self) -> float:
-        """Maximum deterioration Dmax (eq. 21; ``b/m`` for the linear law)."""
+        """Maximum deterioration Dmax [–] (eq. 21; ``b/m`` for the linear law)."""
         return float(self.wear.d_max)
 
     def alpha(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
         """Contact coefficient α(D) [N·s/m] (eq. 15), D clipped to [0, Dmax], α ≥ 0.
 
         The floor at 0 only removes round-off (``b − m·(b/m)`` can be −4e-15).
+
+        Parameters
+        ----------
+        deterioration : array_like
+            D [–]; values outside ``[0, Dmax]`` count as the nearest end.
         """
         return _out(np.maximum(self.wear.alpha(np.clip(deterioration, 0.0, self.d_max)), 0.0))
 
     def deterioration(self, alpha: ArrayLike) -> NDArray[np.float64] | float:
-        """D(α) (eq. 23)."""
+        """D(α) [–] (eq. 23).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Contact coefficient [N·s/m].
+        """
         return self.wear.deterioration(alpha)
 
     def dbar(self, deterioration: ArrayLike) -> NDArray[np.float64] | float:
-        """Normalised deterioration D̄ = D/Dmax (eq. 22) [–]."""
+        """Normalised deterioration D̄ = D/Dmax [–] (eq. 22).
+
+        Parameters
+        ----------
+        deterioration : array_like
+            D [–].
+        """
         return _out(np.asarray(deterioration, dtype=float) / self.d_max)
 
     def deterioration_at(self, dbar: float) -> float:
-        """D for a normalised deterioration D̄ in [0, 1]."""
+        """D [–] for a normalised deterioration D̄.
+
+        Parameters
+        ----------
+        dbar : float
+            D̄ in ``[0, 1]`` [–].
+        """
         if not (math.isfinite(dbar) and 0.0 <= dbar <= 1.0):
             raise InputError(f"dbar must be in [0, 1], got {dbar!r}")
         return dbar * self.d_max
 
     def with_values(self, **values: float) -> DriveParams:
-        """A copy with some fields changed; ``m`` and ``b`` go to a linear wear law.
+        """Return a copy with some fields changed; ``m`` and ``b`` go to a linear wear law.
+
+        Parameters
+        ----------
+        **values : float
+            New values of fields of :data:`SETTABLE_FIELDS`, in their units.
 
         Raises
         ------
@@ -324,7 +453,7 @@ class DriveParams:
         return replace(self, wear=wear, **drive)
 
     def as_dict(self) -> dict[str, float | str]:
-        """Flat dict of every field (wear-law fields included) for JSON output."""
+        """Return every field (wear-law fields included) as a flat dict, for JSON output."""
         out: dict[str, float | str] = {name: getattr(self, name) for name in DRIVE_FIELDS}
         out["wear_law"] = type(self.wear).__name__
         if hasattr(self.wear, "__dataclass_fields__"):

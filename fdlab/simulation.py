@@ -5,6 +5,16 @@ An adaptive implicit solver takes huge steps in the smooth stage and, in one cal
 square wave, steps straight over the 10-s off phases (returning a wrong 300 h). So the
 simulator starts a fresh ``solve_ivp`` call at every breakpoint of the schedule, with the
 analytic Jacobian, and stops at the first time ``D̄ ≥ threshold``.
+
+The model keeps ``α ≥ 0`` and ``Ḋ ≥ 0`` by construction; that D never decreases and stays
+in ``[0, Dmax]`` holds for the solver's raw states up to its error, so the saved D is
+made to hold it and the largest change is reported
+(:attr:`SolverStats.max_clip_correction`).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016 (eqs. 4, 5, 14, 15; Figs. 8–11).
 """
 
 from __future__ import annotations
@@ -93,12 +103,25 @@ class SimulationResult:
     states : ndarray, shape (n, 3)
         ω1 [rad/s], ω2 [rad/s], D [–].
     params : DriveParams
+        The drive simulated.
     schedule : Schedule
+        The current it was driven with.
     threshold : float
-        D̄ at which the drive counts as failed.
+        D̄ at which the drive counts as failed [–].
     failure_time : float or None
         First time D̄ ≥ threshold [s]; None if it did not happen before the end.
     stats : SolverStats
+        What the integrator did.
+    currents : ndarray, shape (n,), optional
+        I at each saved point [A], from the piece that point belongs to (left limit at a
+        switch); None: read from ``schedule``.
+
+    Examples
+    --------
+    >>> from fdlab import inputs
+    >>> res = simulate(inputs.step(20.0), t_end=60.0)
+    >>> res.failure_time is None, res.states.shape[1]
+    (True, 3)
     """
 
     t: Array
@@ -109,19 +132,21 @@ class SimulationResult:
     failure_time: float | None
     stats: SolverStats
     currents: Array | None = field(default=None, repr=False)
-    """I at each saved point, from the piece that point belongs to (left limit at a switch)."""
     _cache: dict[str, dict[str, Array]] = field(default_factory=dict, repr=False)
 
     @property
     def omega_motor(self) -> Array:
+        """ω1 [rad/s]."""
         return self.states[:, 0]
 
     @property
     def omega_wheel(self) -> Array:
+        """ω2 [rad/s]."""
         return self.states[:, 1]
 
     @property
     def deterioration(self) -> Array:
+        """D [–]."""
         return self.states[:, 2]
 
     @property
@@ -143,21 +168,34 @@ class SimulationResult:
 
     @property
     def failure_time_h(self) -> float | None:
+        """The failure time in hours [h], or None."""
         return None if self.failure_time is None else self.failure_time / 3600.0
 
     @property
     def final_dbar(self) -> float:
+        """D̄ at the last saved point [–]."""
         return float(self.dbar[-1])
 
     def signals(self) -> dict[str, Array]:
-        """All derived signals (see :func:`fdlab.model.signals`), computed once."""
+        """Return every derived signal (see :func:`fdlab.model.signals`), computed once."""
         if "signals" not in self._cache:
             self._cache["signals"] = model.signals(self.t, self.states, self.current, self.params)
         return self._cache["signals"]
 
 
 def check_threshold(threshold: float) -> float:
-    """Validate a failure threshold on D̄: finite and in (0, 1)."""
+    """Validate a failure threshold on D̄: finite and in (0, 1).
+
+    Parameters
+    ----------
+    threshold : float
+        D̄ at failure [–].
+
+    Returns
+    -------
+    float
+        ``threshold``.
+    """
     try:
         x = float(threshold)
     except (TypeError, ValueError):
@@ -168,7 +206,20 @@ def check_threshold(threshold: float) -> float:
 
 
 def check_state(state: ArrayLike, params: DriveParams) -> Array:
-    """Validate an initial state ``(ω1, ω2, D)``: finite, speeds ≥ 0, 0 ≤ D ≤ Dmax."""
+    """Validate an initial state ``(ω1, ω2, D)``: finite, speeds ≥ 0, 0 ≤ D ≤ Dmax.
+
+    Parameters
+    ----------
+    state : array_like, shape (3,)
+        ω1 [rad/s], ω2 [rad/s], D [–].
+    params : DriveParams
+        The drive (for Dmax).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The state as floats.
+    """
     x = np.asarray(state, dtype=float)
     if x.shape != (3,):
         raise InputError(
@@ -273,13 +324,15 @@ def simulate(
     t_start : float
         Start time [s] on the schedule's clock.
     threshold : float
-        Failure when D̄ first reaches this value; in (0, 1), default 0.99.
+        Failure when D̄ first reaches this value [–]; in (0, 1), default 0.99.
     stop_at_failure : bool
         Stop at failure (terminal event) or carry on to ``t_end``.
     method : {"LSODA", "BDF", "Radau"}
         Implicit/adaptive scipy method; the analytic Jacobian is supplied.
-    rtol, atol : float
-        Solver tolerances (``atol`` per state or shared).
+    rtol : float
+        Relative tolerance of the solver [–].
+    atol : float or (float, float, float)
+        Absolute tolerance, per state or shared [rad/s, rad/s, –].
     t_eval : array_like, optional
         Save grid [s]. Default: every accepted solver step (a few thousand per life).
     max_points_per_segment : int, optional
@@ -288,6 +341,13 @@ def simulate(
     Returns
     -------
     SimulationResult
+        The trajectory, the failure time and the solver statistics.
+
+    Examples
+    --------
+    >>> from fdlab import inputs
+    >>> round(simulate(inputs.step(20.0)).failure_time_h, 2)  # Fig. 8
+    300.0
     """
     threshold = check_threshold(threshold)
     method = _check_method(method)

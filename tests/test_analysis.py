@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from quoted import assert_quoted
 from scipy.optimize import minimize_scalar
 
 from fdlab import analysis as course
@@ -48,6 +49,7 @@ def test_matched_load_is_the_optimum_when_the_wheel_cannot_move() -> None:
     opt = minimize_scalar(neg_peak, bounds=(0.0, math.log(50.0)), method="bounded")
     alpha_best = math.exp(opt.x)
     assert alpha_best == pytest.approx(course.matched_load_alpha(locked), rel=0.02)
+    assert_quoted(course.matched_load_alpha(PAPER), "core", "matched_load_alpha")
     assert -opt.fun == pytest.approx((PAPER.Km * 20.0) ** 2 / (4 * PAPER.B1), rel=0.01)
 
 
@@ -56,7 +58,8 @@ def test_peak_loss_curve_is_unimodal_with_its_top_near_5_25() -> None:
     peaks = course.peak_loss_curve(alphas, n_points=1001)
     k = int(np.argmax(peaks))
     assert np.all(np.diff(peaks[: k + 1]) > 0) and np.all(np.diff(peaks[k:]) < 0)
-    assert 3.0 < alphas[k] < 8.0
+    alpha_star, _ = paper.alpha_at_peak_loss(xatol=1e-2, n_points=1001)
+    assert alphas[k - 1] < alpha_star < alphas[k + 1]  # the grid's top brackets the optimum
 
 
 def test_quasi_steady_rate_is_the_rhs_at_the_steady_state() -> None:
@@ -111,6 +114,8 @@ def test_wear_budget_splits_step_and_duty_cycle() -> None:
         assert 0.0 < b.sharp_time_fraction < 0.01
     assert b_step.n_switches == 1 and b_step.sharp_fraction < 0.01
     assert b_duty.sharp_fraction > 0.5
+    assert_quoted(b_duty.sharp_fraction, "core", "wear_budget_fig10.sharp_fraction")
+    assert_quoted(b_duty.sharp_time_fraction, "core", "wear_budget_fig10.sharp_time_fraction")
     with pytest.raises(ValueError, match="window"):
         course.wear_budget(life, window=0.0)
 

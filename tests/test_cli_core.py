@@ -71,3 +71,41 @@ def test_help_and_simulate_do_not_import_matplotlib():
 def test_help_lists_commands():
     rc, out, _ = run_cli("--help")
     assert rc == 0 and "simulate" in out and "reproduce" in out
+
+
+def test_reproduce_into_an_unwritable_folder_is_one_line_and_exit_2(tmp_path):
+    """Checked before the minutes of computing; works as root too (the parent is a file)."""
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    rc, out, err = run_cli("reproduce", "--out", str(blocker / "results"), "--quick", "--no-mc")
+    assert rc == 2 and out == ""
+    assert err.count("\n") == 1 and "--out" in err and "Traceback" not in err
+
+
+def test_only_input_errors_are_one_line(monkeypatch, capsys):
+    """Validation (InputError) is exit 2 in one line; a ValueError from inside numpy is a bug."""
+    import numpy as np
+
+    import fdlab.commands.simulate as command
+    from fdlab.params import InputError
+
+    def bad_input(_args):
+        raise InputError("--current must be finite")
+
+    def internal_bug(_args):
+        return np.broadcast_shapes((3,), (2,))  # a shape mismatch: raised inside numpy
+
+    monkeypatch.setattr(command, "run", bad_input)
+    assert main(["simulate"]) == 2
+    assert capsys.readouterr().err == "fdlab simulate: error: --current must be finite\n"
+    monkeypatch.setattr(command, "run", internal_bug)
+    with pytest.raises(ValueError, match="shape"):
+        main(["simulate"])
+
+
+def test_a_command_module_that_fails_to_import_is_not_skipped(monkeypatch):
+    import fdlab.cli as cli
+
+    monkeypatch.setitem(cli.COMMANDS, "ghost", "fdlab.commands.no_such_command")
+    with pytest.raises(ModuleNotFoundError, match="no_such_command"):
+        cli.build_parser()

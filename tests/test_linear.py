@@ -41,11 +41,6 @@ def test_operating_point_matches_closed_form(current, dbar):
     assert op.deterioration_rate > 0
 
 
-def test_operating_point_paper_smooth_stage_slip():
-    """The paper: between the sharp stages "a smooth stage with slip near 7 mm/s" (20 A, new)."""
-    assert round(1e3 * linear.operating_point(20.0, 0.0).slip_speed) == 7  # the paper's digit
-
-
 @pytest.mark.parametrize(
     "bad",
     [

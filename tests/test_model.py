@@ -106,6 +106,6 @@ def test_steady_state_is_where_a_frozen_alpha_simulation_settles():
 
 
 def test_smooth_stage_slip_is_about_7_mm_per_s():
+    """The paper: a smooth stage "with slip near 7 mm/s" (new drive, 20 A), to its one digit."""
     w1, w2 = model.steady_state(20.0, 10.0, PAPER)
-    dv = float(model.slip_speed(w1, w2, PAPER))
-    assert 6.0e-3 < dv < 8.0e-3
+    assert round(1e3 * float(model.slip_speed(w1, w2, PAPER))) == 7

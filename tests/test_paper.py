@@ -1,14 +1,20 @@
 import json
+import re
 
 import numpy as np
-import pytest
+from quoted import assert_quoted
 
 from fdlab import paper
+from fdlab.paper.report import _fmt
 
 
 def test_peak_contact_loss_is_largest_near_5_25():
-    alpha, peak = paper.alpha_at_peak_loss(xatol=1e-2, n_points=2001)
-    assert 5.0 <= alpha <= 5.5
+    """Fig. 6: α at the peak contact loss and that peak, as the README quotes them."""
+    alpha, peak = paper.alpha_at_peak_loss()  # the settings of the full reproduction
+    assert_quoted(alpha, "core", "fig06.alpha_at_peak_loss")
+    assert_quoted(peak, "core", "fig06.peak_loss_W")
+    claim = next(c for c in paper.CLAIMS if c.key == "fig06.alpha_at_peak_loss")
+    assert claim.verdict(alpha) == "agrees"  # the paper's α ≈ 5.25, to its ± 0.25
     # it is a maximum: both neighbours of the paper's set are lower
     assert peak > paper.peak_contact_loss(1.0)[0] and peak > paper.peak_contact_loss(10.0)[0]
     assert peak < 25.0  # Fig. 6's axis
@@ -41,21 +47,34 @@ def test_reproduce_quick_writes_the_files(tmp_path):
     for k in range(5, 12):
         assert (tmp_path / f"fig{k:02d}.png").stat().st_size > 10_000
     on_disk = json.loads((tmp_path / "numbers.json").read_text())
-    assert on_disk["fig08"]["failure_time_h"] == pytest.approx(300.0, rel=0.01)
-    assert on_disk["fig10"]["failure_time_h"] == pytest.approx(96.7, rel=0.01)
-    assert 5.0 <= on_disk["fig06"]["alpha_at_peak_loss"] <= 5.5
-    assert on_disk["fig06"]["peak_loss_W"] == pytest.approx(numbers["fig06"]["peak_loss_W"])
-    assert on_disk["fig11"]["alpha_never_negative"] is True
+    assert on_disk == json.loads(json.dumps(numbers))
     report = (tmp_path / "report.md").read_text()
-    assert "96.7" in report and "artifact" in report and "DIFFERS" not in report
+    # every claim's row carries fdlab's number and the verdict computed from it
+    for c in paper.CLAIMS[:9]:  # Figs. 5-11 (12-13 need the Monte Carlo layer)
+        node = numbers
+        for part in c.key.split("."):
+            node = node[part]
+        num = node if isinstance(node, float) else None
+        assert f"| `{c.key}` = {_fmt(node)} | {c.verdict(num)} |" in report
+    assert "DIFFERS" not in report
+    # Fig. 9: efficiencies inside [0, 1], falling with the wear, at the failure instant
+    f9 = numbers["fig09"]
+    assert 0.0 < f9["eta_at_failure"] < f9["eta_at_290h"] < f9["eta_steady_new"] < 1.0
+    line = next(x for x in report.splitlines() if x.startswith("- Fig. 9"))
+    assert _fmt(f9["eta_at_failure"]) in line and not re.search(r"(?<![\w.])-\d", line)
+    # Fig. 10: the distance from the paper computed, not typed
+    pct = 100 * (numbers["fig10"]["failure_time_h"] / 96.7 - 1)
+    assert f"{pct:+.2f} %" in report
 
 
 def test_monte_carlo_figure_numbers_contract():
     nums, fig = paper.monte_carlo_figure("internal", quick=True, seed=3)
     stats = nums["failure_time_h"]
     assert set(stats) == {"mean", "std", "p5", "p50", "p95", "runs"}
-    assert stats["runs"] == 20 and nums["failed_runs"] == 0
+    assert stats["runs"] == 20 and nums["failed_runs"] == 0 and nums["seed"] == 6
     assert stats["p5"] < stats["p50"] < stats["p95"]
-    # the fixed-parameter life (≈ 96.5 h) is a typical unit of the internal population
-    assert 70.0 < stats["mean"] < 130.0 and nums["reference_inside_5_95"]
+    # the fixed-parameter life is Fig. 10's, and a typical unit of the internal population
+    assert_quoted(nums["reference_failure_time_h"], "core", "fig10.failure_time_h")
+    assert stats["p5"] <= nums["reference_failure_time_h"] <= stats["p95"]
+    assert nums["reference_inside_5_95"] is True
     assert fig.axes

@@ -87,11 +87,11 @@ class ObservabilityMatrix:
     matrix : ndarray, shape (6, 3)
         ``[Ĉ; Ĉ·Â; Ĉ·Â²]`` in scaled units (see :func:`local_observability`).
     singular_values : ndarray, shape (3,)
-        Descending.
+        Descending [–] (scaled units).
     rank : int
         Numerical rank (singular values above ``3·eps·σ_max``).
     condition : float
-        ``σ_max/σ_min`` (inf if rank-deficient).
+        ``σ_max/σ_min`` [–] (inf if rank-deficient).
     slip_speed : float
         Δv at the state [m/s] (the D column of A is proportional to it).
     """
@@ -183,9 +183,21 @@ def observability_vs_dbar(
 
     Parameters
     ----------
+    current : float
+        Motor current I [A].
+    dbars : array_like
+        D̄ of each point [–].
+    params : DriveParams
+        Table 3 and the wear law.
     mode : {"steady", "startup"}
         ``"steady"``: at the quasi-steady point (I, D̄). ``"startup"``: at ``t_startup``
         seconds after switching I on from rest (default 50 ms, near the slip peak).
+    t_startup : float
+        Instant of the start-up to linearize at [s].
+
+    Returns
+    -------
+    list of ObservabilityMatrix
     """
     if mode not in OBSERVABILITY_MODES:
         raise InputError(f"mode must be one of {OBSERVABILITY_MODES}, got {mode!r}")
@@ -216,9 +228,9 @@ class Gramian:
     t : ndarray, shape (n,)
         Sample instants [s] (``k/rate``, k = 1 … n).
     sensitivities : ndarray, shape (n, 2, 3)
-        ``∂(ω1, ω2)(t_k)/∂θ``.
+        ``∂(ω1, ω2)(t_k)/∂θ`` [rad/s per unit of θ].
     trajectory : ndarray, shape (n, 3)
-        The nominal states at the samples.
+        The nominal states at the samples [rad/s, rad/s, –].
     sigma : (float, float)
         Sensor noise [rad/s].
     """
@@ -267,6 +279,8 @@ def observability_gramian(
         (ω1 [rad/s], ω2 [rad/s], D [–]) at the start of the window.
     current : float
         Constant current over the window [A].
+    params : DriveParams
+        Table 3 and the wear law.
     window : float
         Length [s]; samples at ``k/rate`` for k = 1 … ``round(window·rate)``.
     sensors : EncoderSpec
@@ -277,6 +291,10 @@ def observability_gramian(
     -----
     The variational equation ``Φ̇ = J(x)·Φ``, ``Φ(0) = I``, is integrated along the nonlinear
     trajectory with the analytic Jacobian; ``S_k = C·Φ(t_k)·diag(1, 1, Dmax)``.
+
+    Returns
+    -------
+    Gramian
     """
     i = check_current("current", current)
     window = check_positive("window", window)
@@ -312,14 +330,46 @@ def observability_gramian(
 
 
 def steady_gramian(current: float, dbar: float, params: DriveParams = PAPER, **kw: Any) -> Gramian:
-    """:func:`observability_gramian` starting at the quasi-steady point (I, D̄)."""
+    """:func:`observability_gramian` starting at the quasi-steady point (I, D̄).
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A].
+    dbar : float
+        D̄ [–].
+    params : DriveParams
+        Table 3 and the wear law.
+    **kw
+        ``window`` and ``sensors`` of :func:`observability_gramian`.
+
+    Returns
+    -------
+    Gramian
+    """
     return observability_gramian(
         operating_point(current, dbar, params).states, current, params, **kw
     )
 
 
 def startup_gramian(current: float, dbar: float, params: DriveParams = PAPER, **kw: Any) -> Gramian:
-    """:func:`observability_gramian` of a start-up: I switched on from rest at D̄."""
+    """:func:`observability_gramian` of a start-up: I switched on from rest at D̄.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A].
+    dbar : float
+        D̄ [–].
+    params : DriveParams
+        Table 3 and the wear law.
+    **kw
+        ``window`` and ``sensors`` of :func:`observability_gramian`.
+
+    Returns
+    -------
+    Gramian
+    """
     d = params.deterioration_at(check_dbar("dbar", dbar))
     return observability_gramian((0.0, 0.0, d), current, params, **kw)
 
@@ -332,7 +382,26 @@ def crb_vs_dbar(
     mode: str = "steady",
     window: float = 2.0,
 ) -> Array:
-    """Cramér–Rao σ(D̄) [–] (speeds unknown too) along the wear path, shape (n,)."""
+    """Cramér–Rao σ(D̄) (speeds unknown too) along the wear path.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A].
+    dbars : array_like
+        D̄ of each point [–].
+    params : DriveParams
+        Table 3 and the wear law.
+    mode : {"steady", "startup"}
+        Start each window at the quasi-steady point or at rest (a start-up).
+    window : float
+        Length of each window [s].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        σ(D̄) [–].
+    """
     if mode not in OBSERVABILITY_MODES:
         raise InputError(f"mode must be one of {OBSERVABILITY_MODES}, got {mode!r}")
     fn = steady_gramian if mode == "steady" else startup_gramian

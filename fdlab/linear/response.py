@@ -7,6 +7,11 @@ Built on :mod:`fdlab.linear.system` (the python-control front end):
   mechanical plant (eqs. 4–5) along the wear path;
 * :func:`compare_small_steps`: responses to small current steps of the 3-state
   linearization against the nonlinear model (eqs. 4, 5, 14, 15).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -61,7 +66,24 @@ def frequency_responses(
 
     Each item is a :class:`control.FrequencyResponseData` named ``dbar_<value>`` (e.g.
     ``dbar_0_50``; python-control forbids dots in names), ready for
-    ``control.bode_plot(responses, label=[...])``. Frequencies [rad/s].
+    ``control.bode_plot(responses, label=[...])``.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A].
+    dbars : array_like
+        D̄ of each response [–].
+    output : {"omega_motor", "omega_wheel", "v2", "slip_speed"}
+        The channel's output.
+    params : DriveParams
+        Table 3 and the wear law.
+    omega : array_like, optional
+        Frequencies [rad/s]; default :func:`default_frequencies`.
+
+    Returns
+    -------
+    list of control.FrequencyResponseData
     """
     if output not in MECH_OUTPUT_NAMES:
         raise InputError(f"output must be one of {MECH_OUTPUT_NAMES}, got {output!r}")
@@ -80,6 +102,7 @@ class ChannelSummary:
     Attributes
     ----------
     output : str
+        The channel's output.
     dc_gain : float
         [output unit/A]; equals the slope of the quasi-steady state in I.
     peak_gain, peak_frequency : float
@@ -110,6 +133,7 @@ class ChannelSummary:
         return self.peak_gain > abs(self.dc_gain) * 10 ** (3 / 20)
 
     def as_dict(self) -> dict[str, object]:
+        """Return every field and :attr:`band_pass`, for JSON output."""
         d = dict(self.__dict__)
         d["band_pass"] = self.band_pass
         return d
@@ -118,7 +142,23 @@ class ChannelSummary:
 def channel_summary(
     current: float, dbar: float, output: str = "v2", params: DriveParams = PAPER
 ) -> ChannelSummary:
-    """DC gain, peak, bandwidth, half-power band and step figures of I → ``output``."""
+    """DC gain, peak, bandwidth, half-power band and step figures of I → ``output``.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A].
+    dbar : float
+        D̄ [–].
+    output : {"omega_motor", "omega_wheel", "v2", "slip_speed"}
+        The channel's output.
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ChannelSummary
+    """
     from scipy.optimize import brentq
 
     if output not in MECH_OUTPUT_NAMES:
@@ -163,8 +203,10 @@ class StepComparison:
 
     Attributes
     ----------
-    current, dbar : float
-        The operating point.
+    current : float
+        Operating current [A].
+    dbar : float
+        Operating D̄ [–].
     steps : ndarray, shape (k,)
         δI [A].
     t : ndarray, shape (n,)
@@ -172,10 +214,12 @@ class StepComparison:
     outputs : tuple of str
         ``OUTPUT_NAMES``.
     linear : ndarray, shape (k, 5, n)
-        δy of the 3-state linearization (:func:`control.forced_response`).
+        δy of the 3-state linearization (:func:`control.forced_response`) [units of each
+        output].
     nonlinear : ndarray, shape (k, 5, n)
         ``y(I* + δI) − y(I*)`` of :func:`drive_system` (:func:`control.input_output_response`,
-        Radau, rtol 1e-11): subtracting the unperturbed run removes the slow wear drift.
+        Radau, rtol 1e-11) [units of each output]: subtracting the unperturbed run
+        removes the slow wear drift.
     """
 
     current: float
@@ -197,7 +241,13 @@ class StepComparison:
         return self.max_error / np.max(np.abs(self.linear), axis=2)
 
     def error_exponent(self, output: str = "dbar") -> float:
-        """Slope of log(max error) against log(δI): 2 when the error grows with δI²."""
+        """Slope of log(max error) against log(δI): 2 when the error grows with δI².
+
+        Parameters
+        ----------
+        output : str
+            One of :attr:`outputs`.
+        """
         j = self.outputs.index(output)
         return float(np.polyfit(np.log(self.steps), np.log(self.max_error[:, j]), 1)[0])
 
@@ -216,7 +266,26 @@ def compare_small_steps(
     The mechanics are exactly linear for frozen D, so the nonlinearity shows through the
     wear: ``Ḋ = c·α·(Δv* + δΔv)²`` has a term ``c·α·δΔv²`` the linearization drops, and
     δΔv peaks at ~0.1 m/s per A against Δv* ≈ 7–14 mm/s. The D̄ error therefore grows as
-    δI² (exponent 2.00); the speeds inherit it through α at a level of 1e-6 relative.
+    δI² (exponent 2); the speeds inherit it through α, far below 1e-5 relative.
+
+    Parameters
+    ----------
+    current : float
+        Operating current I [A].
+    dbar : float
+        Operating D̄ [–].
+    steps : array_like
+        At least two current steps δI [A], > 0.
+    params : DriveParams
+        Table 3 and the wear law.
+    t_end : float
+        Length of the responses [s].
+    n_points : int
+        Points of the time grid.
+
+    Returns
+    -------
+    StepComparison
     """
     s = np.atleast_1d(np.asarray(steps, dtype=float))
     if s.size < 2 or np.any(s <= 0) or np.any(~np.isfinite(s)):

@@ -37,6 +37,11 @@ python-control traps handled here (measured with control 0.10.2):
 * ``linearize`` uses one-sided differences with one absolute step ``eps`` (default 1e-6)
   for every state. Its O(eps) error corrupts the tiny wear pole; :func:`linearize_at`
   cancels it by Richardson extrapolation of two calls (exact here, see its docstring).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -88,7 +93,27 @@ class OperatingPointError(RuntimeError):
 
 
 def check_dbar(name: str, value: float, upper: float = 0.999) -> float:
-    """Return ``value`` if it is a normalised deterioration in ``[0, upper]``, else raise."""
+    """Return ``value`` if it is a normalised deterioration in ``[0, upper]``, else raise.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : float
+        D̄ [–].
+    upper : float
+        Largest D̄ allowed [–] (D̄ = 1 is α = 0, where nothing is linearizable).
+
+    Returns
+    -------
+    float
+        ``value``.
+
+    Raises
+    ------
+    InputError
+        Not a finite number in ``[0, upper]``.
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -115,6 +140,17 @@ def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.Nonl
     ``current`` [A]; outputs ``omega_motor``, ``omega_wheel`` [rad/s], ``v2`` (= r2·ω2)
     [m/s], ``slip_speed`` (Δv = r1·ω1 − r2·ω2) [m/s], ``dbar`` (D/Dmax) [–]. The update
     function is :func:`fdlab.model.rhs` (α is clipped so that α ≥ 0).
+
+    Parameters
+    ----------
+    params : DriveParams
+        Table 3 and the wear law.
+    name : str
+        The system's python-control name.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
     """
     p = params
 
@@ -145,6 +181,19 @@ def mechanical_system(
     ``deterioration``), so ``params={"deterioration": D}`` in ``find_operating_point``,
     ``linearize`` or ``input_output_response`` moves along the wear path. For frozen D the
     subsystem is linear in (ω1, ω2, I).
+
+    Parameters
+    ----------
+    params : DriveParams
+        Table 3 and the wear law.
+    deterioration : float
+        The frozen D [–] (the parameter's default).
+    name : str
+        The system's python-control name.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
     """
     p = params
 
@@ -207,9 +256,11 @@ class OperatingPoint:
 
     @property
     def mechanical_states(self) -> Array:
+        """``(ω1*, ω2*)`` for the mechanical subsystem [rad/s]."""
         return np.array([self.omega_motor, self.omega_wheel])
 
     def as_dict(self) -> dict[str, float | int]:
+        """Return every field, for JSON output."""
         return dict(self.__dict__)
 
 
@@ -230,11 +281,16 @@ def operating_point(
     dbar : float
         Normalised deterioration D̄ [–] in [0, 0.999].
     params : DriveParams
+        Table 3 and the wear law.
     initial_guess : (float, float)
         Start of the root search for (ω1, ω2) [rad/s]; the default (rest) works because
         the mechanics are linear for frozen D.
     tol : float
-        Accept the root if max |ω̇| ≤ tol·(1 + Km·I/J1) [rad/s²].
+        Accept the root if max |ω̇| ≤ tol·(1 + Km·I/J1) [–, relative].
+
+    Returns
+    -------
+    OperatingPoint
 
     Raises
     ------
@@ -298,6 +354,7 @@ def linearize_at(
     dbar : float
         Normalised deterioration D̄ [–] in [0, 0.999].
     params : DriveParams
+        Table 3 and the wear law.
     mechanical_only : bool
         False (default): the 3-state model (states ``omega_motor, omega_wheel,
         deterioration``; outputs ``omega_motor, omega_wheel, v2, slip_speed, dbar``), with
@@ -357,7 +414,21 @@ def linearize_at(
 
 
 def jacobian_at(current: float, dbar: float, params: DriveParams = PAPER) -> Array:
-    """Analytic ``∂f/∂x`` (:func:`fdlab.model.jacobian`) at the quasi-steady point, (3, 3)."""
+    """Analytic ``∂f/∂x`` (:func:`fdlab.model.jacobian`) at the quasi-steady point.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A], ≥ 0.
+    dbar : float
+        Normalised deterioration D̄ [–] in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+    """
     return model.jacobian(operating_point(current, dbar, params).states, params)
 
 
@@ -368,8 +439,24 @@ def wear_pole_slow_manifold(
 
     Singular perturbation: with the mechanics quasi-steady, ``Ḋ = g(D) = c·α(D)·Δv*(α(D))²``
     and the wear mode of the full linearization equals ``g'(D)`` up to the time-scale
-    ratio |λ_wear/λ_mech| (≈ 1e-6). Computed by a central difference in D of the closed
-    form, with a step ``rel_step·Dmax`` (g is smooth, so the step is uncritical).
+    ratio |λ_wear/λ_mech|. Computed by a central difference in D of the closed form, with a
+    step ``rel_step·Dmax`` (g is smooth, so the step is uncritical; one-sided at D = 0).
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A], ≥ 0.
+    dbar : float
+        Normalised deterioration D̄ [–] in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+    rel_step : float
+        Difference step as a fraction of Dmax [–].
+
+    Returns
+    -------
+    float
+        ``dḊ*/dD`` [1/s].
     """
     p = params
     d = p.deterioration_at(check_dbar("dbar", dbar))
@@ -424,7 +511,27 @@ def _split_poles(poles: Array) -> tuple[Array, float]:
 
 
 def pole_migration(current: float, dbars: ArrayLike, params: DriveParams = PAPER) -> PoleMigration:
-    """Poles of :func:`linearize_at` (3-state) for each D̄ in ``dbars``."""
+    """Poles of :func:`linearize_at` (3-state) for each D̄ in ``dbars``.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A].
+    dbars : array_like
+        D̄ of each point [–], in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    PoleMigration
+
+    Examples
+    --------
+    >>> pm = pole_migration(20.0, [0.0, 0.9])
+    >>> bool(pm.wear[1] > pm.wear[0] > 0)  # positive, and faster as the contact wears
+    True
+    """
     db = np.asarray(dbars, dtype=float)
     mech = np.empty((db.size, 2))
     wear = np.empty(db.size)
@@ -444,6 +551,20 @@ def dc_gains(current: float, dbar: float, params: DriveParams = PAPER) -> dict[s
 
     The 3-state model has no DC gain with a physical meaning: its wear pole is in the
     right half-plane (D never settles), so only the mechanical plant is used here.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A], ≥ 0.
+    dbar : float
+        Normalised deterioration D̄ [–] in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    dict
+        Output name: DC gain ([rad/s per A] for the speeds, [m/s per A] for v2 and Δv).
     """
     g = np.asarray(
         linearize_at(current, dbar, params, mechanical_only=True).dcgain(), dtype=float
@@ -457,6 +578,22 @@ def steady_state_slopes(
     """Slopes d(ω1*, ω2*, v2*, Δv*)/dI of the closed-form steady state [unit/A].
 
     Central difference of :func:`fdlab.model.steady_state` (independent of python-control).
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A], ≥ 0.
+    dbar : float
+        Normalised deterioration D̄ [–] in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+    step : float
+        Difference step in I [A].
+
+    Returns
+    -------
+    dict
+        Output name: slope ([rad/s per A] or [m/s per A]).
     """
     p = params
     alpha = float(p.alpha(p.deterioration_at(check_dbar("dbar", dbar))))

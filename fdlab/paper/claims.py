@@ -4,6 +4,11 @@ Each figure is a small computation returning numbers (:func:`figure_numbers`);
 :data:`CLAIMS` lists what the paper says about each and how fdlab checks it.
 :func:`fdlab.paper.reproduce` runs them all and writes the files; the Monte Carlo figures
 (12, 13) come from :mod:`fdlab.paper.montecarlo` (100 runs each, as in the paper).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016 (Section 3, eqs. 1–15, Figs. 5–11).
 """
 
 from __future__ import annotations
@@ -43,17 +48,49 @@ SHARP_STAGE_S = 5.0
 
 @dataclass(frozen=True)
 class Claim:
-    """One published statement and how fdlab checks it."""
+    """One published statement and how fdlab checks it.
+
+    Parameters
+    ----------
+    figure : str
+        The figure it is about, e.g. ``"fig10"``.
+    paper : str
+        What the paper says.
+    key : str
+        Dotted key into ``numbers.json`` holding fdlab's value.
+    target : float, optional
+        The paper's number, in the unit of the value [unit of the value]; None: the claim
+        is shown, not judged.
+    rel_tol : float, optional
+        Agreement within ``rel_tol·|target|`` [–].
+    abs_tol : float, optional
+        Agreement within ``abs_tol`` [unit of the value].
+    """
 
     figure: str
     paper: str
     key: str
-    """Dotted key into numbers.json holding fdlab's value."""
     target: float | None = None
     rel_tol: float | None = None
     abs_tol: float | None = None
 
     def verdict(self, value: float | None) -> str:
+        """Judge fdlab's value: ``"agrees"``, ``"DIFFERS"`` or ``"shown"`` (nothing to judge).
+
+        Parameters
+        ----------
+        value : float or None
+            fdlab's number [unit of the claim].
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
+        >>> Claim("fig10", "failure near 96.7 h", "fig10.failure_time_h", 96.7, 0.01).verdict(96.5)
+        'agrees'
+        """
         if self.target is None or value is None:
             return "shown"
         err = abs(value - self.target)
@@ -98,6 +135,17 @@ def fixed_alpha_params(alpha: float, params: DriveParams = PAPER) -> DriveParams
 
     ``m = 1e-12·α`` makes Dmax = 1e12, so over the seconds of a sharp stage α changes by
     less than 1e-10 relative while D still integrates the contact energy (eq. 13).
+
+    Parameters
+    ----------
+    alpha : float
+        The fixed contact coefficient [N·s/m].
+    params : DriveParams
+        The rest of the drive.
+
+    Returns
+    -------
+    DriveParams
     """
     return params.with_values(b=alpha, m=alpha * 1e-12)
 
@@ -111,7 +159,27 @@ def sharp_stage(
     params: DriveParams = PAPER,
     rtol: float = 1e-9,
 ) -> SimulationResult:
-    """Start-up from rest under a current step with α fixed (Figs. 5–7)."""
+    """Start-up from rest under a current step with α fixed (Figs. 5–7).
+
+    Parameters
+    ----------
+    alpha : float
+        The fixed contact coefficient [N·s/m].
+    current : float
+        The step's current [A].
+    t_end : float
+        Length of the start-up [s].
+    n_points : int
+        Points of the save grid.
+    params : DriveParams
+        The rest of the drive.
+    rtol : float
+        Relative tolerance of the solver [–].
+
+    Returns
+    -------
+    SimulationResult
+    """
     return simulate(
         inputs.step(current),
         fixed_alpha_params(alpha, params),
@@ -126,6 +194,20 @@ def peak_contact_loss(alpha: float, *, n_points: int = 5001, **kwargs: Any) -> t
     """Peak of Pc(t) over the sharp stage ``(peak [W], time of peak [s])`` at fixed α.
 
     The grid maximum is refined by a parabola through the three points around it.
+
+    Parameters
+    ----------
+    alpha : float
+        The fixed contact coefficient [N·s/m].
+    n_points : int
+        Points of the save grid.
+    **kwargs
+        More arguments of :func:`sharp_stage`.
+
+    Returns
+    -------
+    peak, time : float
+        ``max Pc`` [W] and when [s].
     """
     res = sharp_stage(alpha, n_points=n_points, **kwargs)
     pc = res.signals()["power_contact"]
@@ -146,6 +228,20 @@ def alpha_at_peak_loss(
 
     Bounded scalar search on ``log α``. Why an interior maximum exists: small α transmits
     little force (Pc = α·Δv² with Δv bounded by v1), large α locks the surfaces (Δv → 0).
+
+    Parameters
+    ----------
+    bounds : (float, float)
+        Search interval of α [N·s/m].
+    xatol : float
+        Tolerance of the search on ``log α`` [–].
+    n_points : int
+        Points of each start-up's save grid.
+
+    Returns
+    -------
+    alpha, peak : float
+        α at the largest peak [N·s/m] and that peak [W].
     """
 
     def neg_peak(log_alpha: float) -> float:
@@ -159,7 +255,21 @@ def alpha_at_peak_loss(
 def step_life(
     params: DriveParams = PAPER, *, current: float = 20.0, **kwargs: Any
 ) -> SimulationResult:
-    """Fig. 8: a 20 A step from rest until failure (D̄ ≥ 0.99)."""
+    """Fig. 8: a 20 A step from rest until failure (D̄ ≥ 0.99).
+
+    Parameters
+    ----------
+    params : DriveParams
+        The drive.
+    current : float
+        The step's current [A].
+    **kwargs
+        More arguments of :func:`fdlab.simulate`.
+
+    Returns
+    -------
+    SimulationResult
+    """
     return simulate(inputs.step(current), params, **kwargs)
 
 
@@ -171,8 +281,22 @@ def square_life(
     t_low: float = FIG10.t_low,
     **kwargs: Any,
 ) -> SimulationResult:
-    """Fig. 10: the square duty cycle (:data:`fdlab.inputs.FIG10`: 20 A, th = 10000 s,
-    tl = 10 s by default) until failure.
+    """Fig. 10: the square duty cycle until failure (:data:`fdlab.inputs.FIG10` by default).
+
+    Parameters
+    ----------
+    params : DriveParams
+        The drive.
+    current : float
+        Current while on [A].
+    t_high, t_low : float
+        On and off durations [s].
+    **kwargs
+        More arguments of :func:`fdlab.simulate`.
+
+    Returns
+    -------
+    SimulationResult
     """
     return simulate(inputs.square(current, t_high, t_low), params, **kwargs)
 
@@ -185,7 +309,20 @@ def _steady_efficiency(alpha: float, params: DriveParams = PAPER, current: float
 
 
 def figure_numbers(quick: bool = False) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Compute Figs. 5–11: ``(numbers, data)`` — JSON-able numbers and the results to plot."""
+    """Compute Figs. 5–11: ``(numbers, data)`` — JSON-able numbers and the results to plot.
+
+    Parameters
+    ----------
+    quick : bool
+        Coarser tolerances and grids (``fdlab reproduce --quick``).
+
+    Returns
+    -------
+    numbers : dict
+        Per figure, fdlab's numbers (the keys of :data:`CLAIMS`), SI or ``*_h`` hours.
+    data : dict
+        The simulation results the figures are drawn from.
+    """
     rtol = 1e-6 if quick else 1e-7
     n_points = 1001 if quick else 5001
     numbers: dict[str, Any] = {}

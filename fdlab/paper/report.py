@@ -50,7 +50,17 @@ def _fig10_note(numbers: dict[str, Any]) -> str:
 
 
 def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
-    """``report.md``: each published claim beside fdlab's number."""
+    """Write ``report.md``: each published claim beside fdlab's number.
+
+    Parameters
+    ----------
+    numbers : dict
+        What :func:`reproduce` computed.
+    path : pathlib.Path
+        The file to write.
+    quick : bool
+        Whether the numbers come from a quick run (the report says so).
+    """
     lines = [
         "# fdlab reproduction of Rodriguez, Martinez & Bérenguer (ESREL 2016)",
         "",
@@ -115,8 +125,25 @@ def monte_carlo_figure(
     """Fig. 12 (``mode="internal"``) or Fig. 13 (``"external"``): numbers and fan Figure.
 
     The numbers are ``{"failure_time_h": {mean, std, p5, p50, p95, runs}, "failed_runs",
-    "reference_failure_time_h", "reference_inside_5_95"}``; the full model is used (the
-    reduced model is validated against it in :mod:`fdlab.fleet.reduced`).
+    "reference_failure_time_h", "reference_inside_5_95", "seed"}``; the full model is used
+    (the reduced model is validated against it in :mod:`fdlab.fleet.reduced`).
+
+    Parameters
+    ----------
+    mode : {"internal", "external"}
+        Fig. 12 or Fig. 13.
+    quick : bool
+        20 runs instead of :data:`MC_RUNS`.
+    seed : int
+        The user's seed; the figure's seed is ``2·seed`` (internal) or ``2·seed + 1``.
+    progress : bool
+        Show a progress bar on stderr.
+
+    Returns
+    -------
+    numbers : dict
+    figure : matplotlib.figure.Figure
+        The fan plot.
     """
     from ..plots.montecarlo import fan_figure
     from . import montecarlo as mcpaper
@@ -187,7 +214,30 @@ def reproduce(
     """Regenerate the paper's results into ``out_dir``.
 
     Writes ``fig05.png`` … ``fig11.png`` (and ``fig12.png``, ``fig13.png`` with the Monte
-    Carlo layer), ``numbers.json`` and ``report.md``. Returns the numbers.
+    Carlo layer), ``numbers.json`` and ``report.md``.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The folder (created if needed; checked writable before anything is computed).
+    quick : bool
+        Coarser tolerances and 20 Monte Carlo runs per figure.
+    seed : int
+        Seed of the Monte Carlo figures.
+    progress : bool
+        Show a progress bar on stderr.
+    monte_carlo : bool
+        Also Figs. 12 and 13.
+
+    Returns
+    -------
+    dict
+        The numbers written to ``numbers.json``.
+
+    Raises
+    ------
+    InputError
+        ``out_dir`` cannot be written.
     """
     from ..plots import paper as paper_plots
 

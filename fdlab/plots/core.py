@@ -13,7 +13,20 @@ __all__ = ["new_figure", "life_figure"]
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, **kwargs: Any) -> tuple[Figure, Any]:
-    """A Figure with axes, made without pyplot's global state (works under any backend)."""
+    """Make a Figure with axes without pyplot's global state (works under any backend).
+
+    Parameters
+    ----------
+    nrows, ncols : int
+        Grid of axes.
+    **kwargs
+        ``figsize`` [in], and the arguments of ``Figure.subplots`` (e.g. ``sharex``).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    axes : matplotlib.axes.Axes or ndarray of them
+    """
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=kwargs.pop("figsize", (7.0, 2.6 * nrows)), layout="constrained")
@@ -22,7 +35,19 @@ def new_figure(nrows: int = 1, ncols: int = 1, **kwargs: Any) -> tuple[Figure, A
 
 
 def life_figure(result: SimulationResult, title: str | None = None) -> Figure:
-    """D̄(t), v1(t) and v2(t) over a simulated life (the layout of Figs. 8 and 10)."""
+    """Draw D̄(t), v1(t) and v2(t) over a simulated life (the layout of Figs. 8 and 10).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The life.
+    title : str, optional
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (ax_d, ax_v) = new_figure(2, 1, sharex=True)
     t_h = result.t / 3600.0
     sig = result.signals()

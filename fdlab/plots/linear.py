@@ -48,10 +48,21 @@ def _alpha_axis(ax, alpha0: float) -> None:
 
 
 def pole_migration_figure(pm: PoleMigration, alpha0: float = 10.0) -> Figure:
-    """The three real poles along the wear path: two mechanical (stable), one wear (unstable).
+    """Draw the three real poles along the wear path: two mechanical, one wear (unstable).
 
     Left: |λ| of the mechanical modes (log scale, both negative). Right: the wear pole
     λ > 0 and its doubling time ``ln 2/λ`` [h].
+
+    Parameters
+    ----------
+    pm : PoleMigration
+        From :func:`fdlab.linear.pole_migration`.
+    alpha0 : float
+        α(0) for the secondary α axis [N·s/m].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     fig, (ax_m, ax_w) = new_figure(1, 2, figsize=(9.0, 3.4))
     ax_m.semilogy(pm.dbar, -pm.mechanical[:, 0], label="roller mode (fast)")
@@ -75,7 +86,7 @@ def pole_migration_figure(pm: PoleMigration, alpha0: float = 10.0) -> Figure:
 def bode_figure(
     responses: Mapping[str, Sequence[ct.FrequencyResponseData]], labels: Sequence[str]
 ) -> Figure:
-    """Bode plots (python-control's ``bode_plot``) of several channels along the wear path.
+    """Draw Bode plots (python-control's ``bode_plot``) of channels along the wear path.
 
     Parameters
     ----------
@@ -83,6 +94,10 @@ def bode_figure(
         From :func:`fdlab.linear.frequency_responses`, one list per channel, one item per D̄.
     labels : sequence of str
         Legend entries, one per D̄.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     import control as ct
 
@@ -107,7 +122,17 @@ def bode_figure(
 
 
 def step_comparison_figure(c: StepComparison) -> Figure:
-    """Linear vs nonlinear responses to small current steps, and the error's growth."""
+    """Draw linear vs nonlinear responses to small current steps, and the error's growth.
+
+    Parameters
+    ----------
+    c : StepComparison
+        From :func:`fdlab.linear.compare_small_steps`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (ax_v, ax_d, ax_e) = new_figure(1, 3, figsize=(11.0, 3.4))
     iv, idb = c.outputs.index("v2"), c.outputs.index("dbar")
     k = len(c.steps) - 1
@@ -144,7 +169,23 @@ def observability_figure(
     crb_startup: Sequence[float],
     window: float = 2.0,
 ) -> Figure:
-    """Condition number of the scaled observability matrix and the Cramér–Rao σ(D̄) vs D̄."""
+    """Draw the scaled observability matrix's condition number and the Cramér–Rao σ(D̄).
+
+    Parameters
+    ----------
+    dbars : sequence of float
+        D̄ of the points [–].
+    steady, startup : sequence of ObservabilityMatrix
+        :func:`fdlab.linear.observability_vs_dbar` at steady state and in a start-up.
+    crb_steady, crb_startup : sequence of float
+        :func:`fdlab.linear.crb_vs_dbar` for the two modes [–].
+    window : float
+        The bounds' window, for the legend [s].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (ax_c, ax_b) = new_figure(1, 2, figsize=(9.0, 3.4))
     db = np.asarray(dbars, dtype=float)
     ax_c.semilogy(db, [r.condition for r in steady], "o-", label="steady state")

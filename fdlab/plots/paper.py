@@ -25,7 +25,17 @@ HOUR = 3600.0
 
 
 def fig05_powers(result: SimulationResult) -> Figure:
-    """Fig. 5: Pmotor, PL, PL*, PB1, PB2 over a start-up at fixed α."""
+    """Fig. 5: Pmotor, PL, PL*, PB1, PB2 over a start-up at fixed α.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A start-up at fixed α (:func:`fdlab.paper.sharp_stage`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     s = result.signals()
     fig, ax = new_figure(figsize=(7.0, 3.6))
     for key, label in [
@@ -44,7 +54,19 @@ def fig05_powers(result: SimulationResult) -> Figure:
 
 
 def fig06_contact_loss(sharp: Mapping[float, SimulationResult], alpha_star: float) -> Figure:
-    """Fig. 6: contact loss Pc(t) for several fixed α."""
+    """Fig. 6: contact loss Pc(t) for several fixed α.
+
+    Parameters
+    ----------
+    sharp : mapping of float to SimulationResult
+        Start-ups at fixed α, by α [N·s/m] (:func:`fdlab.paper.sharp_stage`).
+    alpha_star : float
+        α at the largest peak [N·s/m], for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_figure(figsize=(7.0, 3.6))
     for alpha, res in sharp.items():
         ax.plot(res.t, res.signals()["power_contact"], label=f"α = {alpha:g}")
@@ -56,7 +78,17 @@ def fig06_contact_loss(sharp: Mapping[float, SimulationResult], alpha_star: floa
 
 
 def fig07_deterioration(sharp: Mapping[float, SimulationResult]) -> Figure:
-    """Fig. 7: D(t) over a start-up for several fixed α (c = 1)."""
+    """Fig. 7: D(t) over a start-up for several fixed α (c = 1).
+
+    Parameters
+    ----------
+    sharp : mapping of float to SimulationResult
+        Start-ups at fixed α, by α [N·s/m] (:func:`fdlab.paper.sharp_stage`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_figure(figsize=(7.0, 3.6))
     for alpha, res in sharp.items():
         ax.plot(res.t, res.deterioration, label=f"α = {alpha:g}")
@@ -68,7 +100,19 @@ def fig07_deterioration(sharp: Mapping[float, SimulationResult]) -> Figure:
 
 
 def fig09_efficiency(sharp: SimulationResult, near_failure: SimulationResult) -> Figure:
-    """Fig. 9: η = v2/v1 at the sharp stage and around failure (290–310 h)."""
+    """Fig. 9: η = v2/v1 at the sharp stage and around failure (290–310 h).
+
+    Parameters
+    ----------
+    sharp : SimulationResult
+        A start-up.
+    near_failure : SimulationResult
+        A step life run past failure, to 310 h.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (ax0, ax1) = new_figure(1, 2, figsize=(9.0, 3.4))
     s = sharp.signals()
     ax0.plot(s["t"], s["efficiency"])
@@ -89,7 +133,17 @@ def fig09_efficiency(sharp: SimulationResult, near_failure: SimulationResult) ->
 
 
 def fig11_alpha(result: SimulationResult) -> Figure:
-    """Fig. 11: α(t) under the square duty cycle, 0–140 h (α ≥ 0 by construction)."""
+    """Fig. 11: α(t) under the square duty cycle, 0–140 h (α ≥ 0 by construction).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The duty cycle's life.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = new_figure(figsize=(7.0, 3.2))
     ax.plot(result.t / HOUR, result.signals()["alpha"])
     ax.axhline(0.0, color="k", lw=0.6)
@@ -102,7 +156,21 @@ def fig11_alpha(result: SimulationResult) -> Figure:
 def deterministic_figures(
     numbers: Mapping[str, Any], data: Mapping[str, Any]
 ) -> Iterator[tuple[str, Figure]]:
-    """Yield ``(name, Figure)`` for Figs. 5–11 from :func:`fdlab.paper.figure_numbers`."""
+    """Yield ``(name, Figure)`` for Figs. 5–11 from :func:`fdlab.paper.figure_numbers`.
+
+    Parameters
+    ----------
+    numbers : mapping
+        The numbers of :func:`fdlab.paper.figure_numbers`.
+    data : mapping
+        Its simulation results.
+
+    Yields
+    ------
+    name : str
+        ``"fig05"`` … ``"fig11"``.
+    figure : matplotlib.figure.Figure
+    """
     sharp = data["sharp"]
     yield "fig05", fig05_powers(sharp[10.0])
     yield "fig06", fig06_contact_loss(sharp, numbers["fig06"]["alpha_at_peak_loss"])
