@@ -2,6 +2,7 @@
 
 from . import (
     analysis,
+    data,
     estimation,
     fleet,
     inputs,
@@ -11,6 +12,7 @@ from . import (
     paper,
     params,
     plots,
+    prose,
     reliability,
     simulation,
 )
@@ -54,6 +56,9 @@ from .simulation import (
     SimulationResult,
     SolverStats,
 )
+from .checker.checkpoint import (
+    checkpoint,
+)
 
 __version__: str
 
@@ -90,7 +95,9 @@ __all__ = [
     "simulate",
     "SimulationResult",
     "SolverStats",
+    "checkpoint",
     "analysis",
+    "data",
     "estimation",
     "fleet",
     "inputs",
@@ -100,6 +107,7 @@ __all__ = [
     "paper",
     "params",
     "plots",
+    "prose",
     "reliability",
     "simulation",
 ]
