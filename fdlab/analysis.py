@@ -85,7 +85,7 @@ class EnergyBalance:
 
 
 def energy_balance(result: SimulationResult) -> EnergyBalance:
-    """Integrate eqs. 6–9 along ``result``: where does the electric energy go?
+    """Integrate eqs. 6–9 along ``result``: where the electric energy goes.
 
     ``∫Pmotor dt = ΔEkin + ∫PB1 dt + ∫PB2 dt + Ec`` (sum of eqs. 6 and 7 with eq. 8). The
     contact energy Ec is read from the deterioration state (``Ec = ΔD/c``, eq. 13), the
@@ -138,7 +138,7 @@ def peak_loss_curve(alphas: ArrayLike, *, n_points: int = 2001) -> Array:
 
 
 def matched_load_alpha(params: DriveParams = PAPER) -> float:
-    """The "matched load" estimate of Fig. 6's optimum, ``α = B1/r1²`` [N·s/m].
+    """Return the "matched load" estimate of Fig. 6's optimum, ``α = B1/r1²`` [N·s/m].
 
     If the heavy wheel were still at rest, the motor would settle at ``ω1 = Km·I/(B1 + α·r1²)``
     and the contact would dissipate ``Pc = α·r1²·(Km·I)²/(B1 + α·r1²)²``: largest when the
@@ -273,12 +273,12 @@ def single_call_failure_time(
     threshold: float = 0.99,
     method: str = "LSODA",
 ) -> float | None:
-    """The trap the simulator avoids: ONE ``solve_ivp`` call over the whole schedule [s].
+    """Return the failure time of ONE ``solve_ivp`` call over the whole schedule [s].
 
-    An adaptive implicit method takes steps of hours in the smooth stage and steps straight
-    over short off phases it never samples, so a square duty cycle looks like a single step
-    (about the step's life). Compare with :func:`fdlab.simulate`, which restarts the
-    solver at every breakpoint.
+    This is the trap the simulator avoids: an adaptive implicit method takes steps of hours
+    in the smooth stage and steps straight over short off phases it never samples, so a
+    square duty cycle looks like a single step (about the step's life). Compare with
+    :func:`fdlab.simulate`, which restarts the solver at every breakpoint.
 
     Parameters
     ----------

@@ -407,6 +407,7 @@ def simulate(
             if seg_eval is not None:
                 # tb was added only to carry the state across; save the grid's points (and
                 # the very end of the run)
+                assert grid is not None  # seg_eval is set from the grid only
                 in_grid = np.isin(seg_t, grid) | (seg_t == t_stop)
                 seg_t, seg_x = seg_t[in_grid], seg_x[in_grid]
             else:

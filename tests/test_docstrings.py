@@ -160,16 +160,16 @@ KNOWN: dict[str, set[str]] = {
     },
     "fdlab.plots.data": {"fit_figure", "history_figure", "rul_histogram"},
     "fdlab.plots.estimation": {"life_tracking_figure", "nees_figure", "startup_figure"},
+    "fdlab.plots.explorer": {"Slider"},
     "fdlab.plots.montecarlo": {"fan_figure", "histogram_figure", "reliability_figure"},
     "fdlab.plots.prognosis": {"rul_figure", "wear_law_figure"},
     "fdlab.data.identify": {"WearLawFit", "alpha_track", "fit_log", "model_alpha"},
     "fdlab.data.io": {"log_format"},
-    "fdlab.data.mechanics": {"CoastDown"},
-    "fdlab.data.prognosis": {"LogRUL", "log_rul"},
+    "fdlab.data.prognosis": {"LogRUL", "log_rul", "usage_fields"},
     "fdlab.data.schema": {"DriveLog", "check_columns", "fail", "from_columns"},
     "fdlab.data.segments": {"Phases", "noise_sigma", "phases", "startup_windows"},
     "fdlab.data.smoothing": {"SmoothedHistory", "plan_measurements", "smooth_log"},
-    "fdlab.data.synth": {"LogSampling", "SyntheticLog", "sample_instants", "synthesize_log"},
+    "fdlab.data.synth": {"LogSampling", "sample_instants", "synthesize_log"},
 }
 
 NUMERIC = re.compile(r"\b(float|array_like|array-like|ndarray)\b", re.IGNORECASE)

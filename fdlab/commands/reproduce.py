@@ -12,6 +12,13 @@ DEFAULT_OUT = "fdlab-results"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Declare the options of ``fdlab reproduce`` on ``p``.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The subcommand's parser.
+    """
     p.add_argument(
         "--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})"
     )
@@ -25,6 +32,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fdlab reproduce``: one library call, then print or ``--json``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        The exit code (0).
+
+    Raises
+    ------
+    InputError
+        An option out of its range (the CLI prints it on one line, exit 2).
+    """
     import os
 
     os.environ.setdefault("MPLBACKEND", "Agg")

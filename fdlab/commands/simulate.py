@@ -4,14 +4,21 @@ from __future__ import annotations
 
 import argparse
 
-from .._errors import InputError
 from .._choices import METHODS
+from .._errors import InputError
 from ._common import bounded_int, emit_json, finite_float, parse_set
 
 HELP = "simulate the drive under a step or square current, until failure or a time"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Declare the options of ``fdlab simulate`` on ``p``.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The subcommand's parser.
+    """
     p.add_argument(
         "--current", default="20", metavar="A", help="current amplitude [A] (default 20)"
     )
@@ -56,6 +63,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``fdlab simulate``: one library call, then print or ``--json``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        The exit code (0).
+
+    Raises
+    ------
+    InputError
+        An option out of its range (the CLI prints it on one line, exit 2).
+    """
     from .. import inputs
     from ..params import PAPER
     from ..simulation import check_threshold, simulate

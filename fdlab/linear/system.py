@@ -126,6 +126,7 @@ def check_dbar(name: str, value: float, upper: float = 0.999) -> float:
 
 
 def _outputs(x: ArrayLike, p: DriveParams, with_dbar: bool) -> Array:
+    x = np.asarray(x, dtype=float)
     w1, w2 = float(x[0]), float(x[1])
     y = [w1, w2, p.r2 * w2, p.r1 * w1 - p.r2 * w2]
     if with_dbar:
@@ -134,7 +135,7 @@ def _outputs(x: ArrayLike, p: DriveParams, with_dbar: bool) -> Array:
 
 
 def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.NonlinearIOSystem:
-    """The nonlinear drive (eqs. 31–33) as a :class:`control.NonlinearIOSystem`.
+    """Build the nonlinear drive (eqs. 31–33) as a :class:`control.NonlinearIOSystem`.
 
     States ``omega_motor`` [rad/s], ``omega_wheel`` [rad/s], ``deterioration`` [–]; input
     ``current`` [A]; outputs ``omega_motor``, ``omega_wheel`` [rad/s], ``v2`` (= r2·ω2)
@@ -173,7 +174,7 @@ def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.Nonl
 def mechanical_system(
     params: DriveParams = PAPER, deterioration: float = 0.0, *, name: str = "drive_mech"
 ) -> ct.NonlinearIOSystem:
-    """The 2-state mechanical subsystem (eqs. 4–5) with D frozen as a parameter.
+    """Build the 2-state mechanical subsystem (eqs. 4–5) with D frozen as a parameter.
 
     States ``omega_motor, omega_wheel`` [rad/s]; input ``current`` [A]; outputs
     ``omega_motor, omega_wheel`` [rad/s], ``v2, slip_speed`` [m/s]. The frozen
@@ -345,7 +346,7 @@ def linearize_at(
     eps: float = 1e-3,
     richardson: bool = True,
 ) -> ct.StateSpace:
-    """The linearized drive at the quasi-steady point (I, D̄), via :func:`control.linearize`.
+    """Linearize the drive at the quasi-steady point (I, D̄), via :func:`control.linearize`.
 
     Parameters
     ----------
@@ -435,7 +436,7 @@ def jacobian_at(current: float, dbar: float, params: DriveParams = PAPER) -> Arr
 def wear_pole_slow_manifold(
     current: float, dbar: float, params: DriveParams = PAPER, rel_step: float = 1e-4
 ) -> float:
-    """The wear pole from the reduced (slow-manifold) model, ``dḊ*/dD`` [1/s].
+    """Return the wear pole from the reduced (slow-manifold) model, ``dḊ*/dD`` [1/s].
 
     Singular perturbation: with the mechanics quasi-steady, ``Ḋ = g(D) = c·α(D)·Δv*(α(D))²``
     and the wear mode of the full linearization equals ``g'(D)`` up to the time-scale

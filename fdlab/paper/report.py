@@ -153,6 +153,7 @@ def monte_carlo_figure(
     fig_seed = seed * 2 + (0 if mode == "internal" else 1)
     result = mcpaper.paper_fan_study(mode, runs, fig_seed, progress=progress)
     stats = mcpaper.summary(result)
+    assert result.reference is not None  # paper_fan_study always runs the reference
     ref_h = result.reference["failure_time"] / HOUR
     numbers = {
         "failure_time_h": stats,
