@@ -9,13 +9,11 @@ All schedules satisfy :class:`Schedule`; the concrete one is :class:`PiecewiseSc
 (optionally periodic), built by :func:`step`, :func:`square`, :func:`ramp` and
 :func:`from_arrays`.
 
-A *usage* is an on/off current seen cycle by cycle, the one :class:`CycleSource`
-protocol: a fixed :class:`DutyCycle` (the paper's :data:`FIG10`: 20 A, on 10000 s, off
-10 s), the random law :class:`ExponentialSquare` of Section 2.4 (th, tl exponential) and
-its seeded realisations (:class:`fdlab.reliability.RandomSquare`). Every
-``cycles(k0, k1, rng=None, units=None)`` has the same signature; randomness comes from
-the ``rng`` argument or, for a realisation, from its own seed. :func:`usage` builds one
-by name and :func:`as_cycle_source` reads a hard :func:`square` or :func:`step` as one.
+A *usage* is an on/off current seen cycle by cycle (:class:`CycleSource`): a fixed
+:class:`DutyCycle` (the paper's :data:`FIG10`), the random law :class:`ExponentialSquare`
+of Section 2.4 and its seeded realisations (:class:`fdlab.reliability.RandomSquare`).
+:func:`usage` builds one by name; :func:`as_cycle_source` reads a hard :func:`square` or
+:func:`step` as one.
 
 References
 ----------
@@ -65,11 +63,6 @@ def check_current(name: str, value: float) -> float:
         The argument's name, for the message.
     value : float
         The current [A].
-
-    Returns
-    -------
-    float
-        ``value``.
     """
     try:
         v = float(value)
@@ -95,7 +88,6 @@ class Schedule(Protocol):
         t : array_like
             Time [s].
         """
-        ...
 
     def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
         """Sorted instants strictly inside ``(t_start, t_stop)`` where I or dI/dt jumps [s].
@@ -105,7 +97,6 @@ class Schedule(Protocol):
         t_start, t_stop : float
             The window [s].
         """
-        ...
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
         """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no breakpoint inside.
@@ -115,7 +106,6 @@ class Schedule(Protocol):
         t_start, t_stop : float
             The piece [s].
         """
-        ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -175,7 +165,6 @@ class PiecewiseSchedule:
         object.__setattr__(self, "times", times)
         object.__setattr__(self, "values", values)
 
-    # --- evaluation -----------------------------------------------------------
     def _knots(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         if self.period is not None and self.interpolation == "linear":
             return np.append(self.times, self.period), np.append(self.values, self.values[0])
@@ -257,10 +246,6 @@ def step(amplitude: float, t_on: float = 0.0) -> PiecewiseSchedule:
     t_on : float
         Instant of the step [s], ≥ 0 (zero current before it).
 
-    Returns
-    -------
-    PiecewiseSchedule
-
     Examples
     --------
     >>> s = step(20.0, t_on=2.0)
@@ -331,10 +316,6 @@ def ramp(amplitude: float, t_rise: float, t_start: float = 0.0) -> PiecewiseSche
         Duration of the rise [s], > 0.
     t_start : float
         Start of the rise [s], ≥ 0.
-
-    Returns
-    -------
-    PiecewiseSchedule
     """
     amplitude = check_current("amplitude", amplitude)
     t_rise = check_positive("t_rise", t_rise)
@@ -364,10 +345,6 @@ def from_arrays(
         Held or interpolated between knots (see :class:`PiecewiseSchedule`).
     period : float, optional
         Repeat the pattern every ``period`` [s].
-
-    Returns
-    -------
-    PiecewiseSchedule
     """
     return PiecewiseSchedule(
         np.asarray(times, dtype=float), np.asarray(values, dtype=float), interpolation, period
@@ -375,23 +352,18 @@ def from_arrays(
 
 
 # --- usage: on/off duty cycles as cycle sources ---------------------------------------
-def _check_cycle_range(k0: int, k1: int) -> None:
+def _cycle_shape(k0: int, k1: int, units: int | None) -> tuple[int, ...]:
     if not 0 <= k0 <= k1:
         raise InputError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
-
-
-def _rows(x: Array, units: int | None) -> Array:
-    return x if units is None else np.broadcast_to(x, (int(units), x.size)).copy()
+    return (k1 - k0,) if units is None else (int(units), k1 - k0)
 
 
 @runtime_checkable
 class CycleSource(Protocol):
     """An on/off usage: ``amplitude`` while on; cycle k is on for th_k, then off for tl_k.
 
-    The one protocol of every "usage" in fdlab (fleet integrators, the closed loop, RUL
-    prediction): a fixed :class:`DutyCycle` (:data:`FIG10`), the :class:`ExponentialSquare`
-    law, which draws from ``rng``, or one seeded realisation of it
-    (:class:`fdlab.reliability.RandomSquare`).
+    What the fleet integrators, the closed loop and RUL prediction read a usage through;
+    see the module docstring for its three implementations.
     """
 
     @property
@@ -410,7 +382,7 @@ class CycleSource(Protocol):
         """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1``.
 
         Shape ``(k1 - k0,)``, or ``(units, k1 - k0)`` with ``units`` (independent draws
-        per row where the usage is random). Random usages draw from ``rng``.
+        per row where the usage is random).
 
         Parameters
         ----------
@@ -421,7 +393,6 @@ class CycleSource(Protocol):
         units : int, optional
             Number of rows (units), each its own draw.
         """
-        ...
 
 
 @dataclass(frozen=True)
@@ -480,8 +451,7 @@ class DutyCycle:
         units : int, optional
             Number of rows (units).
         """
-        _check_cycle_range(k0, k1)
-        shape = (k1 - k0,) if units is None else (int(units), k1 - k0)
+        shape = _cycle_shape(k0, k1, units)
         return np.full(shape, self.t_high), np.full(shape, self.t_low)
 
     def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
@@ -528,9 +498,8 @@ FIG10 = DutyCycle(20.0, 10000.0, 10.0)
 class ExponentialSquare:
     """The law of Section 2.4's random usage: ``th ~ Exp(mean_high)``, ``tl ~ Exp(mean_low)``.
 
-    A :class:`CycleSource` whose :meth:`cycles` draw from ``rng`` (independently per row
-    with ``units``). One seeded realisation that the simulator can run is a
-    :class:`fdlab.reliability.RandomSquare` (:func:`fdlab.reliability.random_square`).
+    Its :meth:`cycles` draw from ``rng`` (independently per row with ``units``); a seeded
+    realisation the simulator can run is :func:`fdlab.reliability.random_square`.
 
     Parameters
     ----------
@@ -568,10 +537,9 @@ class ExponentialSquare:
         units : int, optional
             Number of rows (units), each its own draw.
         """
-        _check_cycle_range(k0, k1)
+        shape = _cycle_shape(k0, k1, units)
         if rng is None:
             raise InputError("rng is required to draw cycles of a random usage")
-        shape = (k1 - k0,) if units is None else (int(units), k1 - k0)
         return rng.exponential(self.mean_high, shape), rng.exponential(self.mean_low, shape)
 
 
@@ -583,14 +551,11 @@ def usage(
 ) -> CycleSource:
     """Build a usage by name.
 
-    ``"square"`` is a :class:`DutyCycle` (default :data:`FIG10`), ``"step"`` a constant
-    ``amplitude``, ``"stochastic"`` an :class:`ExponentialSquare` with means ``t_high``,
-    ``t_low``.
-
     Parameters
     ----------
     kind : {"square", "step", "stochastic"}
-        Which usage.
+        A :class:`DutyCycle` (default :data:`FIG10`), a constant ``amplitude``, or an
+        :class:`ExponentialSquare` with means ``t_high``, ``t_low``.
     amplitude : float
         Current while on [A].
     t_high, t_low : float
@@ -614,10 +579,6 @@ def as_cycle_source(schedule: object) -> CycleSource | None:
     ----------
     schedule : object
         A schedule or a cycle source.
-
-    Returns
-    -------
-    CycleSource or None
 
     Examples
     --------

@@ -2,7 +2,8 @@
 
 State ``x = (omega_motor, omega_wheel, deterioration)`` = (ω1 [rad/s], ω2 [rad/s], D [–]),
 input ``u = I`` [A] (eqs. 31–33). All functions are vectorised: pass floats or arrays
-of equal shape (e.g. the columns of a simulation result).
+of equal shape (e.g. the columns of a simulation result). Each force, torque, power and
+ratio function returns an ndarray of that shape, in the unit its first line gives.
 
 The deterioration is clipped to ``[0, Dmax]`` before α is evaluated, so ``α ≥ 0`` and
 ``Ḋ = c·α·Δv² ≥ 0`` hold by construction, whatever state a solver hands in.
@@ -57,17 +58,10 @@ def slip_speed(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DrivePara
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
+    omega_motor, omega_wheel : array_like
+        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        Δv [m/s].
     """
     return params.r1 * np.asarray(omega_motor) - params.r2 * np.asarray(omega_wheel)
 
@@ -81,11 +75,6 @@ def contact_alpha(deterioration: ArrayLike, params: DriveParams) -> Array:
         Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        α [N·s/m], ≥ 0.
     """
     return np.asarray(params.alpha(deterioration), dtype=float)
 
@@ -97,19 +86,11 @@ def contact_force(
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
-    deterioration : array_like
-        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    omega_motor, omega_wheel, deterioration : array_like
+        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
+        (clipped to ``[0, Dmax]`` for α).
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        Fc [N].
     """
     return contact_alpha(deterioration, params) * slip_speed(omega_motor, omega_wheel, params)
 
@@ -121,19 +102,11 @@ def torque_load(
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
-    deterioration : array_like
-        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    omega_motor, omega_wheel, deterioration : array_like
+        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
+        (clipped to ``[0, Dmax]`` for α).
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        TL [N·m].
     """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r1
 
@@ -145,19 +118,11 @@ def torque_load_wheel(
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
-    deterioration : array_like
-        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    omega_motor, omega_wheel, deterioration : array_like
+        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
+        (clipped to ``[0, Dmax]`` for α).
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        TL* [N·m].
     """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r2
 
@@ -173,11 +138,6 @@ def power_motor(current: ArrayLike, omega_motor: ArrayLike, params: DriveParams)
         Roller (motor) speed ω1 [rad/s].
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        Pmotor [W].
     """
     return params.Km * np.asarray(current) * np.asarray(omega_motor)
 
@@ -189,19 +149,11 @@ def power_load(
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
-    deterioration : array_like
-        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    omega_motor, omega_wheel, deterioration : array_like
+        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
+        (clipped to ``[0, Dmax]`` for α).
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        PL [W].
     """
     return torque_load(omega_motor, omega_wheel, deterioration, params) * np.asarray(omega_motor)
 
@@ -213,19 +165,11 @@ def power_load_wheel(
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
-    deterioration : array_like
-        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    omega_motor, omega_wheel, deterioration : array_like
+        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
+        (clipped to ``[0, Dmax]`` for α).
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        PL* [W].
     """
     return torque_load_wheel(omega_motor, omega_wheel, deterioration, params) * np.asarray(
         omega_wheel
@@ -241,11 +185,6 @@ def power_damping_motor(omega_motor: ArrayLike, params: DriveParams) -> Array:
         Roller (motor) speed ω1 [rad/s].
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        PB1 [W].
     """
     return params.B1 * np.asarray(omega_motor) ** 2
 
@@ -259,11 +198,6 @@ def power_damping_wheel(omega_wheel: ArrayLike, params: DriveParams) -> Array:
         Wheel speed ω2 [rad/s].
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        PB2 [W].
     """
     return params.B2 * np.asarray(omega_wheel) ** 2
 
@@ -275,19 +209,11 @@ def power_contact(
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
-    deterioration : array_like
-        Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
+    omega_motor, omega_wheel, deterioration : array_like
+        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
+        (clipped to ``[0, Dmax]`` for α).
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        Pc [W], ≥ 0.
     """
     dv = slip_speed(omega_motor, omega_wheel, params)
     return contact_alpha(deterioration, params) * dv * dv
@@ -298,17 +224,10 @@ def efficiency(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DrivePara
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
+    omega_motor, omega_wheel : array_like
+        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        η [–].
     """
     v1 = params.r1 * np.asarray(omega_motor, dtype=float)
     v2 = params.r2 * np.asarray(omega_wheel, dtype=float)
@@ -322,17 +241,10 @@ def kinetic_energy(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: Drive
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
+    omega_motor, omega_wheel : array_like
+        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray
-        Kinetic energy [J].
     """
     w1 = np.asarray(omega_motor)
     w2 = np.asarray(omega_wheel)
@@ -354,10 +266,8 @@ def rhs_at_alpha(
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
+    omega_motor, omega_wheel : array_like
+        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
     alpha : array_like
         Contact coefficient α [N·s/m].
     current : array_like
@@ -397,10 +307,8 @@ def jacobian_at_alpha(
 
     Parameters
     ----------
-    omega_motor : array_like
-        Roller (motor) speed ω1 [rad/s].
-    omega_wheel : array_like
-        Wheel speed ω2 [rad/s].
+    omega_motor, omega_wheel : array_like
+        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
     alpha : array_like
         Contact coefficient α [N·s/m].
     dalpha : array_like

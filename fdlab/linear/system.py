@@ -19,21 +19,15 @@ Sign of the wear mode. On the quasi-steady manifold ``Δv* = Km·I·r1·B2 / (B1
 with ``S = B1·r2² + B2·r1²``, so ``Ḋ* = c·α·Δv*²`` falls with α for ``α > B1·B2/S ≈
 0.014 N·s/m``. Wear lowers α (``dα/dD = −m``), so ``∂Ḋ*/∂D > 0``: the wear pole is real
 and **positive** (self-accelerating: less α → more slip → more wear) on the whole range
-D̄ ∈ [0, 0.99] of the paper's drive. At 20 A it grows about a hundredfold from D̄ = 0 to
-D̄ = 0.9: the doubling time of a small D perturbation falls from hundreds of hours to a
-few.
+D̄ ∈ [0, 0.99] of the paper's drive, and it grows with the wear (:func:`pole_migration`).
 
-python-control traps handled here (measured with control 0.10.2):
+python-control behaviour handled here (control 0.10):
 
 * ``find_operating_point`` returns ``states=None`` *silently* when the root search fails;
   we always pass ``return_result=True`` and raise :class:`OperatingPointError`.
-* Its ``*_indices`` arguments must be integer positions (names raise an ``IndexError``); on the
-  3-state model, ``state_indices=[2]`` with ``input_indices=[0]`` but no
-  ``deriv_indices`` raises a ``TypeError`` (shape mismatch in ``scipy.optimize.root``),
-  ``state_indices`` alone frees the input and returns the trivial point ``I = 0``, and even
-  the right call (``deriv_indices=[0, 1]``) warns about a constraint count because it
-  counts the unused outputs. We therefore solve on the mechanical subsystem (its plain
-  equilibrium, no indices) with D as a parameter.
+* Its ``*_indices`` arguments are easy to get wrong on the 3-state model (a partial set
+  raises, or frees the input and returns the trivial point ``I = 0``), so we solve the
+  mechanical subsystem's plain equilibrium, with D as a parameter.
 * ``linearize`` uses one-sided differences with one absolute step ``eps`` (default 1e-6)
   for every state. Its O(eps) error corrupts the tiny wear pole; :func:`linearize_at`
   cancels it by Richardson extrapolation of two calls (exact here, see its docstring).
@@ -368,11 +362,9 @@ def linearize_at(
         True (default): combine two ``control.linearize`` calls, ``2·L(eps/2) − L(eps)``.
         python-control differences one-sidedly, with an error ``eps·f''/2`` that is
         exactly linear in eps here (the model is at most quadratic in each state, eqs.
-        4, 5, 14 with the linear law 15), so the combination is exact up to rounding:
-        poles agree with :func:`fdlab.model.jacobian` to ~1e-9 relative. A single call with
-        python-control's default ``eps=1e-6`` is off by 2.6e-5 (relative) on the wear
-        pole at (20 A, D̄ = 0.5), and with ``eps=1e-2`` by 26 %: the wear pole is a small
-        difference of the ``∂Ḋ/∂ω`` entries, whose one-sided error is ``eps·r2/(2·Δv)``.
+        4, 5, 14 with the linear law 15), so the combination is exact up to rounding. A
+        single call gets the wear pole wrong, a small difference of the ``∂Ḋ/∂ω`` entries
+        whose one-sided error is ``eps·r2/(2·Δv)`` (``benchmarks/bench_linear.py``).
 
     Returns
     -------
@@ -415,7 +407,7 @@ def linearize_at(
 
 
 def jacobian_at(current: float, dbar: float, params: DriveParams = PAPER) -> Array:
-    """Analytic ``∂f/∂x`` (:func:`fdlab.model.jacobian`) at the quasi-steady point.
+    """Analytic ``∂f/∂x`` (:func:`fdlab.model.jacobian`), shape (3, 3), at the quasi-steady point.
 
     Parameters
     ----------
@@ -425,10 +417,6 @@ def jacobian_at(current: float, dbar: float, params: DriveParams = PAPER) -> Arr
         Normalised deterioration D̄ [–] in [0, 0.999].
     params : DriveParams
         Table 3 and the wear law.
-
-    Returns
-    -------
-    ndarray, shape (3, 3)
     """
     return model.jacobian(operating_point(current, dbar, params).states, params)
 
