@@ -16,7 +16,8 @@ which the README quotes its figures:
   (``SolverStats.max_clip_correction``), until failure and past it;
 * Fig. 6's α at the peak contact loss and that peak, and its matched-load estimate;
 * how Fig. 10's wear splits between the sharp stages and the smooth ones, and the
-  quasi-steady life of a new contact beside the full model's.
+  quasi-steady life of a new contact beside the full model's;
+* the life one ``solve_ivp`` call over Fig. 10's square wave returns, per method.
 
 The tests pin the same figures at the README's precision (``tests/quoted.py`` reads this
 file); wall times are recorded with the machine's load average and asserted nowhere.
@@ -104,6 +105,10 @@ def main() -> None:
         "window_s": budget.window,
     }
     figures["matched_load_alpha"] = analysis.matched_load_alpha(PAPER)
+    figures["single_call_h"] = {
+        m: analysis.single_call_failure_time(inputs.FIG10, method=m) / HOUR
+        for m in ("LSODA", "BDF", "Radau")
+    }
     figures["quasi_steady"] = {
         "life_new_h": analysis.quasi_steady_life() / HOUR,
         "step_life_h": figures["fig08"]["failure_time_h"],

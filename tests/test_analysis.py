@@ -134,10 +134,11 @@ def test_time_scales_match_a_simulated_settling() -> None:
     assert ts.quasi_steady_slip == pytest.approx(PAPER.r1 * w1 - PAPER.r2 * w2)
 
 
-def test_one_solver_call_steps_over_the_off_phases() -> None:
-    """The documented trap: one solve_ivp call over the square wave misses the stops."""
-    sched = square(20.0, 10_000.0, 10.0)
-    one = course.single_call_failure_time(sched)
-    seg = simulate(sched).failure_time
-    assert one is not None and seg is not None
-    assert one > 1.5 * seg
+@pytest.mark.parametrize("method", ["LSODA", "BDF", "Radau"])
+def test_one_solver_call_steps_over_the_off_phases(method: str) -> None:
+    """The documented trap: one solve_ivp call over Fig. 10's square wave misses the stops
+    and returns the 20 A step's life (Fig. 8's), at the README's precision, per method."""
+    one = course.single_call_failure_time(square(20.0, 10_000.0, 10.0), method=method)
+    assert one is not None
+    assert_quoted(one / 3600.0, "core", f"single_call_h.{method}")
+    assert_quoted(one / 3600.0, "core", "fig08.failure_time_h", ".0f")

@@ -266,7 +266,7 @@ def test_invariants_over_random_parameters(b1, b2, j1, j2, km, m, b, amplitude, 
 def test_running_past_failure_keeps_the_grid_and_the_failure_instant():
     grid = np.linspace(0, 320 * HOUR, 321)
     res = simulate(inputs.step(20.0), t_eval=grid, stop_at_failure=False, t_end=320 * HOUR)
-    assert res.failure_time_h == pytest.approx(300.0, rel=0.01)
+    assert_quoted(res.failure_time_h, "core", "fig08.failure_time_h")  # the same event
     assert res.t.size == grid.size + 1 and np.all(np.diff(res.t) > 0)
     assert res.final_dbar > 0.99
 

@@ -32,7 +32,7 @@ def emit_json(obj: Any) -> None:
 
 
 def finite_float(text: str, name: str) -> float:
-    """Parse a finite float or raise ValueError naming ``name``."""
+    """Parse a finite float or raise InputError naming ``name``."""
     try:
         value = float(text)
     except ValueError:
@@ -43,7 +43,7 @@ def finite_float(text: str, name: str) -> float:
 
 
 def bounded_int(text: str, name: str, lo: int, hi: int | None = None) -> int:
-    """Parse an integer in ``[lo, hi]`` (``hi=None``: no upper bound) or raise ValueError."""
+    """Parse an integer in ``[lo, hi]`` (``hi=None``: no upper bound) or raise InputError."""
     allowed = f"[{lo}, {hi}]" if hi is not None else f">= {lo}"
     try:
         value = int(text)
