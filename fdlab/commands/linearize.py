@@ -10,13 +10,7 @@ HELP = "linearize the drive at (current, D̄): A, B, C, D, poles, DC gains, Bode
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    """Declare the options of ``fdlab linearize`` on ``p``.
-
-    Parameters
-    ----------
-    p : argparse.ArgumentParser
-        The subcommand's parser.
-    """
+    """Declare the options of ``fdlab linearize``: operating point, plant, output."""
     p.add_argument(
         "--current", default="20", metavar="A", help="operating current [A] (default 20)"
     )
@@ -38,23 +32,7 @@ def _pairs(values) -> list[list[float]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``fdlab linearize``: one library call, then print or ``--json``.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The parsed options.
-
-    Returns
-    -------
-    int
-        The exit code (0).
-
-    Raises
-    ------
-    InputError
-        An option out of its range (the CLI prints it on one line, exit 2).
-    """
+    """Linearize at (``--current``, ``--dbar``); print poles, gains and channels, or ``--json``."""
     import numpy as np
 
     from .. import linear

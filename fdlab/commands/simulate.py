@@ -12,13 +12,7 @@ HELP = "simulate the drive under a step or square current, until failure or a ti
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    """Declare the options of ``fdlab simulate`` on ``p``.
-
-    Parameters
-    ----------
-    p : argparse.ArgumentParser
-        The subcommand's parser.
-    """
+    """Declare the options of ``fdlab simulate``: current, parameters, stop, drive log."""
     p.add_argument(
         "--current", default="20", metavar="A", help="current amplitude [A] (default 20)"
     )
@@ -63,23 +57,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``fdlab simulate``: one library call, then print or ``--json``.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The parsed options.
-
-    Returns
-    -------
-    int
-        The exit code (0).
-
-    Raises
-    ------
-    InputError
-        An option out of its range (the CLI prints it on one line, exit 2).
-    """
+    """Simulate one life or window; print it, or write ``--json``, ``--plot``, ``--log``."""
     from .. import inputs
     from ..params import PAPER
     from ..simulation import check_threshold, simulate
