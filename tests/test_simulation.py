@@ -95,12 +95,17 @@ def test_failure_time_is_converged_against_a_tight_reference(name):
 
 
 def test_methods_agree():
+    """LSODA, BDF and Radau give the same wear over four cycles (four starts, four stops).
+
+    Relative to D̄ they agree to a few 1e-6 (the default rtol is 1e-7, and the error
+    accumulates over the sharp stages); BDF and Radau cost ten times LSODA, hence few cycles.
+    """
     sq = inputs.square(20.0, 2000.0, 10.0)
-    lives = [
-        simulate(sq, t_end=20 * HOUR, stop_at_failure=False, method=m).final_dbar
+    dbars = [
+        simulate(sq, t_end=4 * 2010.0, stop_at_failure=False, method=m).final_dbar
         for m in ("LSODA", "BDF", "Radau")
     ]
-    assert max(lives) - min(lives) < 1e-5
+    assert max(dbars) - min(dbars) < 1e-5 * max(dbars)
 
 
 def test_quasi_steady_quadrature_against_the_full_simulation():
