@@ -413,7 +413,7 @@ class TimeScales:
 
     @property
     def ratio(self) -> float:
-        """Slow over fastest time scale [–] (~1e8 for the paper's drive)."""
+        """Slow over fastest time scale [–]: how far apart the two time scales are."""
         return self.deterioration / min(self.mechanical)
 
     def as_dict(self) -> dict[str, float]:
