@@ -2,6 +2,7 @@ import json
 import re
 
 import numpy as np
+import pytest
 from quoted import assert_quoted
 
 from fdlab import paper
@@ -42,6 +43,7 @@ def test_fig7_more_slip_more_wear():
     assert all(np.diff(d5) < 0)  # α ∈ (1, 5.25, 10, 100): larger α, less slip, less D
 
 
+@pytest.mark.slow
 def test_reproduce_quick_writes_the_files(tmp_path):
     numbers = paper.reproduce(tmp_path, quick=True, monte_carlo=False)
     for k in range(5, 12):
@@ -67,6 +69,7 @@ def test_reproduce_quick_writes_the_files(tmp_path):
     assert f"{pct:+.2f} %" in report
 
 
+@pytest.mark.slow
 def test_monte_carlo_figure_numbers_contract():
     nums, fig = paper.monte_carlo_figure("internal", quick=True, seed=3)
     stats = nums["failure_time_h"]

@@ -45,6 +45,7 @@ def test_energy_balance_over_a_sharp_stage():
     assert abs(e_in - balance) / e_in <= 1e-6
 
 
+@pytest.mark.slow
 def test_energy_balance_over_a_whole_life():
     """Over 300 h (~1.5e8 J in), the books close to 1e-6 and D agrees with simulate().
 
@@ -84,6 +85,7 @@ def test_paper_lives_at_the_quoted_precision(name):
     assert res.failure_time_h == pytest.approx(paper_h, rel=0.01)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", LIVES)
 def test_failure_time_is_converged_against_a_tight_reference(name):
     """The default tolerances against rtol = 1e-10: the error the README quotes."""
@@ -223,6 +225,7 @@ def test_the_solver_keeps_the_invariants_itself_on_the_paper_lives(name):
 param_factor = st.floats(0.5, 2.0)
 
 
+@pytest.mark.slow
 @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     b1=param_factor,
