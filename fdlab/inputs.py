@@ -9,13 +9,17 @@ All schedules satisfy :class:`Schedule`; the concrete one is :class:`PiecewiseSc
 (optionally periodic), built by :func:`step`, :func:`square`, :func:`ramp` and
 :func:`from_arrays`.
 
-A *usage* is an on/off current seen cycle by cycle, the one :class:`CycleSource`
-protocol: a fixed :class:`DutyCycle` (the paper's :data:`FIG10`: 20 A, on 10000 s, off
-10 s), the random law :class:`ExponentialSquare` of Section 2.4 (th, tl exponential) and
-its seeded realisations (:class:`fdlab.reliability.RandomSquare`). Every
-``cycles(k0, k1, rng=None, units=None)`` has the same signature; randomness comes from
-the ``rng`` argument or, for a realisation, from its own seed. :func:`usage` builds one
-by name and :func:`as_cycle_source` reads a hard :func:`square` or :func:`step` as one.
+A *usage* is an on/off current seen cycle by cycle (:class:`CycleSource`): a fixed
+:class:`DutyCycle` (the paper's :data:`FIG10`), the random law :class:`ExponentialSquare`
+of Section 2.4 and its seeded realisations (:class:`fdlab.reliability.RandomSquare`).
+:func:`usage` builds one by name; :func:`as_cycle_source` reads a hard :func:`square` or
+:func:`step` as one.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016 (the inputs of Figs. 5–13, the random usage of
+Section 2.4).
 """
 
 from __future__ import annotations
@@ -28,7 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._choices import INTERPOLATIONS, USAGES, Interpolation, UsageKind
-from .params import check_positive
+from .params import InputError, check_positive
 
 __all__ = [
     "Schedule",
@@ -51,13 +55,21 @@ Array = NDArray[np.float64]
 
 
 def check_current(name: str, value: float) -> float:
-    """Return ``value`` if it is a finite current ≥ 0 [A], else raise ValueError."""
+    """Return ``value`` as a float if it is a finite current ≥ 0, else raise InputError.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : float
+        The current [A].
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a current in [0, inf) A, got {value!r}") from None
+        raise InputError(f"{name} must be a current in [0, inf) A, got {value!r}") from None
     if not math.isfinite(v) or v < 0.0:
-        raise ValueError(
+        raise InputError(
             f"{name} must be finite and in [0, inf) A (the model assumes no motion reversal), "
             f"got {value!r}"
         )
@@ -69,16 +81,31 @@ class Schedule(Protocol):
     """What the simulator needs from a current schedule."""
 
     def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
-        """Motor current I(t) [A], right-continuous at breakpoints."""
-        ...
+        """Motor current I(t) [A], right-continuous at breakpoints.
+
+        Parameters
+        ----------
+        t : array_like
+            Time [s].
+        """
 
     def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
-        """Sorted instants strictly inside ``(t_start, t_stop)`` where I or dI/dt jumps [s]."""
-        ...
+        """Sorted instants strictly inside ``(t_start, t_stop)`` where I or dI/dt jumps [s].
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The window [s].
+        """
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
-        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no breakpoint inside."""
-        ...
+        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no breakpoint inside.
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The piece [s].
+        """
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,26 +137,26 @@ class PiecewiseSchedule:
         times = np.atleast_1d(np.asarray(self.times, dtype=float))
         values = np.atleast_1d(np.asarray(self.values, dtype=float))
         if times.ndim != 1 or times.shape != values.shape or times.size == 0:
-            raise ValueError(
+            raise InputError(
                 f"times and values must be 1-D arrays of the same non-zero length, got "
                 f"shapes {times.shape} and {values.shape}"
             )
         if not np.all(np.isfinite(times)):
-            raise ValueError("times must be finite")
+            raise InputError("times must be finite")
         if times[0] != 0.0:
-            raise ValueError(f"times must start at 0 s, got times[0] = {times[0]!r}")
+            raise InputError(f"times must start at 0 s, got times[0] = {times[0]!r}")
         if np.any(np.diff(times) <= 0):
-            raise ValueError("times must be strictly increasing")
+            raise InputError("times must be strictly increasing")
         for k, v in enumerate(values):
             check_current(f"values[{k}]", v)
         if self.interpolation not in INTERPOLATIONS:
-            raise ValueError(
+            raise InputError(
                 f"interpolation must be one of {INTERPOLATIONS}, got {self.interpolation!r}"
             )
         if self.period is not None:
             period = check_positive("period", self.period)
             if period <= times[-1]:
-                raise ValueError(
+                raise InputError(
                     f"period must exceed the last knot time {times[-1]!r} s, got {period!r}"
                 )
             object.__setattr__(self, "period", period)
@@ -138,7 +165,6 @@ class PiecewiseSchedule:
         object.__setattr__(self, "times", times)
         object.__setattr__(self, "values", values)
 
-    # --- evaluation -----------------------------------------------------------
     def _knots(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         if self.period is not None and self.interpolation == "linear":
             return np.append(self.times, self.period), np.append(self.values, self.values[0])
@@ -150,7 +176,13 @@ class PiecewiseSchedule:
         return np.mod(t, self.period)
 
     def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
-        """Motor current I(t) [A]; zero before t = 0."""
+        """Motor current I(t) [A]; zero before t = 0.
+
+        Parameters
+        ----------
+        t : array_like
+            Time [s].
+        """
         t_arr = np.asarray(t, dtype=float)
         tau = self._phase(np.maximum(t_arr, 0.0))
         knots_t, knots_v = self._knots()
@@ -163,7 +195,13 @@ class PiecewiseSchedule:
         return float(out) if out.ndim == 0 else out
 
     def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
-        """Knot instants strictly inside ``(t_start, t_stop)``, every period [s]."""
+        """Knot instants strictly inside ``(t_start, t_stop)``, every period [s].
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The window [s].
+        """
         knots_t, _ = self._knots()
         if self.period is None:
             bp = knots_t
@@ -175,7 +213,13 @@ class PiecewiseSchedule:
         return np.unique(bp[(bp > t_start) & (bp < t_stop)])
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
-        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no knot inside."""
+        """``(I(t_start⁺) [A], dI/dt [A/s])`` on a piece with no knot inside.
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The piece [s].
+        """
         # Evaluate strictly inside the piece: at the breakpoint itself, round-off in
         # ``t mod period`` can put t_start on the wrong side of a switch.
         width = t_stop - t_start
@@ -193,7 +237,21 @@ class PiecewiseSchedule:
 
 
 def step(amplitude: float, t_on: float = 0.0) -> PiecewiseSchedule:
-    """Step the current to ``amplitude`` [A] at ``t_on`` [s] (Figs. 5–9: 20 A at 0 s)."""
+    """Step the current to ``amplitude`` at ``t_on`` (Figs. 5–9: 20 A at 0 s).
+
+    Parameters
+    ----------
+    amplitude : float
+        Current after the step [A], ≥ 0.
+    t_on : float
+        Instant of the step [s], ≥ 0 (zero current before it).
+
+    Examples
+    --------
+    >>> s = step(20.0, t_on=2.0)
+    >>> s.current([1.0, 2.0]).tolist(), s.breakpoints(0.0, 10.0).tolist()
+    ([0.0, 20.0], [2.0])
+    """
     amplitude = check_current("amplitude", amplitude)
     if t_on == 0.0:
         return PiecewiseSchedule(np.array([0.0]), np.array([amplitude]))
@@ -215,6 +273,17 @@ def square(
     ramp_time : float
         Optional soft start/stop: the current ramps linearly over ``ramp_time`` [s] at
         each switch (0 = hard square wave). Must not exceed ``t_high`` or ``t_low``.
+
+    Returns
+    -------
+    PiecewiseSchedule
+        Periodic, with period ``t_high + t_low``.
+
+    Examples
+    --------
+    >>> sq = square(20.0, 100.0, 10.0)
+    >>> sq.current([0.0, 99.0, 100.0, 110.0]).tolist()
+    [20.0, 20.0, 0.0, 20.0]
     """
     amplitude = check_current("amplitude", amplitude)
     t_high = check_positive("t_high", t_high)
@@ -225,7 +294,7 @@ def square(
         )
     ramp_time = check_positive("ramp_time", ramp_time)
     if ramp_time > min(t_high, t_low):
-        raise ValueError(
+        raise InputError(
             f"ramp_time must be in (0, min(t_high, t_low)] = (0, {min(t_high, t_low)}] s, "
             f"got {ramp_time!r}"
         )
@@ -237,7 +306,17 @@ def square(
 
 
 def ramp(amplitude: float, t_rise: float, t_start: float = 0.0) -> PiecewiseSchedule:
-    """Zero until ``t_start``, then a linear rise to ``amplitude`` over ``t_rise``, then hold."""
+    """Zero until ``t_start``, then a linear rise to ``amplitude`` over ``t_rise``, then hold.
+
+    Parameters
+    ----------
+    amplitude : float
+        Final current [A], ≥ 0.
+    t_rise : float
+        Duration of the rise [s], > 0.
+    t_start : float
+        Start of the rise [s], ≥ 0.
+    """
     amplitude = check_current("amplitude", amplitude)
     t_rise = check_positive("t_rise", t_rise)
     if t_start == 0.0:
@@ -254,30 +333,37 @@ def from_arrays(
     interpolation: Interpolation = "previous",
     period: float | None = None,
 ) -> PiecewiseSchedule:
-    """Build a schedule from arrays of knot times [s] and currents [A] (PiecewiseSchedule)."""
+    """Build a schedule from arrays of knot times and currents.
+
+    Parameters
+    ----------
+    times : array_like
+        Knot instants [s], strictly increasing from 0.
+    values : array_like
+        Current at each knot [A], ≥ 0.
+    interpolation : {"previous", "linear"}
+        Held or interpolated between knots (see :class:`PiecewiseSchedule`).
+    period : float, optional
+        Repeat the pattern every ``period`` [s].
+    """
     return PiecewiseSchedule(
         np.asarray(times, dtype=float), np.asarray(values, dtype=float), interpolation, period
     )
 
 
 # --- usage: on/off duty cycles as cycle sources ---------------------------------------
-def _check_cycle_range(k0: int, k1: int) -> None:
+def _cycle_shape(k0: int, k1: int, units: int | None) -> tuple[int, ...]:
     if not 0 <= k0 <= k1:
-        raise ValueError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
-
-
-def _rows(x: Array, units: int | None) -> Array:
-    return x if units is None else np.broadcast_to(x, (int(units), x.size)).copy()
+        raise InputError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
+    return (k1 - k0,) if units is None else (int(units), k1 - k0)
 
 
 @runtime_checkable
 class CycleSource(Protocol):
     """An on/off usage: ``amplitude`` while on; cycle k is on for th_k, then off for tl_k.
 
-    The one protocol of every "usage" in fdlab (fleet integrators, the closed loop, RUL
-    prediction): a fixed :class:`DutyCycle` (:data:`FIG10`), the :class:`ExponentialSquare`
-    law, which draws from ``rng``, or one seeded realisation of it
-    (:class:`fdlab.reliability.RandomSquare`).
+    What the fleet integrators, the closed loop and RUL prediction read a usage through;
+    see the module docstring for its three implementations.
     """
 
     @property
@@ -296,9 +382,17 @@ class CycleSource(Protocol):
         """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1``.
 
         Shape ``(k1 - k0,)``, or ``(units, k1 - k0)`` with ``units`` (independent draws
-        per row where the usage is random). Random usages draw from ``rng``.
+        per row where the usage is random).
+
+        Parameters
+        ----------
+        k0, k1 : int
+            First and one-past-last cycle index, ``0 <= k0 <= k1``.
+        rng : numpy.random.Generator, optional
+            Where a random usage draws from (required for one).
+        units : int, optional
+            Number of rows (units), each its own draw.
         """
-        ...
 
 
 @dataclass(frozen=True)
@@ -324,7 +418,7 @@ class DutyCycle:
     def __post_init__(self) -> None:
         object.__setattr__(self, "amplitude", check_current("amplitude", self.amplitude))
         if not (float(self.t_high) > 0.0):  # also rejects NaN
-            raise ValueError(f"t_high must be in (0, inf] s, got {self.t_high!r}")
+            raise InputError(f"t_high must be in (0, inf] s, got {self.t_high!r}")
         object.__setattr__(self, "t_high", float(self.t_high))
         object.__setattr__(self, "t_low", check_positive("t_low", self.t_low))
         sched = (
@@ -346,21 +440,48 @@ class DutyCycle:
         rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
         units: int | None = None,
     ) -> tuple[Array, Array]:
-        """``(th, tl)`` [s] of cycles ``k0 .. k1-1``: all equal (``rng`` is not used)."""
-        _check_cycle_range(k0, k1)
-        shape = (k1 - k0,) if units is None else (int(units), k1 - k0)
+        """``(th, tl)`` [s] of cycles ``k0 .. k1-1``: all equal (``rng`` is not used).
+
+        Parameters
+        ----------
+        k0, k1 : int
+            First and one-past-last cycle index, ``0 <= k0 <= k1``.
+        rng : numpy.random.Generator, optional
+            Not used (the :class:`CycleSource` signature).
+        units : int, optional
+            Number of rows (units).
+        """
+        shape = _cycle_shape(k0, k1, units)
         return np.full(shape, self.t_high), np.full(shape, self.t_low)
 
     def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
-        """Motor current I(t) [A]."""
+        """Motor current I(t) [A].
+
+        Parameters
+        ----------
+        t : array_like
+            Time [s].
+        """
         return self.schedule.current(t)
 
     def breakpoints(self, t_start: float, t_stop: float) -> NDArray[np.float64]:
-        """Switch instants strictly inside ``(t_start, t_stop)`` [s]."""
+        """Switch instants strictly inside ``(t_start, t_stop)`` [s].
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The window [s].
+        """
         return self.schedule.breakpoints(t_start, t_stop)
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
-        """``(I [A], dI/dt [A/s])`` on a piece with no switch inside."""
+        """``(I [A], dI/dt [A/s])`` on a piece with no switch inside.
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The piece [s].
+        """
         return self.schedule.piece(t_start, t_stop)
 
     @property
@@ -377,9 +498,8 @@ FIG10 = DutyCycle(20.0, 10000.0, 10.0)
 class ExponentialSquare:
     """The law of Section 2.4's random usage: ``th ~ Exp(mean_high)``, ``tl ~ Exp(mean_low)``.
 
-    A :class:`CycleSource` whose :meth:`cycles` draw from ``rng`` (independently per row
-    with ``units``). One seeded realisation that the simulator can run is a
-    :class:`fdlab.reliability.RandomSquare` (:func:`fdlab.reliability.random_square`).
+    Its :meth:`cycles` draw from ``rng`` (independently per row with ``units``); a seeded
+    realisation the simulator can run is :func:`fdlab.reliability.random_square`.
 
     Parameters
     ----------
@@ -406,11 +526,20 @@ class ExponentialSquare:
     def cycles(
         self, k0: int, k1: int, rng: np.random.Generator | None = None, units: int | None = None
     ) -> tuple[Array, Array]:
-        """Fresh exponential ``(th, tl)`` [s] for ``k1 - k0`` cycles (``units`` rows)."""
-        _check_cycle_range(k0, k1)
+        """Fresh exponential ``(th, tl)`` [s] for ``k1 - k0`` cycles (``units`` rows).
+
+        Parameters
+        ----------
+        k0, k1 : int
+            First and one-past-last cycle index, ``0 <= k0 <= k1``.
+        rng : numpy.random.Generator
+            Where the durations are drawn from (required).
+        units : int, optional
+            Number of rows (units), each its own draw.
+        """
+        shape = _cycle_shape(k0, k1, units)
         if rng is None:
-            raise ValueError("rng is required to draw cycles of a random usage")
-        shape = (k1 - k0,) if units is None else (int(units), k1 - k0)
+            raise InputError("rng is required to draw cycles of a random usage")
         return rng.exponential(self.mean_high, shape), rng.exponential(self.mean_low, shape)
 
 
@@ -422,31 +551,39 @@ def usage(
 ) -> CycleSource:
     """Build a usage by name.
 
-    ``"square"`` is a :class:`DutyCycle` (default :data:`FIG10`), ``"step"`` a constant
-    ``amplitude``, ``"stochastic"`` an :class:`ExponentialSquare` with means ``t_high``,
-    ``t_low``.
-
     Parameters
     ----------
     kind : {"square", "step", "stochastic"}
+        A :class:`DutyCycle` (default :data:`FIG10`), a constant ``amplitude``, or an
+        :class:`ExponentialSquare` with means ``t_high``, ``t_low``.
     amplitude : float
         Current while on [A].
     t_high, t_low : float
         On and off durations, or their means for ``"stochastic"`` [s].
     """
     if kind not in USAGES:
-        raise ValueError(f"usage kind must be one of {USAGES}, got {kind!r}")
+        raise InputError(f"usage kind must be one of {USAGES}, got {kind!r}")
     if kind == "stochastic":
         return ExponentialSquare(amplitude, t_high, t_low)
     return DutyCycle(amplitude, math.inf if kind == "step" else t_high, t_low)
 
 
 def as_cycle_source(schedule: object) -> CycleSource | None:
-    """``schedule`` as a :class:`CycleSource`, or None if it is not an on/off current.
+    """Read ``schedule`` as a :class:`CycleSource`, or None if it is not an on/off current.
 
     A cycle source is returned as is; a :class:`PiecewiseSchedule` that holds one
     current (a :func:`step` at t = 0) or switches between a current and 0 (a hard
     :func:`square`) becomes the equivalent :class:`DutyCycle`.
+
+    Parameters
+    ----------
+    schedule : object
+        A schedule or a cycle source.
+
+    Examples
+    --------
+    >>> as_cycle_source(square(20.0, 10000.0, 10.0)) == FIG10
+    True
     """
     if isinstance(schedule, CycleSource):
         return schedule

@@ -10,6 +10,7 @@ HELP = "linearize the drive at (current, D̄): A, B, C, D, poles, DC gains, Bode
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Declare the options of ``fdlab linearize``: operating point, plant, output."""
     p.add_argument(
         "--current", default="20", metavar="A", help="operating current [A] (default 20)"
     )
@@ -31,6 +32,7 @@ def _pairs(values) -> list[list[float]]:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Linearize at (``--current``, ``--dbar``); print poles, gains and channels, or ``--json``."""
     import numpy as np
 
     from .. import linear

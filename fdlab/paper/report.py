@@ -9,13 +9,15 @@ Monte Carlo figures of :mod:`fdlab.paper.montecarlo`, saves ``fig05.png`` …
 from __future__ import annotations
 
 import json
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
+from ..params import InputError
 from .claims import CLAIMS, HOUR, figure_numbers
 
-__all__ = ["MC_RUNS", "write_report", "monte_carlo_figure", "reproduce"]
+__all__ = ["MC_RUNS", "write_report", "monte_carlo_figure", "check_out_dir", "reproduce"]
 
 
 def _lookup(numbers: dict[str, Any], key: str) -> Any:
@@ -35,8 +37,30 @@ def _fmt(value: Any) -> str:
     return str(value)
 
 
+def _fig10_note(numbers: dict[str, Any]) -> str:
+    claim = next(c for c in CLAIMS if c.key == "fig10.failure_time_h")
+    value = _lookup(numbers, claim.key)
+    if claim.target is None or claim.rel_tol is None or not isinstance(value, float):
+        return "- Fig. 10: no failure time."
+    return (
+        f"- Fig. 10: fdlab gives {_fmt(value)} h against the paper's {claim.target:g} h, "
+        f"{100 * (value / claim.target - 1):+.2f} % from it; the check's tolerance is "
+        f"{100 * claim.rel_tol:g} %, about the reading accuracy of the published figure."
+    )
+
+
 def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
-    """``report.md``: each published claim beside fdlab's number."""
+    """Write ``report.md``: each published claim beside fdlab's number.
+
+    Parameters
+    ----------
+    numbers : dict
+        What :func:`reproduce` computed.
+    path : pathlib.Path
+        The file to write.
+    quick : bool
+        Whether the numbers come from a quick run (the report says so).
+    """
     lines = [
         "# fdlab reproduction of Rodriguez, Martinez & Bérenguer (ESREL 2016)",
         "",
@@ -63,17 +87,19 @@ def write_report(numbers: dict[str, Any], path: Path, quick: bool) -> None:
         f"({_fmt(_lookup(numbers, 'fig06.peak_loss_W'))} W): small α transmits little force, "
         "large α locks the surfaces.",
         f"- Fig. 9: in the smooth stage of a new drive η = "
-        f"{_fmt(_lookup(numbers, 'fig09.eta_steady_new'))}; near failure η falls to "
-        f"{_fmt(_lookup(numbers, 'fig09.eta_at_310h'))} at 310 h.",
+        f"{_fmt(_lookup(numbers, 'fig09.eta_steady_new'))}; near failure it falls to "
+        f"{_fmt(_lookup(numbers, 'fig09.eta_at_290h'))} at 290 h and "
+        f"{_fmt(_lookup(numbers, 'fig09.eta_at_failure'))} at the failure instant "
+        f"({_fmt(_lookup(numbers, 'fig08.failure_time_h'))} h, D̄ = 0.99). After failure α "
+        "decays to 0 within seconds (α̇ = −m·c·α·Δv²) and the wheel coasts to rest, so η → 0; "
+        "the run to 310 h resolves it only to the solver's tolerance on ω2.",
         f"- Fig. 11: fdlab's α stays ≥ 0 (minimum {_fmt(f11.get('alpha_min'))} N·s/m over "
         "0–140 h). "
         "The paper's axis dips below zero: in the exact model α → 0⁺ (Ḋ = c·α·Δv² vanishes "
         "with α), so a negative α is a numerical artifact of the paper's solver overshooting "
         "Dmax; fdlab clips D to [0, Dmax] before evaluating α, which keeps α ≥ 0 and Ḋ ≥ 0 by "
         "construction.",
-        f"- Fig. 10: fdlab gives {_fmt(_lookup(numbers, 'fig10.failure_time_h'))} h against "
-        "the paper's 96.7 h; the difference (≈ 0.2%) is within the reading accuracy of the "
-        "published figure and the 1% floor.",
+        _fig10_note(numbers),
     ]
     for fig in ("fig12", "fig13"):
         stats = numbers.get(fig, {}).get("failure_time_h")
@@ -99,8 +125,25 @@ def monte_carlo_figure(
     """Fig. 12 (``mode="internal"``) or Fig. 13 (``"external"``): numbers and fan Figure.
 
     The numbers are ``{"failure_time_h": {mean, std, p5, p50, p95, runs}, "failed_runs",
-    "reference_failure_time_h", "reference_inside_5_95"}``; the full model is used (the
-    reduced model is validated against it in :mod:`fdlab.fleet.reduced`).
+    "reference_failure_time_h", "reference_inside_5_95", "seed"}``; the full model is used
+    (the reduced model is validated against it in :mod:`fdlab.fleet.reduced`).
+
+    Parameters
+    ----------
+    mode : {"internal", "external"}
+        Fig. 12 or Fig. 13.
+    quick : bool
+        20 runs instead of :data:`MC_RUNS`.
+    seed : int
+        The user's seed; the figure's seed is ``2·seed`` (internal) or ``2·seed + 1``.
+    progress : bool
+        Show a progress bar on stderr.
+
+    Returns
+    -------
+    numbers : dict
+    figure : matplotlib.figure.Figure
+        The fan plot.
     """
     from ..plots.montecarlo import fan_figure
     from . import montecarlo as mcpaper
@@ -110,6 +153,7 @@ def monte_carlo_figure(
     fig_seed = seed * 2 + (0 if mode == "internal" else 1)
     result = mcpaper.paper_fan_study(mode, runs, fig_seed, progress=progress)
     stats = mcpaper.summary(result)
+    assert result.reference is not None  # paper_fan_study always runs the reference
     ref_h = result.reference["failure_time"] / HOUR
     numbers = {
         "failure_time_h": stats,
@@ -126,6 +170,40 @@ def monte_carlo_figure(
     return numbers, fan_figure(result, title=f"{label}, {runs} runs")
 
 
+def check_out_dir(out_dir: str | Path, name: str = "out_dir") -> Path:
+    """Create ``out_dir`` if needed and check that a file can be written in it.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The output folder.
+    name : str
+        How the message names it (``"--out"`` on the command line).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+
+    Raises
+    ------
+    InputError
+        The folder cannot be created or written (e.g. its parent is a file, or no write
+        permission): one line naming ``name``, the folder and the system's reason.
+    """
+    path = Path(out_dir)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".fdlab-write-test-"):
+            pass
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise InputError(
+            f"{name} must be a folder fdlab can write to, got {str(out_dir)!r} ({reason})"
+        ) from None
+    return path
+
+
 def reproduce(
     out_dir: str | Path = "fdlab-results",
     *,
@@ -137,12 +215,34 @@ def reproduce(
     """Regenerate the paper's results into ``out_dir``.
 
     Writes ``fig05.png`` … ``fig11.png`` (and ``fig12.png``, ``fig13.png`` with the Monte
-    Carlo layer), ``numbers.json`` and ``report.md``. Returns the numbers.
+    Carlo layer), ``numbers.json`` and ``report.md``.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The folder (created if needed; checked writable before anything is computed).
+    quick : bool
+        Coarser tolerances and 20 Monte Carlo runs per figure.
+    seed : int
+        Seed of the Monte Carlo figures.
+    progress : bool
+        Show a progress bar on stderr.
+    monte_carlo : bool
+        Also Figs. 12 and 13.
+
+    Returns
+    -------
+    dict
+        The numbers written to ``numbers.json``.
+
+    Raises
+    ------
+    InputError
+        ``out_dir`` cannot be written.
     """
     from ..plots import paper as paper_plots
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_out_dir(out_dir)
     wall0 = time.perf_counter()
     numbers, data = figure_numbers(quick=quick)
     files = []
