@@ -37,8 +37,6 @@ FORBIDDEN = re.compile(
 KNOWN: dict[str, int] = {
     "benchmarks/bench_estimation.py": 1,
     "fdlab/estimation/process.py": 1,
-    "fdlab/loop/stages.py": 1,
-    "tests/test_loop_life.py": 2,
     "tests/test_notebooks_series.py": 1,
     "tests/test_reduced.py": 1,
 }

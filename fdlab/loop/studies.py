@@ -73,11 +73,23 @@ class WindupDemo:
     params: DriveParams = field(default=PAPER, repr=False)
 
     def integral_peak(self, mode: AntiWindup) -> float:
-        """Return the largest PI integral state of a mode [A]."""
+        """Return the largest PI integral state of a mode [A].
+
+        Parameters
+        ----------
+        mode : {"back-calculation", "conditional", "none"}
+            The anti-windup mode, a key of ``records``.
+        """
         return float(self.records[mode].integral.max())
 
     def overshoot(self, mode: AntiWindup) -> float:
-        """Return the speed overshoot after the limit returns, ``max(v2)/v_nominal − 1`` [–]."""
+        """Return the speed overshoot after the limit returns, ``max(v2)/v_nominal − 1`` [–].
+
+        Parameters
+        ----------
+        mode : {"back-calculation", "conditional", "none"}
+            The anti-windup mode, a key of ``records``.
+        """
         r = self.records[mode]
         after = r.t >= self.t_recovery
         return float(self.params.r2 * r.omega_wheel[after].max() / self.v_nominal - 1.0)
@@ -175,7 +187,7 @@ class ParetoFront:
     knob : str
         The :class:`AdaptivePolicy` field varied.
     values : tuple of float
-        Its values (one life each).
+        Its values, one life each [the unit of the knob: A for currents, – for D̄ levels].
     lives : tuple of LifeResult
         The lives, in the order of ``values``.
     """
