@@ -286,9 +286,18 @@ def quasi_steady_trajectory(
 class SingleCallRun:
     """What ONE ``solve_ivp`` call over a whole schedule saw (:func:`single_call_run`).
 
-    ``failure_time`` [s] is None when D̄ stayed below the threshold until ``t_end``;
-    ``deterioration`` is D at the failure or at ``t_end`` [–]; ``n_steps`` counts the
-    solver's accepted steps; ``max_step`` [s] is the cap passed to ``solve_ivp``.
+    Parameters
+    ----------
+    t_end : float
+        End of the integration [s].
+    max_step : float
+        The step cap passed to ``solve_ivp`` [s] (``inf``: none).
+    failure_time : float or None
+        When D̄ reached the threshold [s]; None if it stayed below until ``t_end``.
+    deterioration : float
+        D at the failure or at ``t_end`` [–].
+    n_steps : int
+        The solver's accepted steps.
     """
 
     t_end: float
@@ -337,7 +346,7 @@ def single_call_run(
     max_step : float
         Largest step ``solve_ivp`` may take [s], > 0 (``inf``: no cap, scipy's default).
     threshold : float
-        Failure at D̄ = threshold (eq. 22), in (0, 1).
+        Failure at D̄ = threshold (eq. 22) [–], in (0, 1).
     method : str
         The ``solve_ivp`` method; the analytic Jacobian is passed.
 
@@ -380,7 +389,27 @@ def single_call_failure_time(
     threshold: float = 0.99,
     method: str = "LSODA",
 ) -> float | None:
-    """Return the failure time [s] ONE ``solve_ivp`` call reports, or None (single_call_run)."""
+    """Return the failure time [s] ONE ``solve_ivp`` call reports, or None.
+
+    Parameters
+    ----------
+    schedule : Schedule
+        The current I(t) [A].
+    params : DriveParams
+        Table 3 and the wear law.
+    t_end : float
+        End of the integration [s], > 0.
+    threshold : float
+        Failure at D̄ = threshold (eq. 22) [–], in (0, 1).
+    method : {"LSODA", "BDF", "Radau"}
+        The ``solve_ivp`` method.
+
+    Returns
+    -------
+    float or None
+        The failure time [s] of :func:`single_call_run` without a step cap, or None if not
+        reached by ``t_end``.
+    """
     return single_call_run(
         schedule, params, t_end=t_end, threshold=threshold, method=method
     ).failure_time

@@ -173,9 +173,9 @@ def alpha_law_figure(
     params : DriveParams
         The wear law drawn (the paper's: α = b − m·D, Dmax = b/m = 1000).
     threshold : float
-        The failure threshold on D̄ = D/Dmax (eq. 22), in (0, 1).
+        The failure threshold on D̄ = D/Dmax (eq. 22) [–], in (0, 1).
     marks : mapping of str to float, optional
-        Points to mark on the line, ``{label: D}`` (e.g. the deposit of one start-up).
+        Points to mark on the line, ``{label: D}`` with D [–] (e.g. one start-up's deposit).
 
     Returns
     -------
