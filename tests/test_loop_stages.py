@@ -49,14 +49,15 @@ def test_discretisation_equals_van_loan_expm():
 @pytest.mark.parametrize("accel", [0.1, math.inf])
 def test_sampled_stage_matches_solve_ivp_replay(ctrl, accel):
     """Replay the controller's held current through the core simulator (solve_ivp on the
-    nonlinear model): same speeds, the same wear, distance and energy, soft and hard."""
+    nonlinear model): same speeds, the same wear, distance and energy, soft and hard
+    (the first 20 s: the hard start settles, the soft start ramps through 2 m/s)."""
     v0 = loop.nominal_speed()
     d0 = 300.0
     res = loop.sharp_stage(
         loop.LoopState(deterioration=d0),
         ctrl,
         target=v0,
-        duration=60.0,
+        duration=20.0,
         i_max=25.0,
         rate_up=accel,
         rate_down=1.0,
