@@ -10,6 +10,11 @@ smooth stages of a duty cycle (:func:`wear_budget`), the two time scales themsel
 here (the figures are in :mod:`fdlab.plots.analysis`).
 
 SI inside: time [s], speeds [rad/s] or [m/s], power [W], energy [J]; ``*_h`` is hours.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ from scipy.integrate import quad, solve_ivp, trapezoid
 
 from . import model
 from .inputs import Schedule, check_current
-from .params import PAPER, DriveParams, check_positive
+from .params import PAPER, DriveParams, InputError, check_positive
 from .simulation import SimulationResult, check_threshold
 
 __all__ = [
@@ -33,6 +38,8 @@ __all__ = [
     "peak_loss_curve",
     "quasi_steady_life",
     "quasi_steady_trajectory",
+    "SingleCallRun",
+    "single_call_run",
     "single_call_failure_time",
     "WearBudget",
     "wear_budget",
@@ -48,7 +55,22 @@ class EnergyBalance:
     """Energy flows of a trajectory (Table 2 integrated over time) [J].
 
     ``electric_in = kinetic_gain + damping_motor + damping_wheel + contact``, up to
-    ``residual`` (quadrature and solver error); ``relative_residual = residual/electric_in``.
+    ``residual`` (quadrature and solver error).
+
+    Attributes
+    ----------
+    electric_in : float
+        ∫Pmotor dt [J].
+    kinetic_gain : float
+        Gain of kinetic energy of roller and wheel [J].
+    damping_motor, damping_wheel : float
+        ∫PB1 dt and ∫PB2 dt [J].
+    contact : float
+        Contact energy Ec = ΔD/c [J] (eq. 13).
+    residual : float
+        What the other terms leave of ``electric_in`` [J].
+    relative_residual : float
+        ``residual/electric_in`` [–].
     """
 
     electric_in: float
@@ -60,16 +82,26 @@ class EnergyBalance:
     relative_residual: float
 
     def as_dict(self) -> dict[str, float]:
+        """Return every field, for JSON output."""
         return dict(self.__dict__)
 
 
 def energy_balance(result: SimulationResult) -> EnergyBalance:
-    """Integrate eqs. 6–9 along ``result``: where does the electric energy go?
+    """Integrate eqs. 6–9 along ``result``: where the electric energy goes.
 
     ``∫Pmotor dt = ΔEkin + ∫PB1 dt + ∫PB2 dt + Ec`` (sum of eqs. 6 and 7 with eq. 8). The
     contact energy Ec is read from the deterioration state (``Ec = ΔD/c``, eq. 13), the
     others by trapezoidal quadrature on the saved grid, so the residual measures both the
     solver and the quadrature: use a fine ``t_eval`` (e.g. :func:`fdlab.paper.sharp_stage`).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The trajectory.
+
+    Returns
+    -------
+    EnergyBalance
     """
     s = result.signals()
     t = result.t
@@ -83,25 +115,68 @@ def energy_balance(result: SimulationResult) -> EnergyBalance:
     return EnergyBalance(e_in, kin, b1, b2, ec, res, rel)
 
 
-def peak_loss_curve(alphas: ArrayLike, *, n_points: int = 2001) -> Array:
-    """Peak contact loss ``max Pc(t)`` [W] of a 20 A start-up for each frozen α [N·s/m].
+def peak_loss_curve(
+    alphas: ArrayLike,
+    *,
+    current: float = 20.0,
+    params: DriveParams = PAPER,
+    n_points: int = 2001,
+) -> Array:
+    """Peak contact loss ``max Pc(t)`` [W] of a start-up for each frozen α [N·s/m].
 
     One :func:`fdlab.paper.peak_contact_loss` per α (Fig. 6 generalised to a curve).
+
+    Parameters
+    ----------
+    alphas : array_like
+        Frozen contact coefficients [N·s/m], each > 0.
+    current : float
+        The current step of the start-up [A] (Fig. 6: 20 A). At a frozen α the mechanics
+        are linear in I, so the whole curve scales as I².
+    params : DriveParams
+        Table 3 (the wear law is replaced by the frozen α).
+    n_points : int
+        Samples of the 5-s start-up.
+
+    Returns
+    -------
+    ndarray
+        ``max Pc`` [W] per α.
     """
     from .paper.claims import peak_contact_loss
 
+    i = check_current("current", current)
     return np.array(
-        [peak_contact_loss(float(a), n_points=n_points)[0] for a in np.atleast_1d(alphas)]
+        [
+            peak_contact_loss(float(a), n_points=n_points, current=i, params=params)[0]
+            for a in np.atleast_1d(alphas)
+        ]
     )
 
 
 def matched_load_alpha(params: DriveParams = PAPER) -> float:
-    """The "matched load" estimate of Fig. 6's optimum, ``α = B1/r1²`` [N·s/m].
+    """Return the "matched load" estimate of Fig. 6's optimum, ``α = B1/r1²`` [N·s/m].
 
     If the heavy wheel were still at rest, the motor would settle at ``ω1 = Km·I/(B1 + α·r1²)``
     and the contact would dissipate ``Pc = α·r1²·(Km·I)²/(B1 + α·r1²)²``: largest when the
     contact's damping ``α·r1²`` equals the motor's own ``B1`` (maximum power transfer, like a
     matched resistor). The wheel picks up speed during the start-up and lowers the optimum.
+
+    Parameters
+    ----------
+    params : DriveParams
+        Table 3.
+
+    Returns
+    -------
+    float
+        ``B1/r1²`` [N·s/m].
+
+    Examples
+    --------
+    >>> from fdlab.params import PAPER
+    >>> round(matched_load_alpha(PAPER), 2)
+    6.41
     """
     return params.B1 / params.r1**2
 
@@ -125,6 +200,27 @@ def quasi_steady_life(
     from D = 0 ignores the
     sharp stage: the start-up deposits several units of D in its first second (Fig. 7), so
     pass the deposit of a :func:`fdlab.paper.sharp_stage` run as ``initial_deterioration``.
+
+    Parameters
+    ----------
+    current : float
+        Constant motor current [A], ≥ 0 (0: an infinite life).
+    params : DriveParams
+        Table 3 and the wear law.
+    initial_deterioration : float
+        D at the start [–], in ``[0, Dmax]``.
+    threshold : float
+        D̄ at failure [–], in (0, 1).
+
+    Returns
+    -------
+    float
+        Time to failure [s].
+
+    Examples
+    --------
+    >>> round(quasi_steady_life(20.0) / 3600, 1)  # a new drive, the start-up ignored
+    303.8
     """
     i = check_current("current", current)
     if i == 0.0:
@@ -133,7 +229,7 @@ def quasi_steady_life(
     d_fail = threshold * params.d_max
     d0 = float(initial_deterioration)
     if not (math.isfinite(d0) and 0.0 <= d0 <= params.d_max):
-        raise ValueError(
+        raise InputError(
             f"initial_deterioration must be in [0, Dmax] = [0, {params.d_max}], got {d0!r}"
         )
     if d0 >= d_fail:
@@ -154,16 +250,135 @@ def quasi_steady_trajectory(
 
     The inverse of :func:`quasi_steady_life`: ``t(D)`` by quadrature on ``n_points`` values
     of D (piecewise ``quad`` between consecutive points, so each is accurate).
+
+    Parameters
+    ----------
+    current : float
+        Constant motor current [A], > 0.
+    params : DriveParams
+        Table 3 and the wear law.
+    initial_deterioration : float
+        D at the start [–].
+    threshold : float
+        D̄ at the end [–], in (0, 1).
+    n_points : int
+        Number of values of D, from the start to failure.
+
+    Returns
+    -------
+    t : ndarray
+        Time since the start [s].
+    deterioration : ndarray
+        D [–].
     """
     t_f = quasi_steady_life(
         current, params, initial_deterioration=initial_deterioration, threshold=threshold
     )
     if not math.isfinite(t_f):
-        raise ValueError("current must be > 0 A for a finite quasi-steady life")
+        raise InputError("current must be > 0 A for a finite quasi-steady life")
     d = np.linspace(float(initial_deterioration), threshold * params.d_max, int(n_points))
     rate = lambda x: 1.0 / _rate_at(x, current, params)  # noqa: E731
     pieces = [quad(rate, a, b)[0] for a, b in zip(d[:-1], d[1:], strict=True)]
     return np.concatenate(([0.0], np.cumsum(pieces))), d
+
+
+@dataclass(frozen=True)
+class SingleCallRun:
+    """What ONE ``solve_ivp`` call over a whole schedule saw (:func:`single_call_run`).
+
+    Parameters
+    ----------
+    t_end : float
+        End of the integration [s].
+    max_step : float
+        The step cap passed to ``solve_ivp`` [s] (``inf``: none).
+    failure_time : float or None
+        When D̄ reached the threshold [s]; None if it stayed below until ``t_end``.
+    deterioration : float
+        D at the failure or at ``t_end`` [–].
+    n_steps : int
+        The solver's accepted steps.
+    """
+
+    t_end: float
+    max_step: float
+    failure_time: float | None
+    deterioration: float
+    n_steps: int
+
+    def to_dict(self) -> dict[str, float | int | None]:
+        """Plain-data form; ``failure_time_h`` in hours."""
+        ft = self.failure_time
+        return {
+            "t_end_s": self.t_end,
+            "max_step_s": self.max_step,
+            "failure_time_h": None if ft is None else ft / 3600.0,
+            "deterioration": self.deterioration,
+            "n_steps": self.n_steps,
+        }
+
+
+def single_call_run(
+    schedule: Schedule,
+    params: DriveParams = PAPER,
+    *,
+    t_end: float = 500 * 3600.0,
+    max_step: float = math.inf,
+    threshold: float = 0.99,
+    method: str = "LSODA",
+) -> SingleCallRun:
+    """Integrate the whole schedule in ONE ``solve_ivp`` call: the trap the simulator avoids.
+
+    An adaptive stiff solver takes steps of hours in the smooth stage and steps straight
+    over short off phases it never samples, so a square duty cycle looks like a single step
+    (≈ 300 h instead of ≈ 96.5 h). A ``max_step`` shorter than the off phases makes it
+    sample every switch, at the price of ``t_end/max_step`` steps or more. Compare with
+    :func:`fdlab.simulate`, which restarts the solver at every breakpoint.
+
+    Parameters
+    ----------
+    schedule : Schedule
+        The current I(t) [A].
+    params : DriveParams
+        Table 3 and the wear law.
+    t_end : float
+        End of the integration [s], > 0.
+    max_step : float
+        Largest step ``solve_ivp`` may take [s], > 0 (``inf``: no cap, scipy's default).
+    threshold : float
+        Failure at D̄ = threshold (eq. 22) [–], in (0, 1).
+    method : str
+        The ``solve_ivp`` method; the analytic Jacobian is passed.
+
+    Returns
+    -------
+    SingleCallRun
+        The failure time (or None), D at the end and the number of steps.
+    """
+    threshold = check_threshold(threshold)
+    t_end = check_positive("t_end", t_end)
+    if not (max_step > 0.0):
+        raise ValueError(f"max_step must be > 0 s (inf for no cap), got {max_step!r}")
+    d_fail = threshold * params.d_max
+
+    def event(_t: float, x: Array) -> float:
+        return x[2] - d_fail
+
+    event.terminal = True  # type: ignore[attr-defined]
+    sol = solve_ivp(
+        lambda t, x: model.rhs(x, schedule.current(t), params),
+        (0.0, t_end),
+        [0.0, 0.0, 0.0],
+        method=method,
+        jac=lambda _t, x: model.jacobian(x, params),
+        rtol=1e-7,
+        atol=(1e-6, 1e-7, 1e-6),
+        events=event,
+        max_step=max_step,
+    )
+    hits = sol.t_events[0] if sol.t_events else np.array([])
+    failure = float(hits[0]) if hits.size else None
+    return SingleCallRun(t_end, float(max_step), failure, float(sol.y[2, -1]), int(sol.t.size - 1))
 
 
 def single_call_failure_time(
@@ -174,40 +389,49 @@ def single_call_failure_time(
     threshold: float = 0.99,
     method: str = "LSODA",
 ) -> float | None:
-    """The trap the simulator avoids: ONE ``solve_ivp`` call over the whole schedule [s].
+    """Return the failure time [s] ONE ``solve_ivp`` call reports, or None.
 
-    An adaptive implicit method takes steps of hours in the smooth stage and steps straight
-    over short off phases it never samples, so a square duty cycle looks like a single step
-    (≈ 300 h instead of ≈ 96.5 h). Compare with :func:`fdlab.simulate`, which
-    restarts the solver at every breakpoint. Returns the failure time, or None.
+    Parameters
+    ----------
+    schedule : Schedule
+        The current I(t) [A].
+    params : DriveParams
+        Table 3 and the wear law.
+    t_end : float
+        End of the integration [s], > 0.
+    threshold : float
+        Failure at D̄ = threshold (eq. 22) [–], in (0, 1).
+    method : {"LSODA", "BDF", "Radau"}
+        The ``solve_ivp`` method.
+
+    Returns
+    -------
+    float or None
+        The failure time [s] of :func:`single_call_run` without a step cap, or None if not
+        reached by ``t_end``.
     """
-    threshold = check_threshold(threshold)
-    d_fail = threshold * params.d_max
-
-    def event(_t: float, x: Array) -> float:
-        return x[2] - d_fail
-
-    event.terminal = True  # type: ignore[attr-defined]
-    sol = solve_ivp(
-        lambda t, x: model.rhs(x, schedule.current(t), params),
-        (0.0, check_positive("t_end", t_end)),
-        [0.0, 0.0, 0.0],
-        method=method,
-        jac=lambda _t, x: model.jacobian(x, params),
-        rtol=1e-7,
-        atol=(1e-6, 1e-7, 1e-6),
-        events=event,
-    )
-    hits = sol.t_events[0] if sol.t_events else np.array([])
-    return float(hits[0]) if hits.size else None
+    return single_call_run(
+        schedule, params, t_end=t_end, threshold=threshold, method=method
+    ).failure_time
 
 
 @dataclass(frozen=True)
 class WearBudget:
     """How a duty cycle's deterioration splits between sharp and smooth stages.
 
-    ``sharp`` is the D gained in the first ``window`` seconds after each switch of the
-    current plus the whole of each off phase; ``smooth`` the rest (units of D).
+    Attributes
+    ----------
+    window : float
+        How long after a switch counts as sharp [s].
+    n_switches : int
+        Switches of the current (the start included).
+    sharp : float
+        D gained in the first ``window`` seconds after each switch, plus the whole of
+        each off phase [–].
+    smooth : float
+        The rest of the D gained [–].
+    sharp_time_fraction : float
+        Share of the time spent in sharp stages [–].
     """
 
     window: float
@@ -223,6 +447,7 @@ class WearBudget:
         return self.sharp / total if total > 0 else math.nan
 
     def as_dict(self) -> dict[str, float]:
+        """Return every field and :attr:`sharp_fraction`, for JSON output."""
         out = dict(self.__dict__)
         out["sharp_fraction"] = self.sharp_fraction
         return out
@@ -232,8 +457,18 @@ def wear_budget(result: SimulationResult, window: float = 5.0) -> WearBudget:
     """Split ``result``'s deterioration into sharp-stage and smooth-stage shares.
 
     The sharp stage after a switch of the current lasts about a second (the slowest
-    mechanical mode, ~0.45 s, see :func:`time_scales`); ``window`` [s] is how long after
-    each switch counts as sharp. D is read by interpolation on the saved grid.
+    mechanical mode, see :func:`time_scales`). D is read by interpolation on the saved grid.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The trajectory.
+    window : float
+        How long after each switch counts as sharp [s].
+
+    Returns
+    -------
+    WearBudget
     """
     window = check_positive("window", window)
     t = result.t
@@ -256,7 +491,17 @@ def wear_budget(result: SimulationResult, window: float = 5.0) -> WearBudget:
 
 @dataclass(frozen=True)
 class TimeScales:
-    """The fast (mechanical) and slow (deterioration) time scales at an operating point [s]."""
+    """The fast (mechanical) and slow (deterioration) time scales at an operating point.
+
+    Attributes
+    ----------
+    mechanical : (float, float)
+        Time constants of the roller and the wheel modes [s].
+    deterioration : float
+        ``Dmax/Ḋ`` on the slow manifold [s].
+    quasi_steady_slip : float
+        Δv* at the point [m/s].
+    """
 
     mechanical: tuple[float, float]
     deterioration: float
@@ -264,10 +509,11 @@ class TimeScales:
 
     @property
     def ratio(self) -> float:
-        """Slow over fastest time scale [–] (~1e8 for the paper's drive)."""
+        """Slow over fastest time scale [–]: how far apart the two time scales are."""
         return self.deterioration / min(self.mechanical)
 
     def as_dict(self) -> dict[str, float]:
+        """Return the time scales and their ratio, for JSON output."""
         return {
             "tau_fast_s": self.mechanical[0],
             "tau_slow_mech_s": self.mechanical[1],
@@ -285,6 +531,19 @@ def time_scales(
     The mechanical ones are ``−1/λ`` of the eigenvalues of the 2×2 speed block of
     :func:`fdlab.model.jacobian`; the deterioration time scale is ``Dmax/Ḋ`` on the slow
     manifold (how long the present rate would take to use up the whole contact).
+
+    Parameters
+    ----------
+    current : float
+        Motor current [A].
+    deterioration : float
+        D [–].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    TimeScales
     """
     i = check_current("current", current)
     a = float(params.alpha(deterioration))
