@@ -40,6 +40,7 @@ extensions = [
     "sphinx_gallery.gen_gallery",
     "sphinx-mathjax-offline",  # MathJax shipped with the site: it renders offline
     "fdlab_sphinx",
+    "fdlab_xref",
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
@@ -59,7 +60,16 @@ html_static_path = ["_static"]
 nitpicky = True
 # third-party packages whose names fdlab's docstrings and signatures mention (the build runs
 # offline, without intersphinx); fdlab's own names are never ignored.
-THIRD_PARTY = ("numpy", "scipy", "control", "filterpy", "matplotlib", "dask", "concurrent")
+THIRD_PARTY = (
+    "numpy",
+    "scipy",
+    "control",
+    "filterpy",
+    "matplotlib",
+    "dask",
+    "concurrent",
+    "collections",
+)
 nitpick_ignore_regex = [(r"py:.*", rf"{pkg}(\..*)?") for pkg in THIRD_PARTY]
 
 # --- API reference ------------------------------------------------------------------------

@@ -18,7 +18,6 @@ registry).
 from __future__ import annotations
 
 import argparse
-import functools
 import importlib
 import inspect
 import json
@@ -570,24 +569,6 @@ def _prune_gallery(srcdir: Path) -> None:
                 f.unlink()
 
 
-@functools.cache
-def _aliases(roots: tuple[str, ...]) -> dict[str, str]:
-    return api_aliases(list(roots))
-
-
-def _resolve_alias(app: Sphinx, env, node, contnode):
-    """``missing-reference``: a public alias (``fdlab.simulate``) resolves to its page."""
-    if node.get("refdomain") != "py":
-        return None
-    target = _aliases(tuple(app.config.fdlab_api_roots)).get(node.get("reftarget", ""))
-    if target is None:
-        return None
-    domain = env.get_domain("py")
-    return domain.resolve_xref(
-        env, node["refdoc"], app.builder, node["reftype"], target, node, contnode
-    )
-
-
 def _generate(app: Sphinx, config: Config) -> None:
     srcdir = Path(app.srcdir)
     _write_api(srcdir, list(config.fdlab_api_roots))
@@ -599,7 +580,6 @@ def setup(app: Sphinx) -> dict[str, object]:
     """Register the extension's configuration value, event handlers and directives."""
     app.add_config_value("fdlab_api_roots", ["fdlab"], "env")
     app.connect("config-inited", _generate)
-    app.connect("missing-reference", _resolve_alias)
     app.connect("autodoc-process-docstring", _escape_docstring, priority=100)
     app.add_directive("fdlab-cli", CliDirective)
     app.add_directive("fdlab-table3", Table3Directive)

@@ -1,4 +1,4 @@
-"""Figures of the notebook series beyond the paper's own (those are in :mod:`.paper`).
+"""Figures of the notebook series beyond the paper's own (those are in :mod:`fdlab.plots.paper`).
 
 Each function takes results or numbers from :mod:`fdlab.paper` / :mod:`fdlab.analysis` and
 returns a matplotlib ``Figure`` (no pyplot state, no ``show``).
