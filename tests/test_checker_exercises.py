@@ -71,13 +71,14 @@ def test_a_check_names_fdlab_only_through_its_declaration(ex):
 
 
 def test_the_closure_follows_every_import_and_refuses_what_is_not_a_module():
-    assert closure.closure(["fdlab.simulate"]) == {
-        "fdlab.simulate",
+    assert closure.closure(["fdlab.simulation"]) == {
+        "fdlab.simulation",
         "fdlab.model",
         "fdlab.inputs",
         "fdlab.params",
+        "fdlab._choices",
     }
-    assert closure.fdlab_imports("fdlab.inputs") == {"fdlab.params"}
+    assert closure.fdlab_imports("fdlab.inputs") == {"fdlab.params", "fdlab._choices"}
     with pytest.raises(ValueError, match="is a package"):
         closure.closure(["fdlab.checker"])
     with pytest.raises(ValueError, match="not an fdlab module"):
@@ -88,7 +89,7 @@ def test_the_filtered_copy_holds_only_the_closure(tmp_path):
     modules = closure.closure(["fdlab.inputs"])
     closure.filtered_copy(modules, tmp_path)
     files = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*.py"))
-    assert files == ["fdlab/__init__.py", "fdlab/inputs.py", "fdlab/params.py"]
+    assert files == ["fdlab/__init__.py", "fdlab/_choices.py", "fdlab/inputs.py", "fdlab/params.py"]
     site = sorted({os.path.dirname(h) for h, _n in sandbox.site_folders()})
     code = (
         f"import sys; sys.path[:0] = [{str(tmp_path)!r}]; sys.path += {site!r}; import fdlab; "
