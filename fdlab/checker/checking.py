@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from . import api, closure, harness
+from . import api, closure, harness, manual
 from .integrity import Guard
 from .isolation import Isolation, detect
 from .registry import EXERCISES, Exercise
@@ -121,7 +121,9 @@ class Session:
         mod, ref = load_check(ex)
         calls = mod.probe(np.random.default_rng(seed), ref)
         checks = mod.evaluate(calls, api.Results(None, reason), ref)
-        return ExerciseResult(ex.name, "error", checks, reason, seed=seed, isolation=self.iso.mode)
+        result = ExerciseResult(ex.name, "error", checks, reason, seed=seed, isolation=self.iso.mode)
+        result.manual = manual.answers(ex.manual, None)
+        return result
 
     def check(
         self,
@@ -138,6 +140,7 @@ class Session:
         result = ExerciseResult(
             ex.name, "error", file=str(path), seed=seed, isolation=self.iso.mode
         )
+        result.manual = manual.answers(ex.manual, None)
         try:
             mod, ref = load_check(ex)
             calls = mod.probe(np.random.default_rng(seed), ref)
@@ -147,6 +150,7 @@ class Session:
                 result.checks = mod.evaluate(calls, api.Results(None, why), ref)
                 return result
             result.submission_sha256 = sha256(source)
+            result.manual = manual.answers(ex.manual, source)
             token = self.guard.begin()
             try:
                 outcome = run_student(
@@ -199,7 +203,8 @@ def check_in_process(
     """Judge ``functions`` (name → callable) exactly as the sandbox's values would be.
 
     No isolation (``isolation`` is ``"none"``): the caller's own functions run in the
-    caller's process, for a notebook checkpoint. The inputs, the conversion of the values
+    caller's process, for a notebook checkpoint. String values named ``ANSWER_<NAME>``
+    in ``functions`` are the answers to the written questions. The inputs, the conversion of the values
     (:func:`fdlab.checker.harness.to_plain`) and the checks are those of ``fdlab check``.
     """
     start = time.perf_counter()
@@ -211,6 +216,10 @@ def check_in_process(
     result.checks = mod.evaluate(calls, api.Results(entries, fatal), ref)
     result.status = exercise_status(result.checks, "error" if fatal else "ok")
     result.message = fatal
+    result.manual = [
+        manual.ManualAnswer(q.name, q.question, q.points, str(functions.get(q.name, "")).strip())
+        for q in ex.manual
+    ]
     result.wall_s = time.perf_counter() - start
     return result
 

@@ -8,7 +8,10 @@ Layout of the submissions folder::
 Folders whose name starts with ``.`` or ``_`` are skipped; an unknown exercise folder is
 reported and skipped; a student folder that is a symbolic link is skipped. Every
 (student, registered exercise) pair gets a row; a pair without a file gets status
-``missing`` and 0 points. Every check runs in its own sandbox, and the trusted files are
+``missing`` and 0 points. Every written question of an exercise
+(:mod:`fdlab.checker.manual`) gets a row of its own, exercise ``<exercise>:<ANSWER_NAME>``,
+status ``manual`` (``missing`` without a file), no score, the answer as its message: the
+teacher grades it with the rubric. Every check runs in its own sandbox, and the trusted files are
 verified after each one (:class:`fdlab.checker.checking.Session`).
 
 Outputs, each rewritten atomically (a temporary file, then ``os.replace``) after every
@@ -17,11 +20,12 @@ finished check, so an interrupted batch keeps every row it finished:
 - the detailed CSV, one row per (student, exercise): :data:`CSV_FIELDS`;
 - ``<json_dir>/<student>.json``, the shape of ``fdlab check --json``, once a student is done;
 - at the end, a gradebook CSV for an LMS import (Canvas, Moodle): one row per student,
-  one column of points per exercise, and ``total``.
+  one column of points per exercise, one empty column per written question (for the
+  teacher), and ``total`` (the automatic points).
 
 ``resume=True`` keeps the rows of an existing detailed CSV whose submission (SHA-256 of
 the file's bytes), seed and checker (SHA-256 of fdlab's files) are unchanged, and grades
-only the others: no row is duplicated.
+only the others: no row is duplicated (a kept exercise keeps its written-question rows).
 """
 
 from __future__ import annotations
@@ -50,6 +54,9 @@ __all__ = [
     "grade",
     "read_previous",
     "gradebook_rows",
+    "gradebook_fields",
+    "manual_key",
+    "manual_rows",
 ]
 
 CSV_FIELDS = (
@@ -67,6 +74,11 @@ CSV_FIELDS = (
     "submission_sha256",
     "checker_sha256",
 )
+
+
+def manual_key(ex: Exercise, name: str) -> str:
+    """The ``exercise`` column of a written question's row: ``<exercise>:<ANSWER_NAME>``."""
+    return f"{ex.name}:{name}"
 
 
 @dataclass(frozen=True)
@@ -93,13 +105,13 @@ class GradeReport:
 
     def student_json(self, student: str) -> dict[str, Any]:
         rows = self.rows.get(student, {})
-        exercises = [self.details[student][e.name] for e in EXERCISES if e.name in rows]
+        done = [e for e in EXERCISES if e.name in rows]
         return {
             "student": student,
             "seed": self.seed,
-            "score": sum(float(rows[e]["score"]) for e in rows),
-            "max_score": sum(float(rows[e]["max_score"]) for e in rows),
-            "exercises": exercises,
+            "score": sum(float(rows[e.name]["score"]) for e in done),
+            "max_score": sum(float(rows[e.name]["max_score"]) for e in done),
+            "exercises": [self.details[student][e.name] for e in done],
         }
 
 
@@ -119,6 +131,29 @@ def csv_row(student: str, r: ExerciseResult, checker: str) -> dict[str, Any]:
         "submission_sha256": r.submission_sha256,
         "checker_sha256": checker,
     }
+
+
+def manual_rows(student: str, r: ExerciseResult, ex: Exercise, checker: str) -> list[dict[str, Any]]:
+    """One row per written question of ``ex``: status ``manual``, the answer as message."""
+    missing = r.status == "missing"
+    return [
+        {
+            "student": student,
+            "exercise": manual_key(ex, a.name),
+            "status": "missing" if missing else "manual",
+            "score": "",
+            "max_score": a.points,
+            "checks_passed": "",
+            "checks_total": "",
+            "message": r.message if missing else a.one_line(),
+            "wall_s": "",
+            "isolation": "",
+            "seed": r.seed,
+            "submission_sha256": r.submission_sha256,
+            "checker_sha256": checker,
+        }
+        for a in r.manual
+    ]
 
 
 def find_submissions(root: Path, exclude: tuple[Path, ...] = ()) -> tuple[list[Task], list[str]]:
@@ -186,8 +221,14 @@ def _csv_text(fields: tuple[str, ...] | list[str], rows: list[dict[str, Any]]) -
     return buf.getvalue()
 
 
+def _column_order() -> dict[str, int]:
+    """Each exercise, then its written questions, in course order."""
+    names = [n for ex in EXERCISES for n in (ex.name, *(manual_key(ex, q.name) for q in ex.manual))]
+    return {n: k for k, n in enumerate(names)}
+
+
 def _ordered(report: GradeReport) -> list[dict[str, Any]]:
-    order = {ex.name: k for k, ex in enumerate(EXERCISES)}
+    order = _column_order()
     return [
         report.rows[s][e]
         for s in sorted(report.rows)
@@ -195,15 +236,28 @@ def _ordered(report: GradeReport) -> list[dict[str, Any]]:
     ]
 
 
+def gradebook_fields() -> list[str]:
+    """``student``, every exercise followed by its written questions, ``total``."""
+    return ["student", *_column_order(), "total"]
+
+
 def gradebook_rows(report: GradeReport) -> list[dict[str, Any]]:
-    """One row per student: the points of each exercise and the ``total``."""
+    """One row per student: the points of each exercise and the ``total``.
+
+    A written question's column is left empty: the teacher fills it in from the rubric;
+    ``total`` holds the automatic points only.
+    """
     out = []
     for s in sorted(report.rows):
         row: dict[str, Any] = {"student": s}
+        total = 0.0
         for ex in EXERCISES:
             r = report.rows[s].get(ex.name)
             row[ex.name] = f"{float(r['score']):g}" if r else "0"
-        row["total"] = f"{sum(float(r['score']) for r in report.rows[s].values()):g}"
+            total += float(r["score"]) if r else 0.0
+            for q in ex.manual:
+                row[manual_key(ex, q.name)] = ""
+        row["total"] = f"{total:g}"
         out.append(row)
     return out
 
@@ -264,8 +318,12 @@ def grade(
         report.details.setdefault(t.student, {})
         remaining[t.student] = remaining.get(t.student, 0) + 1
         old = previous.get((t.student, t.ex.name))
-        if old is not None and _unchanged(old, t, seed, checker):
+        olds = [previous.get((t.student, manual_key(t.ex, q.name))) for q in t.ex.manual]
+        if old is not None and None not in olds and _unchanged(old, t, seed, checker):
             report.rows[t.student][t.ex.name] = {f: old[f] for f in CSV_FIELDS}
+            for q, m in zip(t.ex.manual, olds, strict=True):
+                assert m is not None
+                report.rows[t.student][manual_key(t.ex, q.name)] = {f: m[f] for f in CSV_FIELDS}
             report.details[t.student][t.ex.name] = _old_detail(json_dir, t, old)
             report.kept += 1
             remaining[t.student] -= 1
@@ -287,6 +345,8 @@ def grade(
     def record(task: Task, r: ExerciseResult, kept: bool) -> None:
         row = csv_row(task.student, r, checker)
         report.rows[task.student][task.ex.name] = row
+        for m in manual_rows(task.student, r, task.ex, checker):
+            report.rows[task.student][m["exercise"]] = m
         report.details[task.student][task.ex.name] = r.as_dict()
         report.graded += 1
         remaining[task.student] -= 1
@@ -299,8 +359,9 @@ def grade(
 
     if progress is not None:
         for s in sorted(report.rows):
-            for row in report.rows[s].values():
-                progress(s, row, True)
+            for name, row in report.rows[s].items():
+                if ":" not in name:  # the exercises; their written questions come with them
+                    progress(s, row, True)
     if json_dir is not None:
         for s, n in remaining.items():
             if n == 0:
@@ -318,8 +379,7 @@ def grade(
     if out_csv is not None:
         _atomic_write(out_csv, _csv_text(CSV_FIELDS, _ordered(report)))
     if gradebook_csv is not None:
-        fields = ["student", *(ex.name for ex in EXERCISES), "total"]
-        _atomic_write(gradebook_csv, _csv_text(fields, gradebook_rows(report)))
+        _atomic_write(gradebook_csv, _csv_text(gradebook_fields(), gradebook_rows(report)))
     return report
 
 

@@ -11,6 +11,9 @@ An exercise is a folder ``fdlab/exercises_data/<name>/`` shipped inside the pack
 ``check.py``       ``probe(rng, ref)`` and ``evaluate(calls, results, ref)``
                    (see :mod:`fdlab.checker.api`)
 
+Written questions (``[manual.ANSWER_<NAME>]`` in ``exercise.toml``) are answered in the
+student file and graded by the teacher (:mod:`fdlab.checker.manual`).
+
 Reference solutions are not shipped: they live on the teacher's side
 (:mod:`fdlab.checker.teacher`). Adding an exercise = one folder + one line in
 :data:`ORDER`.
@@ -24,6 +27,8 @@ import types
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from .manual import ManualQuestion
 
 __all__ = ["Exercise", "EXERCISES", "ORDER", "DATA_DIR", "get", "names", "load_exercise"]
 
@@ -69,6 +74,9 @@ class Exercise:
         specification with; these may be reachable from ``allow``.
     data_dir : Path
         The exercise's folder.
+    manual : tuple of ManualQuestion
+        Written questions answered in the student file, graded by the teacher (not
+        counted in the automatic score).
     """
 
     name: str
@@ -80,6 +88,7 @@ class Exercise:
     references: tuple[tuple[str, str], ...]
     tools: tuple[tuple[str, str], ...]
     data_dir: Path
+    manual: tuple[ManualQuestion, ...] = ()
 
     @property
     def pristine(self) -> Path:
@@ -130,6 +139,20 @@ def _table(value: Any, field: str, where: Path) -> tuple[tuple[str, str], ...]:
     return tuple(value.items())
 
 
+def _manual(value: Any, where: Path) -> tuple[ManualQuestion, ...]:
+    if not isinstance(value, dict):
+        raise ValueError(f"{where}: [manual] must hold [manual.ANSWER_<NAME>] tables")
+    out = []
+    for name, spec in value.items():
+        if not isinstance(spec, dict) or set(spec) != {"points", "question"}:
+            raise ValueError(f"{where}: [manual.{name}] needs exactly points and question")
+        try:
+            out.append(ManualQuestion(name, float(spec["points"]), str(spec["question"])))
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{where}: {exc}") from None
+    return tuple(out)
+
+
 def load_exercise(folder: Path) -> Exercise:
     """Read ``folder/exercise.toml`` into an :class:`Exercise`; ValueError if malformed."""
     where = folder / "exercise.toml"
@@ -148,6 +171,7 @@ def load_exercise(folder: Path) -> Exercise:
             references=_table(data.get("references", {}), "references", where),
             tools=_table(data.get("tools", {}), "tools", where),
             data_dir=folder,
+            manual=_manual(data.get("manual", {}), where),
         )
     except KeyError as exc:
         raise ValueError(f"{where}: missing key {exc.args[0]!r}") from None

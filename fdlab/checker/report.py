@@ -6,7 +6,15 @@ from .verdict import ExerciseResult
 
 __all__ = ["format_result", "format_summary", "progress_bar", "isolation_note", "MARKS"]
 
-MARKS = {"pass": "✓", "fail": "✗", "error": "!", "timeout": "⏱", "pending": "·", "missing": "?"}
+MARKS = {
+    "pass": "✓",
+    "fail": "✗",
+    "error": "!",
+    "timeout": "⏱",
+    "pending": "·",
+    "missing": "?",
+    "manual": "✎",
+}
 
 
 def format_result(r: ExerciseResult, *, show_output: bool = True) -> str:
@@ -23,6 +31,13 @@ def format_result(r: ExerciseResult, *, show_output: bool = True) -> str:
         lines.append(f"  {mark} [{c.points:g}/{c.max_points:g}] {c.name}")
         if c.status == "fail":
             lines.append(f"      {c.message}")
+    for a in r.manual:
+        state = (
+            f"answered ({a.words} words); your teacher grades it"
+            if a.answered
+            else f'not answered yet: write your answer in {a.name} = """..."""'
+        )
+        lines.append(f"  {MARKS['manual']} [manual, {a.points:g} points] {a.name}: {state}")
     n_run = r.n_run
     if r.checks and n_run < len(r.checks):
         lines.append(f"  {n_run} of {len(r.checks)} checks ran")

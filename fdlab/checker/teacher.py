@@ -5,6 +5,9 @@ CI read them from a teacher folder laid out like a submission,
 ``<folder>/<exercise>/<student file>`` (e.g. ``teacher/solutions/01-rhs-and-powers/drive.py``
 in the repository). The folder is, first that applies: ``--solutions DIR``, the
 environment variable ``FDLAB_SOLUTIONS``, else ``./teacher/solutions`` when it exists.
+``fdlab check EX --solution`` shows a student the reference solution from there, once the
+student's own file passes. The rubrics of the written questions are
+``teacher/rubrics.md`` beside it (:data:`RUBRICS`).
 """
 
 from __future__ import annotations
@@ -14,10 +17,12 @@ from pathlib import Path
 
 from .registry import Exercise
 
-__all__ = ["ENV_VAR", "DEFAULT", "resolve_solutions", "solution_file"]
+__all__ = ["ENV_VAR", "DEFAULT", "RUBRICS", "resolve_solutions", "solution_file"]
 
 ENV_VAR = "FDLAB_SOLUTIONS"
 DEFAULT = Path("teacher") / "solutions"
+RUBRICS = Path("teacher") / "rubrics.md"
+"""The rubrics of the written questions, relative to the repository root (not shipped)."""
 
 
 def resolve_solutions(folder: str | os.PathLike[str] | None = None) -> Path:
@@ -26,7 +31,11 @@ def resolve_solutions(folder: str | os.PathLike[str] | None = None) -> Path:
     path = Path(given) if given else Path.cwd() / DEFAULT
     if not path.is_dir():
         where = f"{path}" if given else f"./{DEFAULT} (run from the repository root)"
-        raise ValueError(f"no solutions folder at {where}: pass --solutions DIR or set {ENV_VAR}")
+        raise ValueError(
+            f"no solutions folder at {where}: an installed fdlab ships no solutions; they are "
+            f"in teacher/solutions of the fdlab repository (or ask your teacher): "
+            f"pass --solutions DIR or set {ENV_VAR}"
+        )
     return path
 
 

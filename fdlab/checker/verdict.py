@@ -4,14 +4,17 @@ The JSON follows the exercism test-runner ``results.json`` model: an exercise ha
 ``status`` (``pass``, ``fail``, ``error`` or ``timeout``), a one-line ``message`` when it
 could not be checked, and a list of checks each with ``name``, ``status``, ``message``
 and ``points``; fdlab adds ``isolation`` (``namespaces`` or ``process``: how the student's
-code was run) and the SHA-256 of the checked file. A check's message is the exercise
-author's feedback, never the expected answer.
+code was run), the SHA-256 of the checked file and ``manual``: the answers to the
+exercise's written questions (status ``manual``: graded by the teacher, never counted in
+``score``). A check's message is the exercise author's feedback, never the expected answer.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from typing import Any
+
+from .manual import ManualAnswer
 
 __all__ = ["STATUSES", "CheckResult", "ExerciseResult", "exercise_status"]
 
@@ -65,6 +68,7 @@ class ExerciseResult:
     wall_s: float = 0.0
     isolation: str = ""
     submission_sha256: str = ""
+    manual: list[ManualAnswer] = field(default_factory=list)
     run_id: str = field(default="", repr=False)
 
     @property
@@ -93,4 +97,5 @@ class ExerciseResult:
             "submission_sha256": self.submission_sha256,
             "wall_s": round(self.wall_s, 3),
             "output": self.output,
+            "manual": [a.as_dict() for a in self.manual],
         }

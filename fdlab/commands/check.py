@@ -2,17 +2,22 @@
 
 Exercises live in ``--root DIR``, else ``$FDLAB_EXERCISES``, else ``./exercises``;
 ``fdlab check --reset --all`` creates them there. Every check says how the code was run
-(``isolation``: ``namespaces`` or ``process``). ``--self-test`` needs the teacher's
-solutions (``--solutions DIR``, ``$FDLAB_SOLUTIONS`` or ``./teacher/solutions``). Exit
-code: 0 when everything checked passes, 1 when anything fails, errors or times out, 2
-for bad input.
+(``isolation``: ``namespaces`` or ``process``). ``--self-test`` and ``EX --solution`` (the
+reference solution, shown only once the student's current file passes) need the
+teacher's solutions (``--solutions DIR``, ``$FDLAB_SOLUTIONS`` or ``./teacher/solutions``;
+a pip install has none). ``--checkpoint NAME VALUE`` judges a notebook checkpoint as
+``fdlab.checkpoint`` does. Exit code: 0 when everything checked passes, 1 when anything
+fails, errors or times out, 2 for bad input.
 """
 
 from __future__ import annotations
 
 import argparse
 
-HELP = "check your exercise solutions (next unsolved, one, --all, --list, --hint, --watch)"
+HELP = (
+    "check your exercise solutions (next unsolved, one, --all, --list, --hint, --watch, "
+    "--solution, --checkpoint)"
+)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -34,6 +39,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--watch", action="store_true", help="re-check on every save")
     p.add_argument(
+        "--solution",
+        action="store_true",
+        help="check EX and, if your file passes, show the reference solution "
+        "(from the teacher's folder: --solutions DIR, $FDLAB_SOLUTIONS or ./teacher/solutions)",
+    )
+    p.add_argument(
+        "--checkpoint",
+        nargs=2,
+        metavar=("NAME", "VALUE"),
+        help="judge a notebook checkpoint's value as fdlab.checkpoint does "
+        "(VALUE: a number, or a JSON list for several)",
+    )
+    p.add_argument(
         "--self-test",
         action="store_true",
         help="verify every pristine exercise fails and every reference solution passes",
@@ -41,7 +59,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--solutions",
         metavar="DIR",
-        help="the teacher's solutions for --self-test "
+        help="the teacher's solutions for --self-test and --solution "
         "(default: $FDLAB_SOLUTIONS, else ./teacher/solutions)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -84,14 +102,17 @@ def _seed(args: argparse.Namespace) -> int | None:
 def run(args: argparse.Namespace) -> int:
     from ..checker import registry, workspace
 
-    modes = [m for m in ("all", "list", "hint", "reset", "watch", "self_test") if getattr(args, m)]
+    names = ("all", "list", "hint", "reset", "watch", "self_test", "solution", "checkpoint")
+    modes = [m for m in names if getattr(args, m)]
     if len([m for m in modes if m not in ("all",)]) > 1 or (
         "all" in modes and modes not in (["all"], ["all", "reset"], ["all", "list"])
     ):
         raise ValueError(
-            f"choose one of --all, --list, --hint, --reset, --watch, --self-test; "
-            f"got {', '.join('--' + m.replace('_', '-') for m in modes)}"
+            f"choose one of --all, --list, --hint, --reset, --watch, --self-test, --solution, "
+            f"--checkpoint; got {', '.join('--' + m.replace('_', '-') for m in modes)}"
         )
+    if args.checkpoint:
+        return _checkpoint(args)
     if args.file and (args.all or not args.exercise):
         raise ValueError("--file PATH needs one exercise: fdlab check EX --file PATH")
     level = args.level
@@ -112,9 +133,86 @@ def run(args: argparse.Namespace) -> int:
         return _hint(args, ex, level)
     if args.reset:
         return _reset(args, root, ex)
+    if args.solution:
+        return _solution(args, root, ex)
     if args.watch:
         return _watch(args, root, ex)
     return _check(args, root, ex)
+
+
+def _checkpoint(args: argparse.Namespace) -> int:
+    import json
+    import math
+
+    from ..checker.checkpoint import checkpoint
+    from ._common import emit_json
+
+    if args.exercise or args.file:
+        raise ValueError("--checkpoint NAME VALUE takes no exercise and no --file")
+    name, text = args.checkpoint
+    try:
+        value = json.loads(text)
+    except ValueError:
+        raise ValueError(
+            f"--checkpoint VALUE must be a number or a JSON list of numbers, got {text!r}"
+        ) from None
+    if isinstance(value, bool) or not (
+        isinstance(value, (int, float))
+        or (isinstance(value, list) and all(isinstance(v, (int, float)) for v in value))
+    ):
+        raise ValueError(
+            f"--checkpoint VALUE must be a number or a JSON list of numbers, got {text!r}"
+        )
+    if any(not math.isfinite(v) for v in (value if isinstance(value, list) else [value])):
+        raise ValueError(f"--checkpoint VALUE must be finite, got {text!r}")
+    result = checkpoint(name, value)
+    if args.json:
+        emit_json(result.to_dict())
+    else:
+        print(result)
+    return 0 if result.passed else 1
+
+
+def _solution(args: argparse.Namespace, root, ex) -> int:  # noqa: ANN001
+    from pathlib import Path
+
+    from ..checker import workspace
+    from ..checker.checking import Session
+    from ..checker.teacher import resolve_solutions, solution_file
+    from ._common import emit_json
+
+    if ex is None:
+        raise ValueError("--solution needs an exercise: fdlab check EX --solution")
+    path = Path(args.file) if args.file else workspace.student_path(root, ex)
+    if not args.file:
+        _need_root(root)
+    session = Session((ex,), hash_libraries=False)
+    if not args.json:
+        from ..checker.report import isolation_note
+
+        print(isolation_note(session.iso.mode, session.iso.note), flush=True)
+    r = _check_one(args, root, ex, session, args.file)
+    out = {"name": ex.name, "status": r.status, "result": r.as_dict(), "solution": None}
+    if r.status != "pass":
+        if args.json:
+            emit_json(out | {"reason": "the reference solution is shown once your file passes"})
+        else:
+            print(f"the reference solution is shown once {path.name} passes: fix it first")
+        return 1
+    folder = resolve_solutions(args.solutions)  # one-line error if there is none
+    target = solution_file(folder, ex)
+    if not target.is_file():
+        raise ValueError(
+            f"{ex.name}: no reference solution at {target}; the solutions are not part of "
+            "an installed fdlab: ask your teacher for them"
+        )
+    text = target.read_text(encoding="utf-8")
+    if args.json:
+        emit_json(out | {"solution": text, "solution_file": str(target)})
+    else:
+        print(f"\nyour file passes: the reference solution ({target})\n")
+        print(text)
+    return 0
 
 
 def _need_root(root) -> None:  # noqa: ANN001
@@ -145,6 +243,7 @@ def _list(args: argparse.Namespace, root) -> int:  # noqa: ANN001
                         "notebook": e.notebook,
                         "title": e.title,
                         "file": str(workspace.student_path(root, e)),
+                        "manual": [q.name for q in e.manual],
                     }
                     for e, s in rows
                 ],

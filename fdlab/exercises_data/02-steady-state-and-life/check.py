@@ -126,7 +126,7 @@ def evaluate(calls, results, ref):
             "far from the full nonlinear life: is dD/dt the quasi-steady rate?",
         ),
         api.check(
-            "life scales as 1/I² (10 A lives 4x as long as 20 A, rtol 1e-3)",
+            "life(10 A) / life(20 A) follows from how Δv* scales with I (rtol 1e-3)",
             1,
             results,
             scaling,

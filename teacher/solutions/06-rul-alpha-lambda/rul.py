@@ -1,40 +1,33 @@
 """Reference solution of exercise 06 (the self-test checks that it passes)."""
 
 import numpy as np
-from scipy.integrate import quad
 
 
-def _slip(current, alpha, p):
-    a = np.array(
-        [
-            [p.B1 + alpha * p.r1**2, -alpha * p.r1 * p.r2],
-            [-alpha * p.r1 * p.r2, p.B2 + alpha * p.r2**2],
-        ]
-    )
-    w1, w2 = np.linalg.solve(a, [p.Km * current, 0.0])
-    return p.r1 * w1 - p.r2 * w2
+def accuracy_cone(times_h, eol_h, epsilon):
+    true = eol_h - np.asarray(times_h, dtype=float)
+    return (1 - epsilon) * true, (1 + epsilon) * true
 
 
-def rul_h(dbar, current, params, threshold=0.99):
-    if dbar >= threshold:
+def alpha_lambda(times_h, rul_pred_h, eol_h, epsilon=0.2, lam=0.5):
+    t = np.asarray(times_h, dtype=float)
+    rul = np.asarray(rul_pred_h, dtype=float)
+    t_lam = t[0] + lam * (eol_h - t[0])
+    k = max(int(np.searchsorted(t, t_lam, side="right")) - 1, 0)
+    true = eol_h - t[k]
+    return bool(abs(rul[k] - true) <= epsilon * true)
+
+
+def prognostic_horizon(times_h, rul_pred_h, eol_h, epsilon=0.05):
+    t = np.asarray(times_h, dtype=float)
+    rul = np.asarray(rul_pred_h, dtype=float)
+    inside = np.abs(rul - (eol_h - t)) <= epsilon * eol_h
+    if not inside[-1]:
         return 0.0
-    p = params
-
-    def inv_rate(d):
-        a = p.alpha(d)
-        return 1.0 / (p.c * a * _slip(current, a, p) ** 2)
-
-    return quad(inv_rate, dbar * p.d_max, threshold * p.d_max, limit=200)[0] / 3600.0
+    outside = np.nonzero(~inside)[0]
+    first = 0 if outside.size == 0 else int(outside[-1]) + 1
+    return float(eol_h - t[first])
 
 
-def alpha_bounds(times_h, eol_h, alpha):
-    true_rul = eol_h - np.asarray(times_h, dtype=float)
-    return (1 - alpha) * true_rul, (1 + alpha) * true_rul
-
-
-def alpha_lambda(times_h, rul_pred_h, eol_h, alpha=0.2, lam=0.5):
-    times_h = np.asarray(times_h, dtype=float)
-    t_lam = times_h[0] + lam * (eol_h - times_h[0])
-    pred = np.interp(t_lam, times_h, rul_pred_h)
-    true = eol_h - t_lam
-    return bool((1 - alpha) * true <= pred <= (1 + alpha) * true)
+def relative_accuracy(times_h, rul_pred_h, eol_h):
+    true = eol_h - np.asarray(times_h, dtype=float)
+    return 1.0 - np.abs(true - np.asarray(rul_pred_h, dtype=float)) / true
