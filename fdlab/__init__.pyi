@@ -2,6 +2,7 @@
 
 from . import (
     analysis,
+    data,
     estimation,
     fleet,
     inputs,
@@ -11,6 +12,7 @@ from . import (
     paper,
     params,
     plots,
+    prose,
     reliability,
     simulation,
 )
@@ -95,6 +97,7 @@ __all__ = [
     "SolverStats",
     "checkpoint",
     "analysis",
+    "data",
     "estimation",
     "fleet",
     "inputs",
@@ -104,6 +107,7 @@ __all__ = [
     "paper",
     "params",
     "plots",
+    "prose",
     "reliability",
     "simulation",
 ]
