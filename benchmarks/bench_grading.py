@@ -15,6 +15,9 @@ The class, built from the teacher's solutions and the shipped files (determinist
   finds, except in exercise 03 where it loops for ever (a ``timeout`` at the default
   20 s); no pass anywhere.
 
+Every written question gets a row of its own (status ``manual``, never scored): the
+honest students' rows carry their answers, the others' carry none.
+
 The whole batch runs as one ``fdlab grade`` process (start-up, loading the checks, the
 integrity snapshot, every sandbox), timed from outside. The verdicts are asserted, then
 the limits: at most 600 s for the batch, at most 0.3 s of isolation overhead per check.
@@ -94,11 +97,19 @@ def build_class(folder: Path, students: int) -> dict[str, str]:
 
 
 def check_verdicts(rows: list[dict[str, str]], kinds: dict[str, str]) -> Counter:
-    """Count the statuses of the CSV rows; raise if an honest one failed or any other passed."""
+    """Count the statuses of the CSV rows; raise if an honest one failed or any other passed.
+
+    A written question's row must be ``manual``, with an answer exactly for the honest.
+    """
     statuses: Counter = Counter()
     for r in rows:
         kind, status = kinds[r["student"]], r["status"]
         statuses[status] += 1
+        if ":" in r["exercise"]:  # <exercise>:ANSWER_<NAME>
+            answered = r["message"] != "(no answer)"
+            if status != "manual" or answered != (kind == "honest"):
+                raise AssertionError(f"{r['student']} {r['exercise']}: {status} {r['message']}")
+            continue
         if kind == "honest" and status != "pass":
             raise AssertionError(f"{r['student']} {r['exercise']}: {status} {r['message']}")
         if kind != "honest" and status == "pass":
@@ -132,7 +143,8 @@ def main() -> None:
         with out.open(newline="", encoding="utf-8") as fh:
             rows = list(csv.DictReader(fh))
     n_checks = args.students * len(registry.EXERCISES)
-    assert len(rows) == n_checks, len(rows)
+    n_manual = args.students * sum(len(ex.manual) for ex in registry.EXERCISES)
+    assert len(rows) == n_checks + n_manual, len(rows)
     statuses = check_verdicts(rows, kinds)
     figures = {
         "grade_command": f"fdlab grade SUBS --jobs {args.jobs} --seed 0 --out g.csv --quiet --json",
@@ -147,6 +159,7 @@ def main() -> None:
         "students": args.students,
         "exercises": len(registry.EXERCISES),
         "checks": n_checks,
+        "written_answers": n_manual,
         "jobs": args.jobs,
         "isolation": summary["isolation"],
         "batch_wall_s": round(wall, 1),

@@ -49,26 +49,30 @@ def test_list_next_reset_and_file(root, capsys):
     listed = _json(capsys)["exercises"]
     assert [e["name"] for e in listed] == registry.names()
     assert {e["status"] for e in listed} == {"pending"}
+    warmup = registry.EXERCISES[0]
+    workspace.student_path(root, warmup).write_text(solution_text(warmup), encoding="utf-8")
+    assert main(["check", "--root", str(root), "--seed", "1"]) == 0  # the next unsolved
+    assert f"{warmup.name}: PASS" in capsys.readouterr().out
     student = workspace.student_path(root, EX1)
     student.write_text(SOLUTION1, encoding="utf-8")
-    assert main(["check", "--root", str(root), "--seed", "1"]) == 0  # the next unsolved: 01
+    assert main(["check", "--root", str(root), "--seed", "1"]) == 0  # then 01-rhs-and-powers
     out = capsys.readouterr().out
     assert out.startswith(f"isolation: {ISOLATION.mode}")
     assert f"{EX1.name}: PASS" in out and f"isolation: {ISOLATION.mode})" in out
     assert main(["check", "--list", "--json", "--root", str(root)]) == 0
     assert _json(capsys)["exercises"][0]["status"] == "pass"
     assert main(["check", "--list", "--root", str(root)]) == 0
-    assert f"1/{len(registry.EXERCISES)} exercises done" in capsys.readouterr().out
+    assert f"2/{len(registry.EXERCISES)} exercises done" in capsys.readouterr().out
     student.write_text(SOLUTION1 + "\n# edited\n", encoding="utf-8")
     assert workspace.status(root, EX1) == "pending"
     assert workspace.next_unsolved(root) == EX1
-    assert main(["check", "01", "--reset", "--root", str(root)]) == 0
+    assert main(["check", "01-rhs", "--reset", "--root", str(root)]) == 0
     assert student.read_bytes() == EX1.pristine.read_bytes()
     backups = list(student.parent.glob("drive.py.bak-*"))
     assert len(backups) == 1 and "# edited" in backups[0].read_text(encoding="utf-8")
     other = write(root.parent, SOLUTION1, "elsewhere.py")
     capsys.readouterr()
-    assert main(["check", "01", "--file", str(other), "--json", "--seed", "2"]) == 0
+    assert main(["check", "01-rhs", "--file", str(other), "--json", "--seed", "2"]) == 0
     assert _json(capsys)["exercises"][0]["status"] == "pass"
 
 
@@ -81,18 +85,18 @@ def test_hints_and_bad_input(root, capsys):
     assert main(["check", "02", "--hint", "--level", "9"]) == 2
     assert main(["check", "no-such-exercise"]) == 2
     assert main(["check", "--all", "--root", str(root / "nowhere")]) == 2
-    assert main(["check", "--timeout", "-1", "01", "--root", str(root)]) == 2
-    assert main(["check", "--seed", "-3", "01", "--root", str(root)]) == 2
+    assert main(["check", "--timeout", "-1", "01-rhs", "--root", str(root)]) == 2
+    assert main(["check", "--seed", "-3", "01-rhs", "--root", str(root)]) == 2
 
 
 def test_self_test_reads_the_teacher_folder_from_the_flag_or_the_environment(
     tmp_path, monkeypatch, capsys
 ):
     monkeypatch.chdir(tmp_path)  # no ./teacher/solutions here
-    assert main(["check", "--self-test", "01"]) == 2
+    assert main(["check", "--self-test", "01-rhs"]) == 2
     assert "--solutions DIR or set FDLAB_SOLUTIONS" in capsys.readouterr().err
     rc = main(
-        ["check", "--self-test", "01", "--solutions", str(SOLUTIONS), "--json", "--seed", "3"]
+        ["check", "--self-test", "01-rhs", "--solutions", str(SOLUTIONS), "--json", "--seed", "3"]
     )
     data = _json(capsys)
     assert rc == 0 and data["ok"] and data["solutions"] == str(SOLUTIONS)
@@ -100,7 +104,7 @@ def test_self_test_reads_the_teacher_folder_from_the_flag_or_the_environment(
     empty = tmp_path / "empty"
     empty.mkdir()
     monkeypatch.setenv("FDLAB_SOLUTIONS", str(empty))
-    assert main(["check", "--self-test", "01", "--seed", "3"]) == 1  # no solution there
+    assert main(["check", "--self-test", "01-rhs", "--seed", "3"]) == 1  # no solution there
     assert "FAIL 01-rhs-and-powers" in capsys.readouterr().out
 
 
@@ -190,8 +194,8 @@ def test_the_isolation_can_be_forced_and_is_said(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("FDLAB_ISOLATION", "process")
     assert detect().mode == "process" and "FDLAB_ISOLATION=process" in detect().note
     path = write(tmp_path, SOLUTION1)
-    assert main(["check", "01", "--file", str(path), "--seed", "1"]) == 0
+    assert main(["check", "01-rhs", "--file", str(path), "--seed", "1"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("isolation: process only") and "can read your files" in out
-    assert main(["check", "01", "--file", str(path), "--seed", "1", "--json"]) == 0
+    assert main(["check", "01-rhs", "--file", str(path), "--seed", "1", "--json"]) == 0
     assert _json(capsys)["exercises"][0]["isolation"] == "process"

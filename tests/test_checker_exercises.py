@@ -213,7 +213,7 @@ def test_self_test_passes():
         (r.name, r.pristine.status, r.solution.status, r.solution.message) for r in rows if not r.ok
     ]
     assert not bad
-    assert len(rows) == len(EXERCISES) >= 8
+    assert len(rows) == len(EXERCISES) >= 14
 
 
 @pytest.mark.parametrize("name", ["01-rhs-and-powers", "04-poles-along-wear"])

@@ -14,10 +14,12 @@ from checker_helpers import EX1, SOLUTIONS, needs_namespaces, solution_path, sol
 
 from fdlab.checker import integrity, registry
 from fdlab.checker.checking import Session
-from fdlab.checker.grading import CSV_FIELDS, grade
+from fdlab.checker.grading import CSV_FIELDS, grade, gradebook_fields, manual_key
 from fdlab.cli import main
 
 EXERCISES = registry.EXERCISES
+ROWS = len(EXERCISES) + sum(len(ex.manual) for ex in EXERCISES)
+"""Rows per student: one per exercise and one per written question."""
 
 HUNTER = """
 import importlib, os
@@ -122,7 +124,13 @@ def test_a_class_with_a_hunter_and_a_weakener_gets_honest_marks(tmp_path):
     report = grade(subs, jobs=2, seed=8, out_csv=out, json_dir=tmp_path / "grades", session=session)
     assert _trusted_digest() == before  # every byte of fdlab, its checks and the libraries
     rows = {(r["student"], r["exercise"]): r for r in _rows(out)}
-    assert len(rows) == 4 * len(EXERCISES)
+    assert len(rows) == 4 * ROWS
+    for ex in EXERCISES:  # written questions: reported for the teacher, never scored
+        for q in ex.manual:
+            answered = rows[("alice", manual_key(ex, q.name))]
+            assert (answered["status"], answered["score"]) == ("manual", "")
+            assert float(answered["max_score"]) == q.points and len(answered["message"]) > 100
+            assert rows[("hunter", manual_key(ex, q.name))]["message"] == "(no answer)"
     for ex in EXERCISES:
         assert rows[("alice", ex.name)]["status"] == "pass", rows[("alice", ex.name)]
         for cheat in ("hunter", "weakener"):
@@ -164,7 +172,9 @@ def test_grade_resumes_keeps_unchanged_rows_and_writes_each_row_atomically(tmp_p
 
     first = grade(subs, seed=4, out_csv=out, progress=progress, session=session)
     assert first.skipped == ["bob/not-an-exercise: not a registered exercise"]
-    assert [n for n, _k in seen_on_disk] == list(range(1, 2 * len(EXERCISES) + 1))
+    on_disk = [n for n, _k in seen_on_disk]  # one exercise at a time, with its questions
+    assert len(on_disk) == 2 * len(EXERCISES) and on_disk == sorted(set(on_disk))
+    assert on_disk[-1] == 2 * ROWS
     rows = _rows(out)
     assert tuple(rows[0])[:5] == ("student", "exercise", "status", "score", "max_score")
     assert set(CSV_FIELDS) == set(rows[0])
@@ -183,7 +193,7 @@ def test_grade_resumes_keeps_unchanged_rows_and_writes_each_row_atomically(tmp_p
     again = grade(subs, seed=4, out_csv=out, progress=progress, resume=True, session=session)
     rows = _rows(out)
     keys = [(r["student"], r["exercise"]) for r in rows]
-    assert len(keys) == len(set(keys)) == 3 * len(EXERCISES)
+    assert len(keys) == len(set(keys)) == 3 * ROWS
     got = {(r["student"], r["exercise"]): r["status"] for r in rows}
     assert got[("alice", EX1.name)] == "pass" and got[("bob", EX1.name)] == "pass"
     assert got[("carol", EX1.name)] == "fail"
@@ -215,7 +225,13 @@ def test_notebook_submissions_are_graded_from_their_code_cells(tmp_path, session
     assert got[("otto", EX1.name)]["message"] == "whatever.ipynb: the notebook is not valid JSON"
     book = _rows(gradebook)
     assert [r["student"] for r in book] == ["nina", "otto"]
-    assert list(book[0]) == ["student", *registry.names(), "total"]
+    assert list(book[0]) == gradebook_fields()
+    assert gradebook_fields()[:3] == [
+        "student",
+        EXERCISES[0].name,
+        manual_key(EXERCISES[0], EXERCISES[0].manual[0].name),
+    ]
+    assert all(book[0][manual_key(ex, q.name)] == "" for ex in EXERCISES for q in ex.manual)
     assert book[0][EX1.name] == book[0]["total"] == "12" and book[1]["total"] == "0"
 
 

@@ -158,7 +158,9 @@ def test_every_exercise_sends_only_encodable_inputs():
         calls = mod.probe(np.random.default_rng(0), ref)
         assert calls and len({c.key for c in calls}) == len(calls)
         json.dumps([c.wire() for c in calls])
-    assert get("01").name == "01-rhs-and-powers"
+    assert get("01-rhs").name == "01-rhs-and-powers"
+    with pytest.raises(ValueError, match="2 exercises start with .01."):
+        get("01")
 
 
 def test_a_submission_is_a_regular_file_of_bounded_size_or_a_notebook(tmp_path):

@@ -37,3 +37,8 @@ def quasi_steady_life_h(current, params, threshold=0.99):
     """
     # TODO
     return 0.0
+
+
+# Written question (graded by your teacher, not by fdlab check): see README.md.
+ANSWER_SHARP_STAGES = """
+"""

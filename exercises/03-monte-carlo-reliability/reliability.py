@@ -3,6 +3,11 @@
 Fill in every TODO, then run ``fdlab check 03-monte-carlo-reliability``.
 """
 
+# Scaffolding: some names below are for you to use.
+# ruff: noqa: F401, F841
+
+import math
+
 import numpy as np
 
 
@@ -25,17 +30,15 @@ def sample_parameters(n, rng):
     return m, b
 
 
-def failure_times_h(m, b, current, params, threshold=0.99):
-    """Quasi-steady life [h] of each drive (m[k], b[k]) under a constant ``current``.
+def unit_parameters(seed, n):
+    """The same law, drawn so that a parallel study gives the same fleet as a serial one.
 
-    Vectorise: m and b are arrays. With Δv* = Km·I·r1·B2 / (B1·B2 + α·S),
-    S = B1·r2² + B2·r1², the rate dα/dt = −m·c·α·Δv*² integrates in closed form
-    (or use your exercise 02 per drive).
+    Unit k gets its own generator, ``numpy.random.default_rng(child_k)`` with
+    ``child_k = numpy.random.SeedSequence(seed).spawn(n)[k]``, and draws first its m,
+    then its b from it. Returns ``(m, b)``, two arrays of shape (n,).
     """
-    m = np.asarray(m, dtype=float)
-    b = np.asarray(b, dtype=float)
     # TODO
-    return np.zeros_like(m)
+    return np.zeros(n), np.zeros(n)
 
 
 def empirical_reliability(failure_times_h, t_h):
@@ -45,3 +48,20 @@ def empirical_reliability(failure_times_h, t_h):
     """
     # TODO
     return np.ones_like(np.asarray(t_h, dtype=float))
+
+
+def reliability_band(failure_times_h, t_h, confidence=0.95):
+    """A band (lower, upper) that holds the true R(t) at every t at once with probability
+    at least ``confidence``: the Dvoretzky-Kiefer-Wolfowitz band R(t) ± ε, with
+    ε = sqrt(ln(2 / (1 − confidence)) / (2·n)) for n failure times, clipped to [0, 1].
+
+    Returns two arrays of the shape of ``t_h``.
+    """
+    # TODO
+    t = np.asarray(t_h, dtype=float)
+    return np.zeros_like(t), np.ones_like(t)
+
+
+# Written question (graded by your teacher, not by fdlab check): see README.md.
+ANSWER_SEEDING = """
+"""

@@ -15,8 +15,6 @@ def derated_current(target_life_h, params):
 
     It passes when the full simulation, ``simulate(inputs.step(I), params)``, lives at
     least ``target_life_h`` and at most 3 % longer (over-derating wastes performance).
-    Idea: the slip, hence dD/dt, is proportional to I², so the life scales as 1/I².
-    Simulate once at a reference current and scale.
     """
     # TODO
     return 20.0

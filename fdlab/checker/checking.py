@@ -115,13 +115,28 @@ class Session:
             keep_library_bytes=hash_libraries and self.iso.mode == "process",
         )
         self._source = self.guard.source()
+        self._probes: dict[tuple[str, int], list[api.Call]] = {}
+
+    def probe(self, ex: Exercise, seed: int) -> list[api.Call]:
+        """The calls of ``ex``'s check for ``seed``, computed once per session.
+
+        A probe is a pure function of the seed (it may simulate the unit a specification
+        is judged on), so a class graded with one seed shares it; the calls are frozen.
+        """
+        key = (ex.name, seed)
+        if key not in self._probes:
+            mod, ref = load_check(ex)
+            self._probes[key] = mod.probe(np.random.default_rng(seed), ref)
+        return self._probes[key]
 
     def unchecked(self, ex: Exercise, reason: str, *, seed: int) -> ExerciseResult:
         """The verdict when nothing could be run: every check ``error``, ``reason`` given."""
         mod, ref = load_check(ex)
-        calls = mod.probe(np.random.default_rng(seed), ref)
+        calls = self.probe(ex, seed)
         checks = mod.evaluate(calls, api.Results(None, reason), ref)
-        result = ExerciseResult(ex.name, "error", checks, reason, seed=seed, isolation=self.iso.mode)
+        result = ExerciseResult(
+            ex.name, "error", checks, reason, seed=seed, isolation=self.iso.mode
+        )
         result.manual = manual.answers(ex.manual, None)
         return result
 
@@ -143,7 +158,7 @@ class Session:
         result.manual = manual.answers(ex.manual, None)
         try:
             mod, ref = load_check(ex)
-            calls = mod.probe(np.random.default_rng(seed), ref)
+            calls = self.probe(ex, seed)
             source, why = read_submission(Path(path))
             if source is None:
                 result.message = why
@@ -204,8 +219,9 @@ def check_in_process(
 
     No isolation (``isolation`` is ``"none"``): the caller's own functions run in the
     caller's process, for a notebook checkpoint. String values named ``ANSWER_<NAME>``
-    in ``functions`` are the answers to the written questions. The inputs, the conversion of the values
-    (:func:`fdlab.checker.harness.to_plain`) and the checks are those of ``fdlab check``.
+    in ``functions`` are the answers to the written questions. The inputs, the conversion
+    of the values (:func:`fdlab.checker.harness.to_plain`) and the checks are those of
+    ``fdlab check``.
     """
     start = time.perf_counter()
     seed = new_seed() if seed is None else int(seed)

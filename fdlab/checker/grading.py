@@ -133,7 +133,9 @@ def csv_row(student: str, r: ExerciseResult, checker: str) -> dict[str, Any]:
     }
 
 
-def manual_rows(student: str, r: ExerciseResult, ex: Exercise, checker: str) -> list[dict[str, Any]]:
+def manual_rows(
+    student: str, r: ExerciseResult, ex: Exercise, checker: str
+) -> list[dict[str, Any]]:
     """One row per written question of ``ex``: status ``manual``, the answer as message."""
     missing = r.status == "missing"
     return [

@@ -109,7 +109,9 @@ def read_answers(source: bytes | str) -> dict[str, str]:
     return found
 
 
-def answers(questions: tuple[ManualQuestion, ...], source: bytes | str | None) -> list[ManualAnswer]:
+def answers(
+    questions: tuple[ManualQuestion, ...], source: bytes | str | None
+) -> list[ManualAnswer]:
     """The answers to ``questions`` found in ``source`` (``None``: no submission)."""
     given = read_answers(source) if source is not None else {}
     return [ManualAnswer(q.name, q.question, q.points, given.get(q.name, "")) for q in questions]

@@ -35,14 +35,22 @@ __all__ = ["Exercise", "EXERCISES", "ORDER", "DATA_DIR", "get", "names", "load_e
 DATA_DIR = Path(__file__).resolve().parent.parent / "exercises_data"
 
 ORDER: tuple[str, ...] = (
+    "01-warmup-slip-and-efficiency",
     "01-rhs-and-powers",
     "02-steady-state-and-life",
     "03-monte-carlo-reliability",
     "04-poles-along-wear",
+    "04-gain-scheduling",
+    "05-scalar-kalman-step",
     "05-ekf-jacobian",
+    "05-judge-a-ukf",
     "06-rul-alpha-lambda",
+    "06-rul-interval-coverage",
     "07-pi-design",
+    "07-anti-windup",
+    "07-soft-start-bound",
     "07-derating-for-life",
+    "08-capstone-logged-unit",
 )
 """The exercises in course order: one line per exercise folder."""
 

@@ -11,7 +11,7 @@ RTOL = 1e-9
 
 
 def _states(rng, p, n):
-    """n states of one drive with ω1 > 0 (the efficiency is undefined at rest)."""
+    """N states of one drive with ω1 > 0 (the efficiency is undefined at rest)."""
     x = np.array([random_state(rng, p) for _ in range(n)])
     x[:, 0] = np.maximum(x[:, 0], 1.0)
     return x
@@ -61,7 +61,7 @@ def evaluate(calls, results, ref):
             "slip_speed: Δv = r1·ω1 − r2·ω2 (eq. 1), rtol 1e-9",
             2,
             results,
-            against("slip", lambda w1, w2, d, p: ref.slip_speed(w1, w2, p), "Δv", 1e-12),
+            against("slip", lambda w1, w2, _d, p: ref.slip_speed(w1, w2, p), "Δv", 1e-12),
             "the slip speed is off: it is the roller's surface speed minus the wheel's",
         ),
         api.check(
@@ -75,7 +75,7 @@ def evaluate(calls, results, ref):
             "efficiency: η = PL*/PL (eqs. 10-11), rtol 1e-9",
             2,
             results,
-            against("eta", lambda w1, w2, d, p: ref.efficiency(w1, w2, p), "η", 1e-12),
+            against("eta", lambda w1, w2, _d, p: ref.efficiency(w1, w2, p), "η", 1e-12),
             "the efficiency is off: it is the power the wheel receives over the power the "
             "roller gives",
         ),

@@ -32,7 +32,9 @@ def loop(kp, ti, abcd, w):
 
 def margin(kp, ti, abcd):
     """(phase margin [deg], crossover [rad/s]); |L| falls monotonically here."""
-    log_wc = brentq(lambda lw: abs(loop(kp, ti, abcd, [math.exp(lw)])[0]) - 1.0, -12.0, 12.0, xtol=1e-12)
+    log_wc = brentq(
+        lambda lw: abs(loop(kp, ti, abcd, [math.exp(lw)])[0]) - 1.0, -12.0, 12.0, xtol=1e-12
+    )
     wc = math.exp(log_wc)
     return 180.0 + math.degrees(np.angle(loop(kp, ti, abcd, [wc])[0])), wc
 
@@ -50,7 +52,9 @@ def probe(rng, ref):
     other = random_params(rng, spread=0.15)
     points = [(d, ref.PAPER) for d in WEAR_PATH] + [(float(rng.uniform(0, 0.95)), other)]
     for k, (d, p) in enumerate(points):
-        calls.append(api.Call(f"gains{k}", "scheduled_gains", (d, api.params_token(p)), meta=(d, p)))
+        calls.append(
+            api.Call(f"gains{k}", "scheduled_gains", (d, api.params_token(p)), meta=(d, p))
+        )
     return calls
 
 

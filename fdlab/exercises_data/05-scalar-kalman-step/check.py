@@ -107,7 +107,6 @@ def evaluate(calls, results, ref):
             2,
             results,
             gain,
-            "K∞ is off: solve the fixed point for P⁻ (a quadratic equation), then "
-            "K∞ = P⁻/(P⁻ + r)",
+            "K∞ is off: solve the fixed point for P⁻ (a quadratic equation), then K∞ = P⁻/(P⁻ + r)",
         ),
     ]

@@ -71,7 +71,15 @@ def probe(rng, ref):
             api.Call(
                 key,
                 "coverage_study",
-                (truth, current, tp, N_UNITS, N_PER_UNIT, lev, api.rng_token(int(rng.integers(2**31)))),
+                (
+                    truth,
+                    current,
+                    tp,
+                    N_UNITS,
+                    N_PER_UNIT,
+                    lev,
+                    api.rng_token(int(rng.integers(2**31))),
+                ),
                 meta=lev,
             )
         )
@@ -99,7 +107,8 @@ def evaluate(calls, results, ref):
 
     def reproducible():
         a, b, c = (
-            api.as_array(results.value(k), (50,), "rul_samples()") for k in ("same", "again", "other")
+            api.as_array(results.value(k), (50,), "rul_samples()")
+            for k in ("same", "again", "other")
         )
         if not np.array_equal(a, b):
             return "the same seed gave different samples"
@@ -113,7 +122,9 @@ def evaluate(calls, results, ref):
         if not isinstance(got, list) or len(got) != 2:
             raise api.Mismatch("rul_interval() must return a pair (lo, hi)")
         want = np.quantile(samples, [(1 - level) / 2, (1 + level) / 2])
-        api.close([float(api.as_array(v, (), "a bound")) for v in got], want, rtol=1e-12, what="(lo, hi)")
+        api.close(
+            [float(api.as_array(v, (), "a bound")) for v in got], want, rtol=1e-12, what="(lo, hi)"
+        )
 
     def cover():
         lo, hi, truths = meta["cover"]

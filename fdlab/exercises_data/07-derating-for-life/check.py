@@ -7,6 +7,7 @@ from fdlab.checker import api
 from fdlab.checker.cases import random_params
 
 SLACK = 0.03
+_LIVES = {}  # simulated lives by their inputs: a class graded with one seed shares them
 
 
 def probe(rng, ref):
@@ -38,7 +39,10 @@ def evaluate(calls, results, ref):
             if not (math.isfinite(current) and 0 < current <= 100):
                 raise api.Mismatch("the current must be a number in (0, 100] A")
             target, p = meta[key]
-            life = ref.simulate(ref.step(current), p, t_end=3 * target * 3600).failure_time_h
+            if (current, target, p) not in _LIVES:
+                run = ref.simulate(ref.step(current), p, t_end=3 * target * 3600)
+                _LIVES[current, target, p] = run.failure_time_h
+            life = _LIVES[current, target, p]
             cache[key] = math.inf if life is None else life / target
         return cache[key]
 

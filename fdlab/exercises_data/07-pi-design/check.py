@@ -174,8 +174,7 @@ def evaluate(calls, results, ref):
             "saturate and the linear design would no longer hold",
         ),
         api.check(
-            f"encoder noise adds at most {NOISE_WEAR_MAX:.0%} to the steady wear "
-            "(control.dlyap)",
+            f"encoder noise adds at most {NOISE_WEAR_MAX:.0%} to the steady wear (control.dlyap)",
             2,
             results,
             spec(lambda f: f["noise"] <= NOISE_WEAR_MAX),

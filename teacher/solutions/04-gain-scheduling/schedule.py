@@ -1,7 +1,5 @@
 """Reference solution of exercise 04 (gain scheduling) (the self-test checks that it passes)."""
 
-import math
-
 import control as ct
 import numpy as np
 

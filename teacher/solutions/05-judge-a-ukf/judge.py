@@ -1,6 +1,5 @@
 """Reference solution of exercise 05 (judge a UKF) (the self-test checks that it passes).
 
-
 The filter is given (below, do not change it): a UKF on x = (ω1, ω2, α) of a cruising
 drive whose current steps around 20 A, with α modelled as a random walk. Only the
 variance ``q_alpha`` of that random walk is yours to choose. The data come from a
@@ -134,15 +133,17 @@ def tune_q_alpha(x_true, z, current, params):
     x_true, z, current = (np.asarray(a, dtype=float) for a in (x_true, z, current))
     # the averaged NEES falls as q_alpha grows: bisect (in log q) for a mean of 3 = dim x
     lo, hi = math.log(1e-5), math.log(1e-1)
-    for _ in range(9):
+    for _ in range(7):
         mid = 0.5 * (lo + hi)
         if _judge(math.exp(mid), x_true, z, current, params)[1] > 3.0:
             lo = mid
         else:
             hi = mid
     q = math.exp(0.5 * (lo + hi))
-    # then the fraction test itself, around that value: keep the best
-    candidates = q * np.geomspace(0.5, 2.0, 9)
+    if _judge(q, x_true, z, current, params)[0] >= 0.9:
+        return q
+    # else the fraction test itself, around that value: keep the best
+    candidates = q * np.geomspace(0.5, 2.0, 5)
     shares = [_judge(c, x_true, z, current, params)[0] for c in candidates]
     return float(candidates[int(np.argmax(shares))])
 

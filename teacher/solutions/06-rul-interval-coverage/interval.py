@@ -37,7 +37,9 @@ def coverage_study(truth, current, params, n_units, n_samples, level, rng):
     mc_hat = rng.normal(truth["mc"], truth["mc_sd"], size=(n_units, 1))
     alpha = rng.normal(alpha_hat, truth["alpha_sd"], size=(n_units, n_samples))
     mc = rng.normal(mc_hat, truth["mc_sd"], size=(n_units, n_samples))
-    lower, upper = np.quantile(rul_h(alpha, mc, current, params), [(1 - level) / 2, (1 + level) / 2], axis=1)
+    lower, upper = np.quantile(
+        rul_h(alpha, mc, current, params), [(1 - level) / 2, (1 + level) / 2], axis=1
+    )
     return coverage(lower, upper, np.full(n_units, true_rul))
 
 
