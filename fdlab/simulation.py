@@ -5,6 +5,16 @@ An adaptive implicit solver takes huge steps in the smooth stage and, in one cal
 square wave, steps straight over the 10-s off phases (returning a wrong 300 h). So the
 simulator starts a fresh ``solve_ivp`` call at every breakpoint of the schedule, with the
 analytic Jacobian, and stops at the first time ``D̄ ≥ threshold``.
+
+The model keeps ``α ≥ 0`` and ``Ḋ ≥ 0`` by construction; that D never decreases and stays
+in ``[0, Dmax]`` holds for the solver's raw states up to its error, so the saved D is
+made to hold it and the largest change is reported
+(:attr:`SolverStats.max_clip_correction`).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016 (eqs. 4, 5, 14, 15; Figs. 8–11).
 """
 
 from __future__ import annotations
@@ -20,7 +30,7 @@ from scipy.integrate import solve_ivp
 from . import model
 from ._choices import METHODS
 from .inputs import Schedule
-from .params import PAPER, DriveParams
+from .params import PAPER, DriveParams, InputError
 
 __all__ = [
     "METHODS",
@@ -32,6 +42,7 @@ __all__ = [
     "simulate",
     "check_threshold",
     "check_state",
+    "keep_deterioration_physical",
 ]
 
 DEFAULT_RTOL = 1e-7
@@ -44,19 +55,40 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class SolverStats:
-    """Work done by the integrator over a whole simulation."""
+    """Work done by the integrator over a whole simulation, and how far its output was moved.
+
+    Attributes
+    ----------
+    method : str
+        The ``solve_ivp`` method.
+    rtol : float
+        Its relative tolerance [–].
+    n_segments : int
+        ``solve_ivp`` calls, one per piece of the schedule.
+    n_steps : int
+        Accepted solver steps (counted only when no ``t_eval`` grid is given).
+    nfev, njev, nlu : int
+        Right-hand-side evaluations, Jacobian evaluations and LU decompositions.
+    wall_s : float
+        Wall time of the simulation [s].
+    max_clip_correction : float
+        The largest change [units of D] that keeping the saved D non-decreasing and in
+        ``[0, Dmax]`` made to the solver's raw states: the size of the solver's violation
+        of those invariants (0 when it kept them by itself).
+    """
 
     method: str
     rtol: float
     n_segments: int
     n_steps: int
-    """Accepted solver steps (counted only when no ``t_eval`` grid is given)."""
     nfev: int
     njev: int
     nlu: int
     wall_s: float
+    max_clip_correction: float = 0.0
 
     def as_dict(self) -> dict[str, float | int | str]:
+        """Every field, for JSON output."""
         return dict(self.__dict__)
 
 
@@ -71,12 +103,25 @@ class SimulationResult:
     states : ndarray, shape (n, 3)
         ω1 [rad/s], ω2 [rad/s], D [–].
     params : DriveParams
+        The drive simulated.
     schedule : Schedule
+        The current it was driven with.
     threshold : float
-        D̄ at which the drive counts as failed.
+        D̄ at which the drive counts as failed [–].
     failure_time : float or None
         First time D̄ ≥ threshold [s]; None if it did not happen before the end.
     stats : SolverStats
+        What the integrator did.
+    currents : ndarray, shape (n,), optional
+        I at each saved point [A], from the piece that point belongs to (left limit at a
+        switch); None: read from ``schedule``.
+
+    Examples
+    --------
+    >>> from fdlab import inputs
+    >>> res = simulate(inputs.step(20.0), t_end=60.0)
+    >>> res.failure_time is None, res.states.shape[1]
+    (True, 3)
     """
 
     t: Array
@@ -87,19 +132,21 @@ class SimulationResult:
     failure_time: float | None
     stats: SolverStats
     currents: Array | None = field(default=None, repr=False)
-    """I at each saved point, from the piece that point belongs to (left limit at a switch)."""
     _cache: dict[str, dict[str, Array]] = field(default_factory=dict, repr=False)
 
     @property
     def omega_motor(self) -> Array:
+        """ω1 [rad/s]."""
         return self.states[:, 0]
 
     @property
     def omega_wheel(self) -> Array:
+        """ω2 [rad/s]."""
         return self.states[:, 1]
 
     @property
     def deterioration(self) -> Array:
+        """D [–]."""
         return self.states[:, 2]
 
     @property
@@ -121,52 +168,111 @@ class SimulationResult:
 
     @property
     def failure_time_h(self) -> float | None:
+        """The failure time in hours [h], or None."""
         return None if self.failure_time is None else self.failure_time / 3600.0
 
     @property
     def final_dbar(self) -> float:
+        """D̄ at the last saved point [–]."""
         return float(self.dbar[-1])
 
     def signals(self) -> dict[str, Array]:
-        """All derived signals (see :func:`fdlab.model.signals`), computed once."""
+        """Return every derived signal (see :func:`fdlab.model.signals`), computed once."""
         if "signals" not in self._cache:
             self._cache["signals"] = model.signals(self.t, self.states, self.current, self.params)
         return self._cache["signals"]
 
 
 def check_threshold(threshold: float) -> float:
-    """Validate a failure threshold on D̄: finite and in (0, 1)."""
+    """Validate a failure threshold on D̄: finite and in (0, 1).
+
+    Parameters
+    ----------
+    threshold : float
+        D̄ at failure [–].
+
+    Returns
+    -------
+    float
+        ``threshold``.
+    """
     try:
         x = float(threshold)
     except (TypeError, ValueError):
-        raise ValueError(f"threshold must be a number in (0, 1), got {threshold!r}") from None
+        raise InputError(f"threshold must be a number in (0, 1), got {threshold!r}") from None
     if not (math.isfinite(x) and 0.0 < x < 1.0):
-        raise ValueError(f"threshold must be in (0, 1), got {threshold!r}")
+        raise InputError(f"threshold must be in (0, 1), got {threshold!r}")
     return x
 
 
 def check_state(state: ArrayLike, params: DriveParams) -> Array:
-    """Validate an initial state ``(ω1, ω2, D)``: finite, speeds ≥ 0, 0 ≤ D ≤ Dmax."""
+    """Validate an initial state ``(ω1, ω2, D)``: finite, speeds ≥ 0, 0 ≤ D ≤ Dmax.
+
+    Parameters
+    ----------
+    state : array_like, shape (3,)
+        ω1 [rad/s], ω2 [rad/s], D [–].
+    params : DriveParams
+        The drive (for Dmax).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The state as floats.
+    """
     x = np.asarray(state, dtype=float)
     if x.shape != (3,):
-        raise ValueError(
+        raise InputError(
             f"initial_state must be (omega_motor, omega_wheel, D), got shape {x.shape}"
         )
     for name, value in zip(model.STATE_NAMES, x, strict=True):
         if not math.isfinite(value):
-            raise ValueError(f"initial_state.{name} must be finite, got {value!r}")
+            raise InputError(f"initial_state.{name} must be finite, got {value!r}")
     if x[0] < 0 or x[1] < 0:
-        raise ValueError("initial_state speeds must be in [0, inf) rad/s (no motion reversal)")
+        raise InputError("initial_state speeds must be in [0, inf) rad/s (no motion reversal)")
     if not 0.0 <= x[2] <= params.d_max:
-        raise ValueError(
+        raise InputError(
             f"initial_state.deterioration must be in [0, Dmax] = [0, {params.d_max}], got {x[2]!r}"
         )
     return x
 
 
+def keep_deterioration_physical(deterioration: ArrayLike, d_max: float) -> tuple[Array, float]:
+    """Make a saved D non-decreasing and confined to ``[0, Dmax]``; say how far it moved.
+
+    The model keeps ``α ≥ 0`` and ``Ḋ = c·α·Δv² ≥ 0`` by construction (D is clipped to
+    ``[0, Dmax]`` before α is evaluated, eq. 15), so the exact D is non-decreasing and
+    stays in ``[0, Dmax]``; the solver's states may leave that set by its error. This is
+    the one place the saved D is corrected, and the correction is measured, not assumed.
+
+    Parameters
+    ----------
+    deterioration : array_like, shape (n,)
+        The solver's raw D along the trajectory [units of D].
+    d_max : float
+        Dmax [units of D].
+
+    Returns
+    -------
+    corrected : ndarray, shape (n,)
+        ``clip(running maximum of D, 0, Dmax)`` [units of D].
+    max_correction : float
+        ``max |corrected − raw|`` [units of D] (0 for an empty trajectory).
+
+    Examples
+    --------
+    >>> d, moved = keep_deterioration_physical([0.0, 2.0, 1.5, 1000.25], 1000.0)
+    >>> d.tolist(), moved
+    ([0.0, 2.0, 2.0, 1000.0], 0.5)
+    """
+    raw = np.asarray(deterioration, dtype=float)
+    corrected = np.clip(np.maximum.accumulate(raw), 0.0, d_max) if raw.size else raw.copy()
+    return corrected, float(np.max(np.abs(corrected - raw))) if raw.size else 0.0
+
+
 def _check_method(method: str) -> str:
     if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        raise InputError(f"method must be one of {METHODS}, got {method!r}")
     return method
 
 
@@ -218,13 +324,15 @@ def simulate(
     t_start : float
         Start time [s] on the schedule's clock.
     threshold : float
-        Failure when D̄ first reaches this value; in (0, 1), default 0.99.
+        Failure when D̄ first reaches this value [–]; in (0, 1), default 0.99.
     stop_at_failure : bool
         Stop at failure (terminal event) or carry on to ``t_end``.
     method : {"LSODA", "BDF", "Radau"}
         Implicit/adaptive scipy method; the analytic Jacobian is supplied.
-    rtol, atol : float
-        Solver tolerances (``atol`` per state or shared).
+    rtol : float
+        Relative tolerance of the solver [–].
+    atol : float or (float, float, float)
+        Absolute tolerance, per state or shared [rad/s, rad/s, –].
     t_eval : array_like, optional
         Save grid [s]. Default: every accepted solver step (a few thousand per life).
     max_points_per_segment : int, optional
@@ -233,21 +341,28 @@ def simulate(
     Returns
     -------
     SimulationResult
+        The trajectory, the failure time and the solver statistics.
+
+    Examples
+    --------
+    >>> from fdlab import inputs
+    >>> round(simulate(inputs.step(20.0)).failure_time_h, 2)  # Fig. 8
+    300.0
     """
     threshold = check_threshold(threshold)
     method = _check_method(method)
     x0 = check_state(initial_state, params)
     if t_end is None:
         if not stop_at_failure:
-            raise ValueError("t_end is required when stop_at_failure is False")
+            raise InputError("t_end is required when stop_at_failure is False")
         t_stop = t_start + DEFAULT_MAX_TIME
     else:
         t_stop = float(t_end)
         if not (math.isfinite(t_stop) and t_stop > t_start):
-            raise ValueError(f"t_end must be finite and > t_start = {t_start} s, got {t_end!r}")
+            raise InputError(f"t_end must be finite and > t_start = {t_start} s, got {t_end!r}")
     grid = None if t_eval is None else np.asarray(t_eval, dtype=float)
     if grid is not None and (np.any(np.diff(grid) < 0) or not np.all(np.isfinite(grid))):
-        raise ValueError("t_eval must be finite and sorted")
+        raise InputError("t_eval must be finite and sorted")
 
     d_fail = threshold * params.d_max
     wall0 = time.perf_counter()
@@ -292,6 +407,7 @@ def simulate(
             if seg_eval is not None:
                 # tb was added only to carry the state across; save the grid's points (and
                 # the very end of the run)
+                assert grid is not None  # seg_eval is set from the grid only
                 in_grid = np.isin(seg_t, grid) | (seg_t == t_stop)
                 seg_t, seg_x = seg_t[in_grid], seg_x[in_grid]
             else:
@@ -318,9 +434,7 @@ def simulate(
             x = sol.y[:, -1]
     t = np.concatenate(ts)
     states = np.vstack(xs)
-    # invariants by construction: the wear law maps D ∈ [0, Dmax] → α ≥ 0, so Ḋ ≥ 0; clip
-    # the solver's round-off (never more than its tolerance) so D stays in [0, Dmax].
-    states[:, 2] = np.clip(np.maximum.accumulate(states[:, 2]), 0.0, params.d_max)
+    states[:, 2], clip_correction = keep_deterioration_physical(states[:, 2], params.d_max)
     stats = SolverStats(
         method=method,
         rtol=float(rtol),
@@ -330,6 +444,7 @@ def simulate(
         njev=njev,
         nlu=nlu,
         wall_s=time.perf_counter() - wall0,
+        max_clip_correction=clip_correction,
     )
     return SimulationResult(
         t, states, params, schedule, threshold, failure_time, stats, np.concatenate(cs)

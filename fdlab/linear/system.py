@@ -19,24 +19,23 @@ Sign of the wear mode. On the quasi-steady manifold ``Δv* = Km·I·r1·B2 / (B1
 with ``S = B1·r2² + B2·r1²``, so ``Ḋ* = c·α·Δv*²`` falls with α for ``α > B1·B2/S ≈
 0.014 N·s/m``. Wear lowers α (``dα/dD = −m``), so ``∂Ḋ*/∂D > 0``: the wear pole is real
 and **positive** (self-accelerating: less α → more slip → more wear) on the whole range
-D̄ ∈ [0, 0.99] of the paper's drive. At 20 A it grows from ≈ 4.6e-7 1/s (D̄ = 0, time
-constant ≈ 600 h) to ≈ 4.3e-5 1/s at D̄ = 0.9.
+D̄ ∈ [0, 0.99] of the paper's drive, and it grows with the wear (:func:`pole_migration`).
 
-python-control traps handled here (measured with control 0.10.2):
+python-control behaviour handled here (control 0.10):
 
 * ``find_operating_point`` returns ``states=None`` *silently* when the root search fails;
   we always pass ``return_result=True`` and raise :class:`OperatingPointError`.
-* Its ``*_indices`` arguments must be integer positions (names raise an ``IndexError``); on the
-  3-state model, ``state_indices=[2]`` with ``input_indices=[0]`` but no
-  ``deriv_indices`` raises a ``TypeError`` (shape mismatch in ``scipy.optimize.root``),
-  ``state_indices`` alone frees the input and returns the trivial point ``I = 0``, and even
-  the right call (``deriv_indices=[0, 1]``) warns about a constraint count because it
-  counts the unused outputs. We therefore solve on the mechanical subsystem (its plain
-  equilibrium, no indices) with D as a parameter.
+* Its ``*_indices`` arguments are easy to get wrong on the 3-state model (a partial set
+  raises, or frees the input and returns the trivial point ``I = 0``), so we solve the
+  mechanical subsystem's plain equilibrium, with D as a parameter.
 * ``linearize`` uses one-sided differences with one absolute step ``eps`` (default 1e-6)
-  for every state. Its O(eps) error corrupts the tiny wear pole (2.6e-5 relative at the
-  default step, 26 % at 1e-2); :func:`linearize_at` cancels it by Richardson extrapolation
-  of two calls (exact here, see its docstring).
+  for every state. Its O(eps) error corrupts the tiny wear pole; :func:`linearize_at`
+  cancels it by Richardson extrapolation of two calls (exact here, see its docstring).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -51,7 +50,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import model
 from ..inputs import check_current
 from ..model import quasi_steady_wear_rate
-from ..params import PAPER, DriveParams, check_positive
+from ..params import PAPER, DriveParams, InputError, check_positive
 
 __all__ = [
     "INPUT_NAME",
@@ -88,19 +87,40 @@ class OperatingPointError(RuntimeError):
 
 
 def check_dbar(name: str, value: float, upper: float = 0.999) -> float:
-    """Return ``value`` if it is a normalised deterioration in ``[0, upper]``, else raise."""
+    """Return ``value`` if it is a normalised deterioration in ``[0, upper]``, else raise.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : float
+        D̄ [–].
+    upper : float
+        Largest D̄ allowed [–] (D̄ = 1 is α = 0, where nothing is linearizable).
+
+    Returns
+    -------
+    float
+        ``value``.
+
+    Raises
+    ------
+    InputError
+        Not a finite number in ``[0, upper]``.
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in [0, {upper}], got {value!r}") from None
+        raise InputError(f"{name} must be a number in [0, {upper}], got {value!r}") from None
     if not (math.isfinite(v) and 0.0 <= v <= upper):
-        raise ValueError(
+        raise InputError(
             f"{name} must be in [0, {upper}] (D̄ = 1 is total failure, α = 0), got {value!r}"
         )
     return v
 
 
 def _outputs(x: ArrayLike, p: DriveParams, with_dbar: bool) -> Array:
+    x = np.asarray(x, dtype=float)
     w1, w2 = float(x[0]), float(x[1])
     y = [w1, w2, p.r2 * w2, p.r1 * w1 - p.r2 * w2]
     if with_dbar:
@@ -109,12 +129,23 @@ def _outputs(x: ArrayLike, p: DriveParams, with_dbar: bool) -> Array:
 
 
 def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.NonlinearIOSystem:
-    """The nonlinear drive (eqs. 31–33) as a :class:`control.NonlinearIOSystem`.
+    """Build the nonlinear drive (eqs. 31–33) as a :class:`control.NonlinearIOSystem`.
 
     States ``omega_motor`` [rad/s], ``omega_wheel`` [rad/s], ``deterioration`` [–]; input
     ``current`` [A]; outputs ``omega_motor``, ``omega_wheel`` [rad/s], ``v2`` (= r2·ω2)
     [m/s], ``slip_speed`` (Δv = r1·ω1 − r2·ω2) [m/s], ``dbar`` (D/Dmax) [–]. The update
     function is :func:`fdlab.model.rhs` (α is clipped so that α ≥ 0).
+
+    Parameters
+    ----------
+    params : DriveParams
+        Table 3 and the wear law.
+    name : str
+        The system's python-control name.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
     """
     p = params
 
@@ -137,7 +168,7 @@ def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.Nonl
 def mechanical_system(
     params: DriveParams = PAPER, deterioration: float = 0.0, *, name: str = "drive_mech"
 ) -> ct.NonlinearIOSystem:
-    """The 2-state mechanical subsystem (eqs. 4–5) with D frozen as a parameter.
+    """Build the 2-state mechanical subsystem (eqs. 4–5) with D frozen as a parameter.
 
     States ``omega_motor, omega_wheel`` [rad/s]; input ``current`` [A]; outputs
     ``omega_motor, omega_wheel`` [rad/s], ``v2, slip_speed`` [m/s]. The frozen
@@ -145,6 +176,19 @@ def mechanical_system(
     ``deterioration``), so ``params={"deterioration": D}`` in ``find_operating_point``,
     ``linearize`` or ``input_output_response`` moves along the wear path. For frozen D the
     subsystem is linear in (ω1, ω2, I).
+
+    Parameters
+    ----------
+    params : DriveParams
+        Table 3 and the wear law.
+    deterioration : float
+        The frozen D [–] (the parameter's default).
+    name : str
+        The system's python-control name.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
     """
     p = params
 
@@ -207,9 +251,11 @@ class OperatingPoint:
 
     @property
     def mechanical_states(self) -> Array:
+        """``(ω1*, ω2*)`` for the mechanical subsystem [rad/s]."""
         return np.array([self.omega_motor, self.omega_wheel])
 
     def as_dict(self) -> dict[str, float | int]:
+        """Return every field, for JSON output."""
         return dict(self.__dict__)
 
 
@@ -230,11 +276,16 @@ def operating_point(
     dbar : float
         Normalised deterioration D̄ [–] in [0, 0.999].
     params : DriveParams
+        Table 3 and the wear law.
     initial_guess : (float, float)
         Start of the root search for (ω1, ω2) [rad/s]; the default (rest) works because
         the mechanics are linear for frozen D.
     tol : float
-        Accept the root if max |ω̇| ≤ tol·(1 + Km·I/J1) [rad/s²].
+        Accept the root if max |ω̇| ≤ tol·(1 + Km·I/J1) [–, relative].
+
+    Returns
+    -------
+    OperatingPoint
 
     Raises
     ------
@@ -289,7 +340,7 @@ def linearize_at(
     eps: float = 1e-3,
     richardson: bool = True,
 ) -> ct.StateSpace:
-    """The linearized drive at the quasi-steady point (I, D̄), via :func:`control.linearize`.
+    """Linearize the drive at the quasi-steady point (I, D̄), via :func:`control.linearize`.
 
     Parameters
     ----------
@@ -298,6 +349,7 @@ def linearize_at(
     dbar : float
         Normalised deterioration D̄ [–] in [0, 0.999].
     params : DriveParams
+        Table 3 and the wear law.
     mechanical_only : bool
         False (default): the 3-state model (states ``omega_motor, omega_wheel,
         deterioration``; outputs ``omega_motor, omega_wheel, v2, slip_speed, dbar``), with
@@ -310,11 +362,9 @@ def linearize_at(
         True (default): combine two ``control.linearize`` calls, ``2·L(eps/2) − L(eps)``.
         python-control differences one-sidedly, with an error ``eps·f''/2`` that is
         exactly linear in eps here (the model is at most quadratic in each state, eqs.
-        4, 5, 14 with the linear law 15), so the combination is exact up to rounding:
-        poles agree with :func:`fdlab.model.jacobian` to ~1e-10. A single call with
-        python-control's default ``eps=1e-6`` is off by 2.6e-5 (relative) on the wear
-        pole at (20 A, D̄ = 0.5), and with ``eps=1e-2`` by 26 %: the wear pole is a small
-        difference of the ``∂Ḋ/∂ω`` entries, whose one-sided error is ``eps·r2/(2·Δv)``.
+        4, 5, 14 with the linear law 15), so the combination is exact up to rounding. A
+        single call gets the wear pole wrong, a small difference of the ``∂Ḋ/∂ω`` entries
+        whose one-sided error is ``eps·r2/(2·Δv)`` (``benchmarks/bench_linear.py``).
 
     Returns
     -------
@@ -357,19 +407,45 @@ def linearize_at(
 
 
 def jacobian_at(current: float, dbar: float, params: DriveParams = PAPER) -> Array:
-    """Analytic ``∂f/∂x`` (:func:`fdlab.model.jacobian`) at the quasi-steady point, (3, 3)."""
+    """Analytic ``∂f/∂x`` (:func:`fdlab.model.jacobian`), shape (3, 3), at the quasi-steady point.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A], ≥ 0.
+    dbar : float
+        Normalised deterioration D̄ [–] in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+    """
     return model.jacobian(operating_point(current, dbar, params).states, params)
 
 
 def wear_pole_slow_manifold(
     current: float, dbar: float, params: DriveParams = PAPER, rel_step: float = 1e-4
 ) -> float:
-    """The wear pole from the reduced (slow-manifold) model, ``dḊ*/dD`` [1/s].
+    """Return the wear pole from the reduced (slow-manifold) model, ``dḊ*/dD`` [1/s].
 
     Singular perturbation: with the mechanics quasi-steady, ``Ḋ = g(D) = c·α(D)·Δv*(α(D))²``
     and the wear mode of the full linearization equals ``g'(D)`` up to the time-scale
-    ratio |λ_wear/λ_mech| (≈ 1e-6). Computed by a central difference in D of the closed
-    form, with a step ``rel_step·Dmax`` (g is smooth, so the step is uncritical).
+    ratio |λ_wear/λ_mech|. Computed by a central difference in D of the closed form, with a
+    step ``rel_step·Dmax`` (g is smooth, so the step is uncritical; one-sided at D = 0).
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A], ≥ 0.
+    dbar : float
+        Normalised deterioration D̄ [–] in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+    rel_step : float
+        Difference step as a fraction of Dmax [–].
+
+    Returns
+    -------
+    float
+        ``dḊ*/dD`` [1/s].
     """
     p = params
     d = p.deterioration_at(check_dbar("dbar", dbar))
@@ -416,7 +492,7 @@ class PoleMigration:
 def _split_poles(poles: Array) -> tuple[Array, float]:
     poles = np.asarray(poles)
     if np.max(np.abs(poles.imag)) > 1e-9 * np.max(np.abs(poles)):
-        raise ValueError(f"expected real poles, got {poles}")
+        raise InputError(f"expected real poles, got {poles}")
     re = np.sort(poles.real)
     # wear pole: smallest in magnitude (|λ_wear| ≪ |λ_mech|)
     k = int(np.argmin(np.abs(re)))
@@ -424,7 +500,27 @@ def _split_poles(poles: Array) -> tuple[Array, float]:
 
 
 def pole_migration(current: float, dbars: ArrayLike, params: DriveParams = PAPER) -> PoleMigration:
-    """Poles of :func:`linearize_at` (3-state) for each D̄ in ``dbars``."""
+    """Poles of :func:`linearize_at` (3-state) for each D̄ in ``dbars``.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A].
+    dbars : array_like
+        D̄ of each point [–], in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    PoleMigration
+
+    Examples
+    --------
+    >>> pm = pole_migration(20.0, [0.0, 0.9])
+    >>> bool(pm.wear[1] > pm.wear[0] > 0)  # positive, and faster as the contact wears
+    True
+    """
     db = np.asarray(dbars, dtype=float)
     mech = np.empty((db.size, 2))
     wear = np.empty(db.size)
@@ -444,6 +540,20 @@ def dc_gains(current: float, dbar: float, params: DriveParams = PAPER) -> dict[s
 
     The 3-state model has no DC gain with a physical meaning: its wear pole is in the
     right half-plane (D never settles), so only the mechanical plant is used here.
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A], ≥ 0.
+    dbar : float
+        Normalised deterioration D̄ [–] in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+
+    Returns
+    -------
+    dict
+        Output name: DC gain ([rad/s per A] for the speeds, [m/s per A] for v2 and Δv).
     """
     g = np.asarray(
         linearize_at(current, dbar, params, mechanical_only=True).dcgain(), dtype=float
@@ -457,6 +567,22 @@ def steady_state_slopes(
     """Slopes d(ω1*, ω2*, v2*, Δv*)/dI of the closed-form steady state [unit/A].
 
     Central difference of :func:`fdlab.model.steady_state` (independent of python-control).
+
+    Parameters
+    ----------
+    current : float
+        Motor current I [A], ≥ 0.
+    dbar : float
+        Normalised deterioration D̄ [–] in [0, 0.999].
+    params : DriveParams
+        Table 3 and the wear law.
+    step : float
+        Difference step in I [A].
+
+    Returns
+    -------
+    dict
+        Output name: slope ([rad/s per A] or [m/s per A]).
     """
     p = params
     alpha = float(p.alpha(p.deterioration_at(check_dbar("dbar", dbar))))
