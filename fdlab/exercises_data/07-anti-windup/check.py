@@ -62,11 +62,9 @@ def evaluate(calls, results, ref):
 
     def reference(mode):
         if pi not in _DEMOS:
-            _DEMOS[pi] = ref.windup_demo(pi, ref.PAPER)
-        r = _DEMOS[pi][mode]
-        v_ref = ref.nominal_speed(20.0, ref.PAPER)
-        overshoot = ref.PAPER.r2 * r.omega_wheel[RECOVERY:].max() / v_ref - 1.0
-        return r.integral.max(), overshoot, v_ref
+            _DEMOS[pi] = ref.windup_demo(pi, params=ref.PAPER)
+        demo = _DEMOS[pi]
+        return demo.integral_peak(mode), demo.overshoot(mode), demo.v_nominal
 
     def event(mode, below=None):
         def test():
@@ -77,7 +75,7 @@ def evaluate(calls, results, ref):
             if not all(np.all(np.isfinite(a)) for a in arrays):
                 raise api.Mismatch("the arrays hold NaN or infinity")
             v2, integral, _ = arrays
-            v_cruise = ref.nominal_speed(20.0, ref.PAPER)
+            v_cruise = ref.nominal_speed(20.0, params=ref.PAPER)
             api.close(v2[0], v_cruise, rtol=1e-6, what="the first measured speed (the cruise)")
             top, overshoot, v_ref = reference(mode)
             mine = v2[RECOVERY:].max() / v_ref - 1.0
