@@ -247,11 +247,14 @@ def test_the_readme_quotes_the_grading_benchmark_as_measured():
     assert data["isolation"]["mode"] == "namespaces"
     assert data["batch_wall_s"] <= data["limits"]["batch_wall_s"]
     assert data["isolation_overhead"]["overhead_s"] <= data["limits"]["overhead_s"]
-    assert data["checks"] == data["students"] * data["exercises"] == sum(data["statuses"].values())
+    assert data["checks"] == data["students"] * data["exercises"]
+    assert data["checks"] + data["written_answers"] == sum(data["statuses"].values())
+    assert data["statuses"]["manual"] == data["written_answers"]
     quoted = (
         "students",
         "exercises",
         "checks",
+        "written_answers",
         "class.honest",
         "class.pristine",
         "class.wrong",
