@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from . import api, closure, harness
+from . import api, closure, harness, manual
 from .integrity import Guard
 from .isolation import Isolation, detect
 from .registry import EXERCISES, Exercise
@@ -115,13 +115,30 @@ class Session:
             keep_library_bytes=hash_libraries and self.iso.mode == "process",
         )
         self._source = self.guard.source()
+        self._probes: dict[tuple[str, int], list[api.Call]] = {}
+
+    def probe(self, ex: Exercise, seed: int) -> list[api.Call]:
+        """The calls of ``ex``'s check for ``seed``, computed once per session.
+
+        A probe is a pure function of the seed (it may simulate the unit a specification
+        is judged on), so a class graded with one seed shares it; the calls are frozen.
+        """
+        key = (ex.name, seed)
+        if key not in self._probes:
+            mod, ref = load_check(ex)
+            self._probes[key] = mod.probe(np.random.default_rng(seed), ref)
+        return self._probes[key]
 
     def unchecked(self, ex: Exercise, reason: str, *, seed: int) -> ExerciseResult:
         """The verdict when nothing could be run: every check ``error``, ``reason`` given."""
         mod, ref = load_check(ex)
-        calls = mod.probe(np.random.default_rng(seed), ref)
+        calls = self.probe(ex, seed)
         checks = mod.evaluate(calls, api.Results(None, reason), ref)
-        return ExerciseResult(ex.name, "error", checks, reason, seed=seed, isolation=self.iso.mode)
+        result = ExerciseResult(
+            ex.name, "error", checks, reason, seed=seed, isolation=self.iso.mode
+        )
+        result.manual = manual.answers(ex.manual, None)
+        return result
 
     def check(
         self,
@@ -138,15 +155,17 @@ class Session:
         result = ExerciseResult(
             ex.name, "error", file=str(path), seed=seed, isolation=self.iso.mode
         )
+        result.manual = manual.answers(ex.manual, None)
         try:
             mod, ref = load_check(ex)
-            calls = mod.probe(np.random.default_rng(seed), ref)
+            calls = self.probe(ex, seed)
             source, why = read_submission(Path(path))
             if source is None:
                 result.message = why
                 result.checks = mod.evaluate(calls, api.Results(None, why), ref)
                 return result
             result.submission_sha256 = sha256(source)
+            result.manual = manual.answers(ex.manual, source)
             token = self.guard.begin()
             try:
                 outcome = run_student(
@@ -199,8 +218,10 @@ def check_in_process(
     """Judge ``functions`` (name → callable) exactly as the sandbox's values would be.
 
     No isolation (``isolation`` is ``"none"``): the caller's own functions run in the
-    caller's process, for a notebook checkpoint. The inputs, the conversion of the values
-    (:func:`fdlab.checker.harness.to_plain`) and the checks are those of ``fdlab check``.
+    caller's process, for a notebook checkpoint. String values named ``ANSWER_<NAME>``
+    in ``functions`` are the answers to the written questions. The inputs, the conversion
+    of the values (:func:`fdlab.checker.harness.to_plain`) and the checks are those of
+    ``fdlab check``.
     """
     start = time.perf_counter()
     seed = new_seed() if seed is None else int(seed)
@@ -211,6 +232,10 @@ def check_in_process(
     result.checks = mod.evaluate(calls, api.Results(entries, fatal), ref)
     result.status = exercise_status(result.checks, "error" if fatal else "ok")
     result.message = fatal
+    result.manual = [
+        manual.ManualAnswer(q.name, q.question, q.points, str(functions.get(q.name, "")).strip())
+        for q in ex.manual
+    ]
     result.wall_s = time.perf_counter() - start
     return result
 
