@@ -18,7 +18,7 @@ Rauch–Tung–Striebel smoother runs back over it:
   since filterpy passes only ``dt`` to the transition.
 
 **Measurement plan** (the information about α is in the sharp stages; see
-:mod:`fdlab.tracking`): after every switch the high-rate burst is used row by row for
+:mod:`fdlab.estimation.life`): after every switch the high-rate burst is used row by row for
 ``raw_s`` seconds, then in blocks of ``block`` rows (mean, covariance R/count); after the
 burst a few single rows at growing delays while the mechanics settle; in the smooth stage
 one block mean per ``coarse_s`` seconds (exact while the speeds are quasi-steady). Before
@@ -46,8 +46,8 @@ from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter, rts_s
 from numpy.typing import NDArray
 from scipy.ndimage import median_filter
 
-from .. import discrete
-from ..estimation import FILTERS, DriveEstimator, FilterConfig
+from ..estimation import process
+from ..estimation.filters import FILTERS, DriveEstimator, FilterConfig
 from ..params import PAPER, DriveParams
 from . import segments
 from .schema import DriveLog
@@ -206,6 +206,7 @@ class SmoothedHistory:
 
     @property
     def dbar_sigma(self) -> Array:
+        """Standard deviation of D̄ [–] (of α̂, scaled by the law's b)."""
         return self.alpha_sigma / self.b
 
     def table(self) -> dict[str, Array]:
@@ -234,6 +235,7 @@ class SmoothedHistory:
         return p
 
     def to_dict(self) -> dict[str, object]:
+        """Return the history's summary as JSON-ready values."""
         return {
             "filter": self.filter_kind,
             "smoother": "filterpy rts_smoother"
@@ -269,7 +271,7 @@ Q_COAST = 1e-6
 
 def _Q(cfg: FilterConfig, dt: float) -> Array:
     Q = cfg.Q(dt)
-    if dt > 10 * discrete.RK4_MAX_STEP:
+    if dt > 10 * process.RK4_MAX_STEP:
         Q[2, 2] = Q_COAST * dt
     return Q
 
@@ -279,14 +281,14 @@ def _R(R: Array, count: Array) -> Array:
     return np.diag(var)
 
 
-def _prior(plan: MeasurementPlan, params: DriveParams, sig: tuple[float, float]):  # noqa: ANN202
+def _prior(plan: MeasurementPlan, params: DriveParams, sig: tuple[float, float]):
     s = [v if math.isfinite(v) else 1e3 for v in sig]
     x0 = np.array([plan.z[0, 0], plan.z[0, 1], params.alpha0])
     P0 = np.diag([s[0] ** 2 + 1.0, s[1] ** 2 + 1.0, (0.5 * params.alpha0) ** 2])
     return x0, P0
 
 
-def _ekf(plan, params, R, x0, P0, bar):  # noqa: ANN001, ANN202
+def _ekf(plan, params, R, x0, P0, bar):
     cfg = _config("ekf")
     est = DriveEstimator(params, cfg, x0, P0, R=R, t0=float(plan.t[0]))
     est.update(np.where(plan.count[0] > 0, plan.z[0], x0[:2]), _R(R, plan.count[0]))
@@ -339,30 +341,30 @@ class _BatchUKF(UnscentedKalmanFilter):
     cfg: FilterConfig
     _dt_last: float = 1e-3
 
-    @property  # type: ignore[override]
-    def Q(self) -> Array:  # noqa: N802
+    @property
+    def Q(self) -> Array:
         return _Q(self.cfg, self._dt_last)
 
     @Q.setter
-    def Q(self, value: Array) -> None:  # noqa: N802 - filterpy's __init__ assigns eye(3)
+    def Q(self, value: Array) -> None:
         pass
 
-    def compute_process_sigmas(self, dt, fx=None, **fx_args):  # noqa: ANN001, ANN201
+    def compute_process_sigmas(self, dt, fx=None, **fx_args):
         sigmas = self.points_fn.sigma_points(self.x, self.P)
         self.sigmas_f = (fx or self.fx)(sigmas, dt, **fx_args)
 
-    def predict(self, dt=None, UT=None, fx=None, **fx_args):  # noqa: ANN001, ANN201
+    def predict(self, dt=None, UT=None, fx=None, **fx_args):
         super().predict(dt=dt, UT=UT, fx=fx, **fx_args)
         self.P = 0.5 * (self.P + self.P.T)
 
 
-def _ukf(plan, params, R, x0, P0, bar):  # noqa: ANN001, ANN202
+def _ukf(plan, params, R, x0, P0, bar):
     cfg = _config("ukf")
     a, beta, kappa = cfg.merwe
 
     def fx(x: Array, dt: _Interval) -> Array:
         f._dt_last = float(dt)
-        return discrete.propagate(x, dt.current, float(dt), params, "unknown")[0]
+        return process.propagate(x, dt.current, float(dt), params, "unknown")[0]
 
     f = _BatchUKF(
         dim_x=3,
@@ -454,7 +456,7 @@ class _NoBar:
         pass
 
 
-def _bar(show: bool, total: int, kind: str):  # noqa: ANN202
+def _bar(show: bool, total: int, kind: str):
     if not show:
         return _NoBar()
     from tqdm import tqdm
