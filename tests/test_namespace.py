@@ -23,7 +23,7 @@ PKG = ROOT / "fdlab"
 
 SUBPACKAGES = ("fleet", "linear", "estimation", "reliability", "loop", "paper", "data", "plots")
 """Domain subpackages: each re-exports the ``__all__`` of every public module it holds."""
-MODULES = ("params", "inputs", "model", "simulation", "analysis", "prose")
+MODULES = ("params", "inputs", "model", "simulation", "analysis", "prose", "experiments")
 """Flat modules of the core (importable as ``fd.<name>``)."""
 CORE = {
     "params": (
