@@ -489,10 +489,12 @@ def derating_point(
     from .loop.life import closed_loop_life
     from .loop.policy import SOFT_ONLY
 
+    if open_loop.life_h is None:
+        raise ValueError("open_loop must end in failure within its horizon")
     policy = SOFT_ONLY.with_values(k_speed=k_speed, k_current=k_current, knee=knee)
     life = closed_loop_life(FIG10 if usage is None else usage, ctrl, policy, params)
-    if life.life_h is None or open_loop.life_h is None:
-        raise ValueError("both lives must end in failure within the horizon")
+    if life.life_h is None:
+        raise ValueError("the closed loop must end in failure within its horizon")
     return DeratingPoint(
         k_speed=policy.k_speed,
         k_current=policy.k_current,

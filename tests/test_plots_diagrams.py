@@ -97,3 +97,20 @@ def test_the_filter_tuning_explorer_draws_the_run_it_judges() -> None:
     np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(), runs.alpha_hat[0])
     with pytest.raises(ValueError, match="r_scale"):
         diagrams.filter_tuning_figure(data, r_scale=0.0)
+
+
+@pytest.mark.slow
+def test_the_derating_explorer_shows_the_soft_stage_loops_life() -> None:
+    # two whole lives (the closed loop twice would be a third): the notebook's explorer at k = 0
+    pi = fd.loop.design_pi(crossover=2.0, dt=0.01)
+    open_loop = fd.loop.open_loop_life(fd.inputs.FIG10)
+    soft = fd.loop.closed_loop_life(fd.inputs.FIG10, pi, fd.loop.SOFT_ONLY)
+    fig = diagrams.derating_figure(k_speed=0.0, k_current=0.0, ctrl=pi, open_loop=open_loop)
+    ratio = soft.life_h / open_loop.life_h
+    assert f"life {soft.life_h:.0f} h ({ratio:.2f}×)" in _texts(fig)
+    bars = [patch.get_height() for patch in fig.axes[0].patches]
+    assert bars == pytest.approx([1.0, ratio], rel=1e-12)
+    from dataclasses import replace
+
+    with pytest.raises(ValueError, match="open_loop must end in failure"):
+        fd.experiments.derating_point(0.0, 0.0, ctrl=pi, open_loop=replace(open_loop, life_h=None))
