@@ -135,7 +135,7 @@ class FilterRuns:
     alpha_hat, alpha_sigma, alpha_true : ndarray, shape (runs, n)
         α̂, its standard deviation and the true α [N·s/m].
     nees, nis : ndarray, shape (runs, n)
-        NEES of the 3-state estimate and NIS of the 2 encoder innovations.
+        NEES of the 3-state estimate and NIS of the 2 encoder innovations [–].
     burn_in : float
         Start of the judged instants [s].
     label : str
@@ -152,17 +152,39 @@ class FilterRuns:
     label: str
 
     def band(self, which: str = "nees", probability: float = 0.95) -> tuple[float, float]:
-        """Two-sided band of the per-instant average over the runs (χ² of runs·dof)."""
+        """Two-sided band of the per-instant average over the runs (χ² of runs·dof).
+
+        Parameters
+        ----------
+        which : {"nees", "nis"}
+            The normalised square.
+        probability : float
+            Probability of the band [–].
+        """
         from .estimation.consistency import chi2_interval
 
         return chi2_interval(self._dof(which), self.nees.shape[0], probability)
 
     def average(self, which: str = "nees") -> Array:
-        """Per-instant average over the runs (ANEES or ANIS), shape (n,)."""
+        """Per-instant average over the runs (ANEES or ANIS), shape (n,).
+
+        Parameters
+        ----------
+        which : {"nees", "nis"}
+            The normalised square.
+        """
         return np.asarray(np.nanmean(self._values(which), axis=0), dtype=float)
 
     def fraction_inside(self, which: str = "nees", probability: float = 0.95) -> float:
-        """Fraction of the instants after the burn-in whose average lies inside the band."""
+        """Fraction of the instants after the burn-in whose average lies inside the band.
+
+        Parameters
+        ----------
+        which : {"nees", "nis"}
+            The normalised square.
+        probability : float
+            Probability of the band [–].
+        """
         from .estimation.consistency import check_consistency
 
         after = self.t >= self.burn_in
@@ -171,12 +193,26 @@ class FilterRuns:
         ).fraction_inside
 
     def fraction_below(self, which: str = "nees", probability: float = 0.95) -> float:
-        """Fraction of the instants after the burn-in below the band (a conservative filter)."""
+        """Fraction of the instants after the burn-in below the band (a conservative filter).
+
+        Parameters
+        ----------
+        which : {"nees", "nis"}
+            The normalised square.
+        probability : float
+            Probability of the band [–].
+        """
         after = self.t >= self.burn_in
         return float(np.mean(self.average(which)[after] < self.band(which, probability)[0]))
 
     def mean_after_burn_in(self, which: str = "nees") -> float:
-        """Time average of the per-instant average after the burn-in."""
+        """Time average of the per-instant average after the burn-in.
+
+        Parameters
+        ----------
+        which : {"nees", "nis"}
+            The normalised square.
+        """
         return float(np.mean(self.average(which)[self.t >= self.burn_in]))
 
     def alpha_rmse(self) -> float:
@@ -185,7 +221,13 @@ class FilterRuns:
         return float(np.sqrt(np.mean((self.alpha_hat - self.alpha_true)[:, after] ** 2)))
 
     def passes(self, required: float = 0.9) -> bool:
-        """Consistent: NEES and NIS averages inside their bands at >= ``required`` of instants."""
+        """Consistent: NEES and NIS averages inside their bands at >= ``required`` of instants.
+
+        Parameters
+        ----------
+        required : float
+            Fraction of the instants after the burn-in that must lie inside [–].
+        """
         return self.fraction_inside("nees") >= required and self.fraction_inside("nis") >= required
 
     def to_dict(self) -> dict[str, object]:
@@ -292,14 +334,15 @@ class SigmaPointCloud:
     dt, current : float
         Prediction interval [s] and the held current [A].
     prior_mean, prior_cov : ndarray, shapes (3,), (3, 3)
+        The Gaussian prior [state units, their squares].
     samples_before, samples_after : ndarray, shape (n, 3)
-        A Monte Carlo cloud of the prior and its image under the transition.
+        A Monte Carlo cloud of the prior and its image under the transition [state units].
     sigma_before, sigma_after : ndarray, shape (7, 3)
-        The sigma points and their images.
+        The sigma points and their images [state units].
     weights_mean, weights_cov : ndarray, shape (7,)
-        The unscented transform's weights.
+        The unscented transform's weights [–].
     ut_mean, ut_cov, ekf_mean, ekf_cov, mc_mean, mc_cov : ndarray
-        The predicted mean (3,) and covariance (3, 3) of each method.
+        The predicted mean (3,) and covariance (3, 3) of each method [state units, squares].
     """
 
     dt: float
@@ -435,11 +478,11 @@ class DeratingPoint:
     Attributes
     ----------
     k_speed, k_current : float
-        The policy's speed and current derating (see :class:`fdlab.loop.AdaptivePolicy`).
+        The policy's speed and current derating (see :class:`fdlab.loop.AdaptivePolicy`) [–].
     life_h : float
         Life of the closed loop [h].
     life_ratio, distance_ratio : float
-        Life and distance per cycle over the open loop's.
+        Life and distance per cycle over the open loop's [–].
     """
 
     k_speed: float
@@ -475,14 +518,14 @@ def derating_point(
     ----------
     k_speed, k_current : float
         Derating of the speed reference at D̄ = 1 and of the current limit from ``knee``
-        to D̄ = 1, each in [0, 1).
+        to D̄ = 1, each in [0, 1) [–].
     ctrl : fdlab.loop.PIController
     open_loop : fdlab.loop.LifeResult
         The open loop under the same usage (:func:`fdlab.loop.open_loop_life`).
     usage : Schedule, optional
         Default :data:`fdlab.inputs.FIG10`.
     knee : float
-        D̄ from which the current limit is derated, in [0, 1).
+        D̄ from which the current limit is derated, in [0, 1) [–].
     params : DriveParams
     """
     from .inputs import FIG10

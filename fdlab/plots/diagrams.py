@@ -270,11 +270,11 @@ def consistency_figure(
     t : array_like, shape (n,)
         Instants [s].
     nees, nis : array_like, shape (runs, n)
-        NEES of the 3-state estimate and NIS of the 2 encoder innovations, per run.
+        NEES of the 3-state estimate and NIS of the 2 encoder innovations, per run [–].
     burn_in : float
         Instants before it are shaded and not judged [s].
     probability : float
-        Probability of the band.
+        Probability of the band [–].
     title : str, optional
 
     Returns
@@ -320,9 +320,9 @@ def filter_tuning_figure(
     data : fdlab.experiments.StartupRuns
         Truth and encoder readings (drawn once, :func:`fdlab.experiments.startup_runs`).
     log10_q : float
-        The process noise Q of the speeds is the default times ``10**log10_q``.
+        The process noise Q of the speeds is the default times ``10**log10_q`` [–].
     r_scale : float
-        The filter assumes ``R = r_scale² ·`` the encoders' true covariance (> 0).
+        The filter assumes ``R = r_scale² ·`` the encoders' true covariance (> 0) [–].
 
     Returns
     -------
@@ -383,11 +383,11 @@ def prognostic_metrics_figure(
     eol : float
         True end of life [s].
     epsilon : float
-        Half-width ε of the α-λ accuracy cone, as a fraction of the true RUL.
+        Half-width ε of the α-λ accuracy cone, as a fraction of the true RUL [–].
     thetas : tuple of float
         Fractions θ of the window ``[t_P, EOL]`` at which the α-λ metric is judged.
     horizon_epsilon : float
-        Half-width of the prognostic horizon's band, as a fraction of EOL.
+        Half-width of the prognostic horizon's band, as a fraction of EOL [–].
 
     Returns
     -------
@@ -461,7 +461,7 @@ def derating_figure(
     Parameters
     ----------
     k_speed, k_current : float
-        The soft-stage loop's speed and current derating, each in [0, 1).
+        The soft-stage loop's speed and current derating, each in [0, 1) [–].
     ctrl : fdlab.loop.PIController
     open_loop : fdlab.loop.LifeResult
         The open loop under the paper's duty cycle.
