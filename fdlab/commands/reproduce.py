@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from .._errors import InputError
 from ._common import emit_json
 
 HELP = "reproduce the paper's results (Figs. 5-13) into a folder: PNGs, numbers.json, report.md"
@@ -11,6 +12,7 @@ DEFAULT_OUT = "fdlab-results"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Declare the options of ``fdlab reproduce``: folder, quick run, seed, Monte Carlo."""
     p.add_argument(
         "--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})"
     )
@@ -24,13 +26,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Check ``--out``, run :func:`fdlab.paper.reproduce`, print a summary or numbers.json."""
     import os
 
     os.environ.setdefault("MPLBACKEND", "Agg")
-    from ..paper.report import reproduce
+    from ..paper.report import check_out_dir, reproduce
 
     if args.seed < 0:
-        raise ValueError(f"--seed must be ≥ 0, got {args.seed}")
+        raise InputError(f"--seed must be ≥ 0, got {args.seed}")
+    check_out_dir(args.out, "--out")  # before the minutes of computing, not after
     numbers = reproduce(
         args.out,
         quick=args.quick,
