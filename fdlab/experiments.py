@@ -532,16 +532,16 @@ def derating_point(
     from .loop.life import closed_loop_life
     from .loop.policy import SOFT_ONLY
 
-    if open_loop.life_h is None:
+    if open_loop.life is None:
         raise ValueError("open_loop must end in failure within its horizon")
     policy = SOFT_ONLY.with_values(k_speed=k_speed, k_current=k_current, knee=knee)
-    life = closed_loop_life(FIG10 if usage is None else usage, ctrl, policy, params)
-    if life.life_h is None:
+    life = closed_loop_life(FIG10 if usage is None else usage, ctrl, policy, params=params)
+    if life.life is None:
         raise ValueError("the closed loop must end in failure within its horizon")
     return DeratingPoint(
         k_speed=policy.k_speed,
         k_current=policy.k_current,
-        life_h=float(life.life_h),
-        life_ratio=float(life.life_h / open_loop.life_h),
-        distance_ratio=float(life.distance_per_cycle_km / open_loop.distance_per_cycle_km),
+        life_h=float(life.life / 3600.0),
+        life_ratio=float(life.life / open_loop.life),
+        distance_ratio=float(life.distance_per_cycle / open_loop.distance_per_cycle),
     )

@@ -106,11 +106,11 @@ def test_the_derating_explorer_shows_the_soft_stage_loops_life() -> None:
     open_loop = fd.loop.open_loop_life(fd.inputs.FIG10)
     soft = fd.loop.closed_loop_life(fd.inputs.FIG10, pi, fd.loop.SOFT_ONLY)
     fig = diagrams.derating_figure(k_speed=0.0, k_current=0.0, ctrl=pi, open_loop=open_loop)
-    ratio = soft.life_h / open_loop.life_h
-    assert f"life {soft.life_h:.0f} h ({ratio:.2f}×)" in _texts(fig)
+    ratio = soft.life / open_loop.life
+    assert f"life {soft.life / 3600:.0f} h ({ratio:.2f}×)" in _texts(fig)
     bars = [patch.get_height() for patch in fig.axes[0].patches]
     assert bars == pytest.approx([1.0, ratio], rel=1e-12)
     from dataclasses import replace
 
     with pytest.raises(ValueError, match="open_loop must end in failure"):
-        fd.experiments.derating_point(0.0, 0.0, ctrl=pi, open_loop=replace(open_loop, life_h=None))
+        fd.experiments.derating_point(0.0, 0.0, ctrl=pi, open_loop=replace(open_loop, life=None))
