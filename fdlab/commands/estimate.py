@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from .._choices import ESTIMATION_SCENARIOS, FILTERS, FORMULATIONS
 from ._common import bounded_int, emit_json
@@ -45,13 +46,22 @@ def run(args: argparse.Namespace) -> int:
         return _data(args, kind)
     form = args.formulation or ("unknown" if scenario == "startup" else "known")
     seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
+    progress = not args.quiet and sys.stderr.isatty()
     if scenario == "startup":
+        from ..estimation.startup import estimate_startup
+
         runs = bounded_int(args.runs or "50", "--runs", 1, 10000)
-        out = _startup(kind, form, runs, seed, args.plot)
+        result = estimate_startup(kind, form, runs, rng=seed)
     else:
+        from ..estimation.life import life_study
+
         runs = bounded_int(args.runs or "1", "--runs", 1, 100)
-        out = _life(kind, form, runs, seed, args.plot)
+        result = life_study(kind, form, runs, rng=seed, progress=progress)
+    out = result.to_dict()
     if args.plot:
+        from ..plots.estimation import estimation_figure
+
+        estimation_figure(result).savefig(args.plot, dpi=120)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
@@ -66,6 +76,8 @@ def run(args: argparse.Namespace) -> int:
             "alpha_rel_error",
             "dbar_rmse",
             "nees_mean",
+            "nees_in_band_fraction",
+            "nis_in_band_fraction",
             "us_per_step",
         ):
             if key in out:
@@ -106,102 +118,3 @@ def _data(args: argparse.Namespace, kind: str) -> int:
         print(f"{hist.updates} updates from {hist.rows} rows ({kind}, smoothed) in "
               f"{hist.wall_s:.1f} s; history: {csv_path}, plot: {png_path}")
     return 0
-
-
-def _startup(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
-    from ..estimation.startup import BURN_IN, STARTUP, baseline_study, startup_study
-    from ..params import PAPER, alpha_from_dbar
-
-    study = startup_study(kind, form, runs, seed, STARTUP)
-    s = study.summary(at_time=STARTUP.duration)
-    base = baseline_study(runs, seed, STARTUP)
-    if plot:
-        from ..plots.estimation import startup_figure
-
-        startup_figure(study, t_max=0.3).savefig(plot, dpi=120)
-    return {
-        "scenario": "startup",
-        "state_dim": 3,
-        "state_names": _names(form),
-        "dbar_true_initial": STARTUP.dbar_true,
-        "prior_alpha": float(alpha_from_dbar(STARTUP.prior_dbar, PAPER.alpha0)),
-        "prior_sigma_alpha": PAPER.alpha0 * STARTUP.prior_sigma_dbar,
-        "nees_burn_in_s": BURN_IN,
-        **s,
-        "baseline_eq24": {
-            k: base[k] for k in ("alpha_hat", "alpha_rel_error", "alpha_rmse", "dbar_rmse")
-        },
-    }
-
-
-def _names(form: str) -> list[str]:
-    from ..estimation.process import STATE_NAMES
-
-    return list(STATE_NAMES[form])
-
-
-def _life(kind: str, form: str, runs: int, seed: int, plot: str | None) -> dict:
-    import time
-
-    import numpy as np
-
-    from ..estimation.filters import FilterConfig
-    from ..estimation.life import LIFE, run_life
-
-    sc = LIFE
-    if form == "unknown":
-        from dataclasses import replace
-
-        sc = replace(LIFE, q_third_coast=1e-6)
-    cfg = FilterConfig(kind, form)
-    tracks = []
-    wall0 = time.perf_counter()
-    for child in np.random.SeedSequence(seed).spawn(runs):
-        tracks.append(run_life(cfg, sc, np.random.default_rng(child)))
-    wall = time.perf_counter() - wall0
-    if plot:
-        from ..plots.estimation import life_tracking_figure
-
-        life_tracking_figure(tracks[0]).savefig(plot, dpi=120)
-    rmse = [t.dbar_rmse() for t in tracks]
-    nees = []
-    for t in tracks:
-        first = int(t.startup_ends[0]) if t.startup_ends.size else 0
-        mask = (t.kind == 1) & (np.arange(t.t.size) > first)
-        nees.append(t.nees()[mask])
-    last = tracks[0].startup_ends[-1]
-    tr0 = tracks[0]
-    return {
-        "scenario": "life",
-        "filter": kind,
-        "formulation": form,
-        "state_dim": 3,
-        "state_names": _names(form),
-        "runs": runs,
-        "life_h": tr0.failure_time / 3600.0 if tr0.failure_time else None,
-        "dbar_rmse": float(np.mean(rmse)),
-        "dbar_rmse_max": float(np.max(rmse)),
-        "dbar_abs_error_max_after_first_start": float(
-            max(np.abs(t.dbar_hat - t.dbar_true)[t.startup_ends[0] :].max() for t in tracks)
-        ),
-        "alpha_true": float(tr0.alpha_true[last]),
-        "alpha_hat": float(tr0.alpha_hat[last]),
-        "alpha_rel_error": float(
-            (tr0.alpha_hat[last] - tr0.alpha_true[last]) / tr0.alpha_true[last]
-        ),
-        "alpha_at_h": float(tr0.t[last] / 3600.0),
-        "nees_mean": float(np.mean(np.concatenate(nees))),
-        "nees_burn_in": "first start-up window",
-        "us_per_step": float(np.mean([t.us_per_step for t in tracks])),
-        "filter_compute_s": float(np.mean([t.wall_s for t in tracks])),
-        "wall_s": wall / runs,
-        "updates": int(tr0.n_updates),
-        "gated": int(tr0.n_gated),
-        "design": {
-            "window_on_s": [sc.window_on_min, sc.window_on_max],
-            "window_on_rule": "3 tau2(alpha_hat), clipped",
-            "window_off_s": sc.window_off,
-            "coarse_interval_s": sc.coarse_interval,
-            "block_samples": sc.block_samples,
-        },
-    }

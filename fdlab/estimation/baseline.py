@@ -2,6 +2,11 @@
 
 The baseline the filters of :mod:`fdlab.estimation.filters` are compared with: no model
 of the noise, no prior, one α per window of measured speeds.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -11,7 +16,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..params import DriveParams
+from ..params import PAPER, DriveParams
 
 __all__ = ["direct_alpha"]
 
@@ -22,10 +27,11 @@ def direct_alpha(
     t: ArrayLike,
     z: ArrayLike,
     current: ArrayLike,
-    params: DriveParams,
+    *,
     window: float | None = None,
     t0: float | None = None,
     omega0: tuple[float, float] | None = None,
+    params: DriveParams = PAPER,
 ) -> tuple[Array, Array]:
     """Least-squares α from measured speeds over windows, eq. 24 in integrated form.
 
@@ -36,13 +42,20 @@ def direct_alpha(
 
     Parameters
     ----------
-    t, z, current : array_like
-        Sample times (n,) [s], measured (ω1, ω2) (n, 2) [rad/s], current (n,) [A].
-    params : DriveParams
+    t : array_like, shape (n,)
+        Sample times [s].
+    z : array_like, shape (n, 2)
+        Measured (ω1, ω2) [rad/s].
+    current : array_like, shape (n,)
+        Current held on each sample interval [A].
     window : float, optional
         Window length [s]; default the whole record (one estimate).
-    t0, omega0 : optional
-        A known start (e.g. at rest, ``t0 = 0``, ``omega0 = (0, 0)``) prepended to the record.
+    t0 : float, optional
+        Time of a known start prepended to the record (e.g. ``0`` for a start from rest) [s].
+    omega0 : (float, float), optional
+        The speeds at ``t0`` [rad/s] (default at rest).
+    params : DriveParams
+        The drive (the estimator's model: everything but α).
 
     Returns
     -------

@@ -3,8 +3,8 @@
 The filters are filterpy's :class:`~filterpy.kalman.ExtendedKalmanFilter` and
 :class:`~filterpy.kalman.UnscentedKalmanFilter` (sigma points:
 :class:`~filterpy.kalman.MerweScaledSigmaPoints`); the transition and its Jacobian come
-from :mod:`fdlab.estimation.process` (the model's eqs. 4, 5, 14 discretised), the measurement is the
-two encoder speeds ``z = (ω1, ω2)`` (:mod:`fdlab.estimation.sensors`).
+from :mod:`fdlab.estimation.process` (the model's eqs. 4, 5, 14 discretised), the
+measurement is the two encoder speeds ``z = (ω1, ω2)`` (:mod:`fdlab.estimation.sensors`).
 
 Two formulations (:data:`fdlab.estimation.FORMULATIONS`):
 
@@ -14,33 +14,49 @@ Two formulations (:data:`fdlab.estimation.FORMULATIONS`):
   the sample rate); ``D̂ = (α(0) − α̂)/m`` and ``D̄̂ = (α(0) − α̂)/α(0)`` (eqs. 25–26) with the
   estimator's nominal ``b = α(0)`` and ``m``.
 
-The simple API for a control loop is :class:`DriveEstimator`::
-
-    est = DriveEstimator(PAPER, FilterConfig("ukf"), prior_dbar=0.0, prior_sigma_dbar=0.3)
-    for z, current in stream:                   # z = (ω1, ω2) [rad/s], current [A]
-        e = est.step(z, current)                # predict over one sample, then update
-        e.dbar, e.dbar_sigma, e.alpha, e.alpha_sigma
-    est.predict(current, 500.0)                 # coast over a long smooth stage (LSODA)
+:class:`DriveEstimator` drives either filter through one small adapter interface
+(predict over an interval, update with one reading); the adapters plug the model into
+filterpy's own hooks: ``predict_x`` (EKF) and ``compute_process_sigmas``,
+``cross_variance`` and the sigma-point object (UKF, all sigma points propagated in one
+call of :class:`fdlab.estimation.SampleStep`). ``FilterConfig(plain=True)`` selects
+filterpy's stock methods with the numpy :func:`fdlab.estimation.transition` per sigma
+point instead: the same estimates to round-off, the reference the fast path is tested
+against.
 
 Robustness: P is symmetrised after every predict and update; a measurement whose
 normalised innovation squared (NIS) exceeds the χ²₂ quantile ``gate_probability`` is
 rejected (the prediction is kept). A bad prior (wrong shape, non-finite, non-symmetric or
 not positive definite covariance) raises :class:`ValueError`.
+
+Examples
+--------
+>>> import numpy as np
+>>> from fdlab.estimation import DriveEstimator, FilterConfig
+>>> est = DriveEstimator(FilterConfig("ukf"), prior_dbar=0.0, prior_sigma_dbar=0.3)
+>>> e = est.step(np.array([0.9, 0.01]), 20.0)     # z = (ω1, ω2) [rad/s], current [A]
+>>> round(e.alpha, 3), e.dbar_sigma < 0.3
+(10.0, True)
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from typing import Any, Protocol
 
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter, MerweScaledSigmaPoints, UnscentedKalmanFilter
 from numpy.typing import ArrayLike, NDArray
 from scipy.stats import chi2
 
-from .._choices import FILTERS
-from ..params import DriveParams, alpha_from_dbar, dbar_from_alpha
-from . import process as discrete
+from .._choices import FILTERS, Filter, Formulation
+from ..params import PAPER, DriveParams, LinearWear, alpha_from_dbar, dbar_from_alpha
+from . import process
 from .sensors import DEFAULT_SENSORS, EncoderSpec
 
 __all__ = [
@@ -50,16 +66,11 @@ __all__ = [
     "DriveEstimator",
     "make_prior",
     "check_covariance",
+    "read_contact",
 ]
 
 Array = NDArray[np.float64]
 _H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-
-
-def _check_choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -69,6 +80,7 @@ class FilterConfig:
     Parameters
     ----------
     kind : {"ekf", "ukf"}
+        filterpy's extended or unscented Kalman filter.
     formulation : {"known", "unknown"}
         Known wear law (state D) or unknown (state α, random walk).
     q_motor, q_wheel : float
@@ -85,28 +97,34 @@ class FilterConfig:
         ``None`` disables gating. Default 0.9999 (threshold 18.4).
     merwe : (alpha, beta, kappa)
         :class:`~filterpy.kalman.MerweScaledSigmaPoints` parameters (UKF only).
-    drift_time : float
+    drift_time : float or None
         Unknown law only: let the α random walk's density follow the estimated wear,
         ``q_α = q_third + drift_time·(m·c·P̂c)²`` with ``P̂c = α̂·Δv̂²`` (eqs. 9, 14, 15 with
         the nominal m): α moves only while the contact dissipates power, fast in a sharp
         stage and hardly at all in the smooth stage. ``drift_time`` [s] is the memory over
         which the drift must be absorbed; 0 disables it (a plain random walk). ``None``:
-        0.2 s for the unknown law (tuned on the start-up: it absorbs the ≈ 2 % drop of α
-        in the first second of a half-worn drive with ANEES inside the χ² interval).
+        0.2 s for the unknown law (it absorbs the ≈ 2 % drop of α in the first second of a
+        half-worn start-up; judged on fresh seeds and a second scenario in the tests).
+    plain : bool
+        Use filterpy's stock ``predict``/``update`` with the numpy
+        :func:`fdlab.estimation.transition` per sigma point (the unoptimised reference
+        path; same estimates to round-off, several times slower).
     """
 
-    kind: str = "ukf"
-    formulation: str = "unknown"
+    kind: Filter = "ukf"
+    formulation: Formulation = "unknown"
     q_motor: float = 1e-2
     q_wheel: float = 1e-4
     q_third: float | None = None
     gate_probability: float | None = 0.9999
     merwe: tuple[float, float, float] = (0.1, 2.0, 0.0)
     drift_time: float | None = None
+    plain: bool = False
 
     def __post_init__(self) -> None:
-        _check_choice("kind", self.kind, FILTERS)
-        discrete.check_formulation(self.formulation)
+        if self.kind not in FILTERS:
+            raise ValueError(f"kind must be one of {FILTERS}, got {self.kind!r}")
+        process.check_formulation(self.formulation)
         for name in ("q_motor", "q_wheel"):
             v = float(getattr(self, name))
             if not (math.isfinite(v) and v >= 0):
@@ -123,19 +141,41 @@ class FilterConfig:
 
     @property
     def q_third_value(self) -> float:
+        """The third state's random-walk density in use (``q_third`` or its default)."""
         if self.q_third is not None:
             return float(self.q_third)
         return 1e-6 if self.formulation == "known" else 1e-4
 
     @property
     def drift_time_value(self) -> float:
+        """The drift time in use [s] (``drift_time`` or its default)."""
         if self.drift_time is not None:
             return float(self.drift_time)
         return 0.2 if self.formulation == "unknown" else 0.0
 
     def Q(self, dt: float) -> Array:
-        """Process-noise covariance over ``dt`` [s]: ``diag(q)·dt`` (std ∝ √dt)."""
+        """Process-noise covariance over ``dt`` [s]: ``diag(q)·dt`` (std ∝ √dt).
+
+        Parameters
+        ----------
+        dt : float
+            Interval [s].
+
+        Returns
+        -------
+        ndarray, shape (3, 3)
+            The covariance, before the state-dependent drift of ``drift_time``.
+        """
         return np.diag([self.q_motor, self.q_wheel, self.q_third_value]) * dt
+
+    def to_dict(self) -> dict[str, object]:
+        """The configuration, defaults resolved, for JSON."""
+        d = asdict(self)
+        d["merwe"] = list(self.merwe)
+        d["q_third"] = self.q_third_value
+        d["drift_time_s"] = self.drift_time_value
+        del d["drift_time"]
+        return d
 
 
 @dataclass(frozen=True)
@@ -170,9 +210,78 @@ class Estimate:
     nis: float | None = None
     gated: bool = False
 
+    def to_dict(self) -> dict[str, object]:
+        """The estimate with lists for the arrays (``t_s`` in seconds)."""
+        return {
+            "t_s": self.t,
+            "x": self.x.tolist(),
+            "P": self.P.tolist(),
+            "alpha": self.alpha,
+            "alpha_sigma": self.alpha_sigma,
+            "dbar": self.dbar,
+            "dbar_sigma": self.dbar_sigma,
+            "nis": self.nis,
+            "gated": self.gated,
+        }
+
+
+def read_contact(
+    third: ArrayLike, sigma_third: ArrayLike, formulation: Formulation, *, params: DriveParams
+) -> tuple[Any, Any, Any, Any]:
+    """α̂, σ(α̂), D̄̂, σ(D̄̂) from the filter's third state and its standard deviation.
+
+    Known law: ``α = α(D)`` (eq. 15, unclipped), ``D̄ = D/Dmax`` (eq. 22); unknown law:
+    ``D̄ = (α(0) − α)/α(0)`` (eq. 26, :func:`fdlab.params.dbar_from_alpha`). Standard
+    deviations to first order.
+
+    Parameters
+    ----------
+    third : array_like
+        D [–] or α [N·s/m].
+    sigma_third : array_like
+        Its standard deviation.
+    formulation : {"known", "unknown"}
+        Meaning of the third state.
+    params : DriveParams
+        The estimator's model (wear law, or nominal α(0) for the unknown law).
+
+    Returns
+    -------
+    alpha, alpha_sigma, dbar, dbar_sigma : float or ndarray
+        Shaped like ``third``.
+    """
+    x3 = np.asarray(third, dtype=float)
+    s3 = np.asarray(sigma_third, dtype=float)
+    if formulation == "known":
+        wear = params.wear
+        alpha = np.asarray(wear.alpha(x3), dtype=float)
+        alpha_sigma = np.abs(np.asarray(wear.dalpha_dD(x3), dtype=float)) * s3
+        dbar, dbar_sigma = params.dbar(x3), s3 / params.d_max
+    else:
+        alpha, alpha_sigma = x3, s3
+        dbar, dbar_sigma = dbar_from_alpha(x3, params.alpha0), s3 / params.alpha0
+    if x3.ndim == 0:
+        return float(alpha), float(alpha_sigma), float(dbar), float(dbar_sigma)
+    return alpha, alpha_sigma, np.asarray(dbar), np.asarray(dbar_sigma)
+
 
 def check_covariance(P: ArrayLike, n: int = 3, name: str = "P0") -> Array:
-    """Return ``P`` as an (n, n) float array if symmetric positive definite, else ValueError."""
+    """Return ``P`` as an (n, n) float array if symmetric positive definite, else ValueError.
+
+    Parameters
+    ----------
+    P : array_like
+        Candidate covariance.
+    n : int
+        Required size.
+    name : str
+        Name used in the error message.
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        ``P`` as floats.
+    """
     P = np.asarray(P, dtype=float)
     if P.shape != (n, n):
         raise ValueError(f"{name} must have shape ({n}, {n}), got {P.shape}")
@@ -189,19 +298,43 @@ def check_covariance(P: ArrayLike, n: int = 3, name: str = "P0") -> Array:
 
 
 def make_prior(
-    params: DriveParams,
-    formulation: str,
     dbar: float,
     sigma_dbar: float,
+    *,
+    formulation: Formulation = "unknown",
     omega: tuple[float, float] = (0.0, 0.0),
     sigma_omega: tuple[float, float] = (0.01, 0.01),
+    params: DriveParams = PAPER,
 ) -> tuple[Array, Array]:
     """Prior mean and covariance for a drive believed at normalised deterioration ``dbar``.
 
-    For the unknown law the third state is ``α = α(0)·(1 − D̄)`` (eq. 26 inverted) with
-    standard deviation ``α(0)·sigma_dbar``; for the known law ``D = D̄·Dmax``.
+    For the unknown law the third state is ``α = α(0)·(1 − D̄)`` (eq. 26 inverted,
+    :func:`fdlab.params.alpha_from_dbar`) with standard deviation ``α(0)·sigma_dbar``; for
+    the known law ``D = D̄·Dmax`` (eq. 22).
+
+    Parameters
+    ----------
+    dbar : float
+        Believed D̄ [–].
+    sigma_dbar : float
+        Its standard deviation [–]; > 0.
+    formulation : {"known", "unknown"}
+        Meaning of the third state.
+    omega : (float, float)
+        Believed speeds (ω1, ω2) [rad/s] (default at rest).
+    sigma_omega : (float, float)
+        Their standard deviations [rad/s].
+    params : DriveParams
+        The estimator's model.
+
+    Returns
+    -------
+    x0 : ndarray, shape (3,)
+        Prior mean.
+    P0 : ndarray, shape (3, 3)
+        Prior covariance (diagonal).
     """
-    discrete.check_formulation(formulation)
+    process.check_formulation(formulation)
     if not (math.isfinite(sigma_dbar) and sigma_dbar > 0):
         raise ValueError(f"sigma_dbar must be finite and > 0, got {sigma_dbar!r}")
     if formulation == "known":
@@ -213,33 +346,240 @@ def make_prior(
     return x0, P0
 
 
-class _DriveEKF(ExtendedKalmanFilter):
-    """filterpy EKF whose prediction is the discrete transition of :mod:`.process`."""
+# --- the two adapters: one interface over filterpy's EKF and UKF ------------------------
 
-    def __init__(self, params: DriveParams, formulation: str) -> None:
+
+class _Adapter(Protocol):
+    """What :class:`DriveEstimator` needs from a filter (both adapters implement it)."""
+
+    filter: Any
+
+    def state(self) -> tuple[Array, Array]: ...  # noqa: D102
+
+    def predict(self, current: float, dt: float, Q: Array) -> None: ...  # noqa: D102
+
+    def update(self, z: Array, R: Array) -> float: ...  # noqa: D102
+
+    def undo(self) -> None: ...  # noqa: D102
+
+
+class _Transition:
+    """The prediction of either adapter: fast :class:`SampleStep` or the numpy functions."""
+
+    def __init__(self, params: DriveParams, formulation: Formulation, plain: bool) -> None:
+        self.params = params
+        self.formulation = formulation
+        step = process.SampleStep(formulation, params=params)
+        self.step = None if plain or not step.supported else step
+
+    def one(self, x: Array, current: float, dt: float) -> tuple[Array, Array]:
+        """One state and its Jacobian (EKF)."""
+        if dt > process.LONG_STEP:
+            x1, F = process.propagate(
+                x, current, dt, self.formulation, params=self.params, with_jacobian=True
+            )
+            assert F is not None
+            return x1, F
+        if self.step is not None:
+            return self.step.state_jacobian(x.tolist(), current, dt)
+        return process.transition_jacobian(x, current, dt, self.formulation, params=self.params)
+
+    def many(self, sigmas: Array, dt: float, current: float = 0.0) -> Array:
+        """All sigma points at once (UKF; filterpy's ``fx(x, dt, **fx_args)`` signature)."""
+        if dt > process.LONG_STEP:
+            return process.propagate(sigmas, current, dt, self.formulation, params=self.params)[0]
+        if self.step is not None:
+            return self.step.states(sigmas.tolist(), current, dt)
+        return process.transition(sigmas, current, dt, self.formulation, params=self.params)
+
+
+def _symmetrise(P: Array) -> None:
+    """``P ← (P + Pᵀ)/2`` in place."""
+    P += P.T
+    P *= 0.5
+
+
+class _DriveEKF(ExtendedKalmanFilter):
+    """filterpy EKF whose ``predict_x`` hook is the RK4 transition and its exact Jacobian."""
+
+    def __init__(self, transition: _Transition) -> None:
         super().__init__(dim_x=3, dim_z=2)
-        self._params = params
-        self._formulation = formulation
+        self._transition = transition
 
     def predict_x(self, u: tuple[float, float] = (0.0, 0.0)) -> None:  # type: ignore[override]
+        """filterpy's hook: ``x ← F(x, I)`` over ``dt``, with ``F = ∂F/∂x``; ``u = (I, dt)``."""
         current, dt = u
-        x, F = discrete.propagate(
-            self.x[:, 0], current, dt, self._params, self._formulation, with_jacobian=True
-        )
-        self.F = F
+        x, self.F = self._transition.one(self.x[:, 0], current, dt)
         self.x = x.reshape(3, 1)
 
 
-class _DriveUKF(UnscentedKalmanFilter):
-    """filterpy UKF with all sigma points propagated in one vectorised model call."""
+def _h_jacobian(_x: Array) -> Array:
+    return _H
 
-    def compute_process_sigmas(self, dt, fx=None, **fx_args):
+
+def _h(x: Array) -> Array:
+    return x[:2]
+
+
+class _EKF:
+    """Adapter over :class:`_DriveEKF` (state kept as filterpy's (3, 1) column).
+
+    filterpy's ``predict`` and ``update`` build new ``x`` and ``P`` arrays, so the state
+    before an update is kept by reference and :meth:`undo` restores it without a copy.
+    """
+
+    def __init__(self, transition: _Transition, x0: Array, P0: Array, R: Array) -> None:
+        f = _DriveEKF(transition)
+        f.x, f.P, f.R = x0.reshape(3, 1).copy(), P0.copy(), R.copy()
+        self.filter = f
+        self._before = (f.x, f.P)
+
+    def state(self) -> tuple[Array, Array]:
+        return self.filter.x[:, 0], self.filter.P
+
+    def predict(self, current: float, dt: float, Q: Array) -> None:
+        f = self.filter
+        f.Q = Q
+        f.predict(u=(current, dt))
+        _symmetrise(f.P)
+
+    def update(self, z: Array, R: Array) -> float:
+        f = self.filter
+        self._before = (f.x, f.P)
+        f.update(z.reshape(2, 1), HJacobian=_h_jacobian, Hx=_h, R=R)
+        _symmetrise(f.P)
+        y = f.y[:, 0]
+        return float(y @ f.SI @ y)
+
+    def undo(self) -> None:
+        self.filter.x, self.filter.P = self._before
+
+
+def _cholesky_upper(A: Array) -> Array:
+    """Upper ``U`` with ``UᵀU = A`` for an SPD 3×3 ``A`` (numpy's for other sizes or a bad A).
+
+    The square root of the sigma points (filterpy's ``sqrt_method`` hook), written out:
+    numpy's Cholesky costs more in call overhead than the nine entries of a 3×3 do.
+    """
+    if A.shape == (3, 3):
+        (a00, _, _), (a10, a11, _), (a20, a21, a22) = A.tolist()
+        if a00 > 0.0:
+            l00 = math.sqrt(a00)
+            l10, l20 = a10 / l00, a20 / l00
+            d1 = a11 - l10 * l10
+            if d1 > 0.0:
+                l11 = math.sqrt(d1)
+                l21 = (a21 - l20 * l10) / l11
+                d2 = a22 - l20 * l20 - l21 * l21
+                if d2 > 0.0:
+                    return np.array(((l00, l10, l20), (0.0, l11, l21), (0.0, 0.0, math.sqrt(d2))))
+    return np.linalg.cholesky(A).T
+
+
+class _SigmaPoints(MerweScaledSigmaPoints):
+    """Merwe's scaled sigma points built in one array expression."""
+
+    def sigma_points(self, x: ArrayLike, P: ArrayLike) -> Array:
+        """``x``, ``x ± rows of √((n+λ)P)`` (filterpy's order and square root convention)."""
+        n = self.n
+        x = np.asarray(x, dtype=float)
+        lam = self.alpha**2 * (n + self.kappa) - n
+        U = self.sqrt((lam + n) * np.asarray(P, dtype=float))
+        out = np.empty((2 * n + 1, n))
+        out[0] = x
+        out[1 : n + 1] = x + U
+        out[n + 1 :] = x - U
+        return out
+
+
+def _unscented_transform(
+    sigmas: Array,
+    Wm: Array,
+    Wc: Array,
+    noise_cov: Array | None = None,
+    mean_fn: Any = None,  # noqa: ARG001 - filterpy's UT signature
+    residual_fn: Any = None,  # noqa: ARG001 - filterpy's UT signature
+) -> tuple[Array, Array]:
+    """filterpy's ``UT`` hook: mean ``Σ Wm·χ`` and covariance ``Σ Wc·(χ − x)(χ − x)ᵀ + noise``."""
+    x = Wm @ sigmas
+    y = sigmas - x
+    P = (y.T * Wc) @ y
+    if noise_cov is not None:
+        P += noise_cov
+    return x, P
+
+
+def _inverse_2x2(S: Array) -> Array:
+    """filterpy's ``inv`` hook for the 2×2 innovation covariance (closed form)."""
+    (a, b), (c, d) = S.tolist()
+    det = a * d - b * c
+    return np.array(((d / det, -b / det), (-c / det, a / det)))
+
+
+class _DriveUKF(UnscentedKalmanFilter):
+    """filterpy UKF with all sigma points propagated in one call (filterpy's hooks)."""
+
+    def compute_process_sigmas(self, dt, fx=None, **fx_args):  # type: ignore[no-untyped-def] # noqa: ANN001
+        """filterpy's hook: propagate every sigma point with one call of ``fx``."""
         sigmas = self.points_fn.sigma_points(self.x, self.P)
         self.sigmas_f = (fx or self.fx)(sigmas, dt, **fx_args)
 
+    def cross_variance(self, x: Array, z: Array, sigmas_f: Array, sigmas_h: Array) -> Array:
+        """filterpy's hook: ``Σ Wc·(χ − x)(γ − z)ᵀ`` as one matrix product."""
+        return ((sigmas_f - x).T * self.Wc) @ (sigmas_h - z)
 
-def _symmetrise(P: Array) -> Array:
-    return 0.5 * (P + P.T)
+
+class _UKF:
+    """Adapter over filterpy's UKF (vectorised hooks, or the stock methods if ``plain``).
+
+    As for :class:`_EKF`, :meth:`undo` restores the state before the last update by
+    reference (filterpy's ``update`` builds new ``x`` and ``P``).
+    """
+
+    def __init__(
+        self,
+        transition: _Transition,
+        x0: Array,
+        P0: Array,
+        R: Array,
+        merwe: tuple[float, float, float],
+        plain: bool,
+    ) -> None:
+        a, b, k = merwe
+        self._ut: Any = None
+        if plain:
+            points = MerweScaledSigmaPoints(3, alpha=a, beta=b, kappa=k)
+            f: UnscentedKalmanFilter = UnscentedKalmanFilter(
+                3, 2, 1e-3, _h, transition.many, points
+            )
+        else:
+            points = _SigmaPoints(3, alpha=a, beta=b, kappa=k, sqrt_method=_cholesky_upper)
+            f = _DriveUKF(3, 2, 1e-3, _h, transition.many, points)
+            f.inv = _inverse_2x2
+            self._ut = _unscented_transform
+        f.x, f.P, f.R = x0.copy(), P0.copy(), R.copy()
+        self.filter = f
+        self._before = (f.x, f.P)
+
+    def state(self) -> tuple[Array, Array]:
+        return self.filter.x, self.filter.P
+
+    def predict(self, current: float, dt: float, Q: Array) -> None:
+        f = self.filter
+        f.Q = Q
+        f.predict(dt=dt, UT=self._ut, current=current)
+        _symmetrise(f.P)
+
+    def update(self, z: Array, R: Array) -> float:
+        f = self.filter
+        self._before = (f.x, f.P)
+        f.update(z, R=R, UT=self._ut)
+        _symmetrise(f.P)
+        y = f.y
+        return float(y @ f.SI @ y)
+
+    def undo(self) -> None:
+        self.filter.x, self.filter.P = self._before
 
 
 class DriveEstimator:
@@ -247,41 +587,52 @@ class DriveEstimator:
 
     Parameters
     ----------
-    params : DriveParams
-        The estimator's model (for the unknown law only its drive fields and its nominal
-        ``b``, ``m`` are used, to convert α̂ into D̂ and D̄̂ with eqs. 25–26).
     config : FilterConfig
+        Filter, formulation and tuning.
     x0, P0 : array_like, optional
         Prior mean (3,) and covariance (3, 3). Default: :func:`make_prior` with
         ``prior_dbar`` and ``prior_sigma_dbar``, at rest.
+    params : DriveParams
+        The estimator's model (for the unknown law only its drive fields and its nominal
+        ``b``, ``m`` are used, to convert α̂ into D̂ and D̄̂ with eqs. 25–26).
     prior_dbar, prior_sigma_dbar : float
         Believed D̄ and its standard deviation when x0/P0 are not given (default: new,
         σ = 0.3).
     sensors : EncoderSpec
         Sample interval and measurement noise R (default 1 kHz, 0.5 and 0.05 rad/s).
     R : array_like (2, 2), optional
-        Override the measurement-noise covariance.
+        Override the measurement-noise covariance [(rad/s)²].
     t0 : float
         Time of the prior [s].
+
+    Attributes
+    ----------
+    filter : filterpy.kalman.ExtendedKalmanFilter or UnscentedKalmanFilter
+        The filterpy object (its ``x``, ``P``, ``F`` (EKF), ``Q``, ``R``, ``y``, ``SI``).
+    n_gated : int
+        Measurements rejected by the NIS gate so far.
     """
 
     def __init__(
         self,
-        params: DriveParams,
         config: FilterConfig = FilterConfig(),
         x0: ArrayLike | None = None,
         P0: ArrayLike | None = None,
         *,
+        params: DriveParams = PAPER,
         prior_dbar: float = 0.0,
         prior_sigma_dbar: float = 0.3,
         sensors: EncoderSpec = DEFAULT_SENSORS,
         R: ArrayLike | None = None,
         t0: float = 0.0,
     ) -> None:
+        if not isinstance(config, FilterConfig):
+            raise ValueError(f"config must be a FilterConfig, got {type(config).__name__}")
         self.params = params
         self.config = config
         self.sensors = sensors
-        mx, mP = make_prior(params, config.formulation, prior_dbar, prior_sigma_dbar)
+        form = config.formulation
+        mx, mP = make_prior(prior_dbar, prior_sigma_dbar, formulation=form, params=params)
         x0 = mx if x0 is None else np.asarray(x0, dtype=float)
         if x0.shape != (3,) or not np.all(np.isfinite(x0)):
             raise ValueError(f"x0 must be a finite vector of shape (3,), got shape {x0.shape}")
@@ -295,95 +646,83 @@ class DriveEstimator:
         self.n_gated = 0
         self.last_nis: float | None = None
         self.last_gated = False
-        form = config.formulation
+        self._q = (config.q_motor, config.q_wheel, config.q_third_value)
+        self._q_diag = np.diag(self._q)
+        # the drift of α (unknown law): q_α += drift_time·(m·c·α̂·Δv̂²)² (eqs. 9, 14, 15)
+        drift = config.drift_time_value if form == "unknown" else 0.0
+        wear = params.wear
+        slope = wear.m if isinstance(wear, LinearWear) else -float(wear.dalpha_dD(0.0))
+        self._drift = (drift, slope * params.c, params.r1, params.r2)
+        transition = _Transition(params, form, config.plain)
+        self._adapter: _Adapter
         if config.kind == "ekf":
-            f = _DriveEKF(params, form)
-            f.x = x0.reshape(3, 1).copy()
-            f.P = P0.copy()
-            f.R = self.R.copy()
+            self._adapter = _EKF(transition, x0, P0, self.R)
         else:
-            a, b, k = config.merwe
-            points = MerweScaledSigmaPoints(3, alpha=a, beta=b, kappa=k)
-
-            def fx(sigmas: Array, dt: float, current: float = 0.0) -> Array:
-                return discrete.propagate(sigmas, current, dt, params, form)[0]
-
-            def hx(x: Array) -> Array:
-                return x[:2]
-
-            f = _DriveUKF(dim_x=3, dim_z=2, dt=self.dt, hx=hx, fx=fx, points=points)
-            f.x = x0.copy()
-            f.P = P0.copy()
-            f.R = self.R.copy()
-        self.filter = f
+            self._adapter = _UKF(transition, x0, P0, self.R, config.merwe, config.plain)
 
     # --- state access -------------------------------------------------------------
     @property
+    def filter(self) -> Any:
+        """The filterpy filter object."""
+        return self._adapter.filter
+
+    @property
     def x(self) -> Array:
-        return np.asarray(self.filter.x, dtype=float).reshape(3).copy()
+        """State estimate (3,) (a copy)."""
+        return np.array(self._adapter.state()[0], dtype=float)
 
     @property
     def P(self) -> Array:
-        return np.asarray(self.filter.P, dtype=float).copy()
-
-    def _set(self, x: Array, P: Array) -> None:
-        if self.config.kind == "ekf":
-            self.filter.x = x.reshape(3, 1).copy()
-        else:
-            self.filter.x = x.reshape(3).copy()
-        self.filter.P = _symmetrise(P)
+        """Its covariance (3, 3) (a copy)."""
+        return np.array(self._adapter.state()[1], dtype=float)
 
     def estimate(self) -> Estimate:
-        """The current estimate with α̂, D̄̂ and their standard deviations."""
+        """The current estimate with α̂, D̄̂ and their standard deviations.
+
+        Returns
+        -------
+        Estimate
+            At time :attr:`t`.
+        """
         x, P = self.x, self.P
-        p = self.params
         s3 = math.sqrt(max(P[2, 2], 0.0))
-        if self.config.formulation == "known":
-            alpha = float(p.wear.alpha(x[2]))
-            alpha_sigma = abs(float(p.wear.dalpha_dD(x[2]))) * s3
-            dbar, dbar_sigma = x[2] / p.d_max, s3 / p.d_max
-        else:
-            alpha, alpha_sigma = float(x[2]), s3
-            dbar, dbar_sigma = dbar_from_alpha(x[2], p.alpha0), s3 / p.alpha0
+        alpha, alpha_sigma, dbar, dbar_sigma = read_contact(
+            x[2], s3, self.config.formulation, params=self.params
+        )
         return Estimate(
-            self.t,
-            x,
-            P,
-            alpha,
-            alpha_sigma,
-            float(dbar),
-            float(dbar_sigma),
-            self.last_nis,
-            self.last_gated,
+            self.t, x, P, alpha, alpha_sigma, dbar, dbar_sigma, self.last_nis, self.last_gated
         )
 
     # --- filtering ----------------------------------------------------------------
-    def predict(
-        self, current: float, dt: float | None = None, q_third: float | None = None
-    ) -> None:
+    def predict(self, current: float, dt: float | None = None, q_third: float | None = None) -> None:
         """Propagate over ``dt`` [s] (default one sample) with the current held [A].
 
         Long intervals (> 20 ms) use the implicit integrator of
         :func:`fdlab.estimation.propagate`, so coasting through a smooth stage is cheap.
-        ``q_third`` overrides the third state's random-walk density for this prediction.
+
+        Parameters
+        ----------
+        current : float
+            Motor current held over the interval [A].
+        dt : float, optional
+            Interval [s]; default one sample of the sensors.
+        q_third : float, optional
+            The third state's random-walk density for this prediction (overrides the
+            configuration's).
         """
         dt = self.dt if dt is None else float(dt)
-        Q = self.config.Q(dt)
+        q3 = self._q[2]
         if q_third is not None:
-            Q[2, 2] = float(q_third) * dt
-        if self.config.formulation == "unknown" and self.config.drift_time_value > 0.0:
-            x = self.x
-            p = self.params
-            dv = p.r1 * x[0] - p.r2 * x[1]
-            rate = p.wear.m * p.c * max(x[2], 0.0) * dv * dv
-            Q[2, 2] += self.config.drift_time_value * rate * rate * dt
-        f = self.filter
-        f.Q = Q
-        if self.config.kind == "ekf":
-            f.predict(u=(float(current), dt))
-        else:
-            f.predict(dt=dt, current=float(current))
-        f.P = _symmetrise(f.P)
+            q3 = float(q_third)
+        drift, mc, r1, r2 = self._drift
+        if drift > 0.0:
+            w1, w2, a = self._adapter.state()[0].tolist()
+            dv = r1 * w1 - r2 * w2
+            rate = mc * max(a, 0.0) * dv * dv
+            q3 += drift * rate * rate
+        Q = self._q_diag * dt
+        Q[2, 2] = q3 * dt
+        self._adapter.predict(float(current), dt, Q)
         self.t += dt
         self.last_nis, self.last_gated = None, False
 
@@ -391,31 +730,48 @@ class DriveEstimator:
         """Update with one measurement ``z = (ω1, ω2)`` [rad/s]; return its NIS.
 
         If the NIS exceeds the gate the update is undone (outlier rejected).
+
+        Parameters
+        ----------
+        z : array_like, shape (2,)
+            Measured speeds [rad/s].
+        R : array_like (2, 2), optional
+            Measurement-noise covariance of this reading [(rad/s)²] (default :attr:`R`).
+
+        Returns
+        -------
+        float
+            The NIS ``yᵀ S⁻¹ y`` of the innovation y.
         """
         z = np.asarray(z, dtype=float)
         if z.shape != (2,):
             raise ValueError(f"z must be (omega_motor, omega_wheel) of shape (2,), got {z.shape}")
-        f = self.filter
-        x_prior, P_prior = self.x, self.P
-        R = self.R if R is None else np.asarray(R, dtype=float)
-        if self.config.kind == "ekf":
-            f.update(z.reshape(2, 1), HJacobian=lambda _x: _H, Hx=lambda x: _H @ x, R=R)
-            y = np.asarray(f.y, dtype=float).reshape(2)
-        else:
-            f.update(z, R=R)
-            y = np.asarray(f.y, dtype=float)
-        nis = float(y @ np.asarray(f.SI) @ y)
+        ad = self._adapter
+        nis = ad.update(z, self.R if R is None else np.asarray(R, dtype=float))
         gated = self.gate is not None and nis > self.gate
         if gated:
-            self._set(x_prior, P_prior)
+            ad.undo()
             self.n_gated += 1
-        else:
-            f.P = _symmetrise(f.P)
         self.last_nis, self.last_gated = nis, gated
         return nis
 
     def step(self, z: ArrayLike, current: float, dt: float | None = None) -> Estimate:
-        """Predict over one sample with ``current`` [A], update with ``z`` = (ω1, ω2) [rad/s]."""
+        """Predict over one sample with ``current`` [A], update with ``z`` = (ω1, ω2) [rad/s].
+
+        Parameters
+        ----------
+        z : array_like, shape (2,)
+            Measured speeds at the end of the sample [rad/s].
+        current : float
+            Current held over the sample [A].
+        dt : float, optional
+            Sample interval [s] (default the sensors').
+
+        Returns
+        -------
+        Estimate
+            After the update.
+        """
         self.predict(current, dt)
         self.update(z)
         return self.estimate()

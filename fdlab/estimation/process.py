@@ -1,6 +1,6 @@
-"""Discrete-time transitions of the drive for state estimation, with exact Jacobians.
+"""The filters' process model: the drive over one sample interval, with its exact Jacobian.
 
-Two state formulations (issue 5):
+Two state formulations (:data:`FORMULATIONS`):
 
 ``"known"``
     ``x = (ω1, ω2, D)``: the wear law is known, so α = α(D) (eq. 15) and D obeys eq. 14.
@@ -22,12 +22,23 @@ finite differences to round-off. For long prediction intervals (the smooth stage
 1 ms explicit step would need millions of steps) :func:`propagate` integrates the stiff ODE
 with scipy's implicit LSODA and, for the EKF, the variational equation ``Φ̇ = J(x)·Φ``.
 
-Every function is vectorised over a leading axis: ``states`` has shape ``(3,)`` or ``(n, 3)``.
+:func:`rhs`, :func:`jacobian`, :func:`transition` and :func:`transition_jacobian` are
+vectorised numpy functions over a leading axis (``states`` of shape ``(3,)`` or
+``(n, 3)``). :class:`SampleStep` is the same RK4 map for the filters' hot loop: the
+drive's constants folded once and the arithmetic on Python floats, which for one state
+(the EKF) or seven sigma points (the UKF) is several times faster than numpy's per-call
+overhead; it agrees with :func:`transition` to round-off (tested).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -35,8 +46,8 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import block_diag
 
 from .. import model
-from .._choices import FORMULATIONS
-from ..params import DriveParams, LinearWear
+from .._choices import FORMULATIONS, Formulation
+from ..params import PAPER, DriveParams, LinearWear
 
 __all__ = [
     "FORMULATIONS",
@@ -48,23 +59,41 @@ __all__ = [
     "transition_jacobian",
     "propagate",
     "RK4_MAX_STEP",
+    "SampleStep",
 ]
 
 Array = NDArray[np.float64]
+Matrix3 = tuple[tuple[float, float, float], ...]
 
-STATE_NAMES = {
+STATE_NAMES: dict[Formulation, tuple[str, str, str]] = {
     "known": ("omega_motor", "omega_wheel", "deterioration"),
     "unknown": ("omega_motor", "omega_wheel", "alpha"),
 }
+"""Names of the three state entries of each formulation."""
+
 RK4_MAX_STEP = 2e-3
 """Largest RK4 sub-step [s]: the motor mode is ≈ −310 1/s at α = 10, so h·λ ≤ 0.6."""
 
+LONG_STEP = 10 * RK4_MAX_STEP
+"""Prediction intervals longer than this [s] are integrated by LSODA (:func:`propagate`)."""
 
-def check_formulation(formulation: str) -> str:
-    """Return ``formulation`` if it is one of :data:`FORMULATIONS`, else raise ValueError."""
+
+def check_formulation(formulation: str) -> Formulation:
+    """Return ``formulation`` if it is one of :data:`FORMULATIONS`, else raise ValueError.
+
+    Parameters
+    ----------
+    formulation : str
+        ``"known"`` or ``"unknown"``.
+
+    Returns
+    -------
+    str
+        The same value.
+    """
     if formulation not in FORMULATIONS:
         raise ValueError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
-    return formulation
+    return formulation  # type: ignore[return-value]
 
 
 def _alpha_and_slope(third: Array, params: DriveParams, formulation: str) -> tuple[Array, Array]:
@@ -81,7 +110,11 @@ def _alpha_and_slope(third: Array, params: DriveParams, formulation: str) -> tup
 
 
 def rhs(
-    states: ArrayLike, current: ArrayLike, params: DriveParams, formulation: str = "known"
+    states: ArrayLike,
+    current: ArrayLike,
+    formulation: Formulation = "known",
+    *,
+    params: DriveParams = PAPER,
 ) -> Array:
     """Continuous right-hand side, eqs. 4, 5 and 14 (``α̇ = 0`` for ``"unknown"``).
 
@@ -91,12 +124,15 @@ def rhs(
         ``(ω1 [rad/s], ω2 [rad/s], D [–])`` or ``(ω1, ω2, α [N·s/m])``.
     current : array_like
         Motor current I [A], scalar or shape (n,).
-    params : DriveParams
     formulation : {"known", "unknown"}
+        Meaning of the third state (D or α).
+    params : DriveParams
+        Drive and wear law.
 
     Returns
     -------
     ndarray, same shape as ``states``
+        ``(ω̇1 [rad/s²], ω̇2 [rad/s²], Ḋ [1/s] or α̇ = 0)``.
     """
     x = np.asarray(states, dtype=float)
     alpha, _ = _alpha_and_slope(x[..., 2], params, formulation)
@@ -106,10 +142,26 @@ def rhs(
     return out
 
 
-def jacobian(states: ArrayLike, params: DriveParams, formulation: str = "known") -> Array:
+def jacobian(
+    states: ArrayLike, formulation: Formulation = "known", *, params: DriveParams = PAPER
+) -> Array:
     """Analytic ``∂f/∂x`` of :func:`rhs`, shape (3, 3) or (n, 3, 3).
 
     The current enters linearly (``∂f/∂I = (Km/J1, 0, 0)``) and does not appear.
+
+    Parameters
+    ----------
+    states : array_like, shape (3,) or (n, 3)
+        State(s) (see :func:`rhs`).
+    formulation : {"known", "unknown"}
+        Meaning of the third state.
+    params : DriveParams
+        Drive and wear law.
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (n, 3, 3)
+        The Jacobian of eqs. 4, 5, 14 [1/s and mixed units].
     """
     x = np.asarray(states, dtype=float)
     alpha, da = _alpha_and_slope(x[..., 2], params, formulation)
@@ -143,24 +195,25 @@ def _rk4(
     h: float,
     n: int,
     params: DriveParams,
-    formulation: str,
+    formulation: Formulation,
     with_jac: bool,
 ) -> tuple[Array, Array | None]:
     eye = np.broadcast_to(np.eye(3), x.shape[:-1] + (3, 3))
     phi = eye.copy() if with_jac else None
+    p = params
     for _ in range(n):
-        k1 = rhs(x, current, params, formulation)
+        k1 = rhs(x, current, formulation, params=p)
         x2 = x + 0.5 * h * k1
-        k2 = rhs(x2, current, params, formulation)
+        k2 = rhs(x2, current, formulation, params=p)
         x3 = x + 0.5 * h * k2
-        k3 = rhs(x3, current, params, formulation)
+        k3 = rhs(x3, current, formulation, params=p)
         x4 = x + h * k3
-        k4 = rhs(x4, current, params, formulation)
-        if with_jac:
-            a1 = jacobian(x, params, formulation)
-            a2 = jacobian(x2, params, formulation) @ (eye + 0.5 * h * a1)
-            a3 = jacobian(x3, params, formulation) @ (eye + 0.5 * h * a2)
-            a4 = jacobian(x4, params, formulation) @ (eye + h * a3)
+        k4 = rhs(x4, current, formulation, params=p)
+        if phi is not None:
+            a1 = jacobian(x, formulation, params=p)
+            a2 = jacobian(x2, formulation, params=p) @ (eye + 0.5 * h * a1)
+            a3 = jacobian(x3, formulation, params=p) @ (eye + 0.5 * h * a2)
+            a4 = jacobian(x4, formulation, params=p) @ (eye + h * a3)
             step_jac = eye + h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
             phi = step_jac @ phi
         x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
@@ -171,8 +224,9 @@ def transition(
     states: ArrayLike,
     current: float,
     dt: float,
-    params: DriveParams,
-    formulation: str = "known",
+    formulation: Formulation = "known",
+    *,
+    params: DriveParams = PAPER,
     substeps: int | None = None,
 ) -> Array:
     """One sample interval of the drive with the current held: ``x_{k+1} = F(x_k, I_k)``.
@@ -185,17 +239,21 @@ def transition(
         Motor current on ``[t_k, t_k + dt)`` [A].
     dt : float
         Sample interval [s].
-    params : DriveParams
     formulation : {"known", "unknown"}
+        Meaning of the third state.
+    params : DriveParams
+        Drive and wear law.
     substeps : int, optional
         RK4 sub-steps; default ``ceil(dt / RK4_MAX_STEP)``.
 
     Returns
     -------
     ndarray, same shape as ``states``
+        The state(s) at ``t_k + dt``.
     """
     dt = _check_dt(dt)
     n = _substeps(dt, substeps)
+    check_formulation(formulation)
     x, _ = _rk4(
         np.asarray(states, dtype=float), float(current), dt / n, n, params, formulation, False
     )
@@ -206,19 +264,38 @@ def transition_jacobian(
     states: ArrayLike,
     current: float,
     dt: float,
-    params: DriveParams,
-    formulation: str = "known",
+    formulation: Formulation = "known",
+    *,
+    params: DriveParams = PAPER,
     substeps: int | None = None,
 ) -> tuple[Array, Array]:
     """:func:`transition` and its exact Jacobian ``∂x_{k+1}/∂x_k`` (for the EKF).
 
+    Parameters
+    ----------
+    states : array_like, shape (3,) or (n, 3)
+        State(s) at ``t_k``.
+    current : float
+        Held current [A].
+    dt : float
+        Sample interval [s].
+    formulation : {"known", "unknown"}
+        Meaning of the third state.
+    params : DriveParams
+        Drive and wear law.
+    substeps : int, optional
+        RK4 sub-steps; default ``ceil(dt / RK4_MAX_STEP)``.
+
     Returns
     -------
     x_next : ndarray, shape like ``states``
+        The state(s) at ``t_k + dt``.
     F : ndarray, shape (3, 3) or (n, 3, 3)
+        ``∂x_{k+1}/∂x_k``.
     """
     dt = _check_dt(dt)
     n = _substeps(dt, substeps)
+    check_formulation(formulation)
     x, phi = _rk4(
         np.asarray(states, dtype=float), float(current), dt / n, n, params, formulation, True
     )
@@ -230,50 +307,73 @@ def propagate(
     states: ArrayLike,
     current: float,
     dt: float,
-    params: DriveParams,
-    formulation: str = "known",
+    formulation: Formulation = "known",
+    *,
+    params: DriveParams = PAPER,
     with_jacobian: bool = False,
     rtol: float = 1e-6,
 ) -> tuple[Array, Array | None]:
     """Long prediction (smooth stage): integrate the stiff ODE over ``dt`` with LSODA.
 
-    Used where :func:`transition` would need too many RK4 steps. All rows of ``states``
-    (e.g. the sigma points of a UKF) are integrated together as one system; with
-    ``with_jacobian`` the variational equation ``Φ̇ = J(x)·Φ``, ``Φ(0) = I`` is integrated
-    alongside, giving ``∂x(t+dt)/∂x(t)``.
+    Used where :func:`transition` would need too many RK4 steps (``dt >`` :data:`LONG_STEP`;
+    shorter intervals are passed to :func:`transition`). All rows of ``states`` (e.g. the
+    sigma points of a UKF) are integrated together as one system; with ``with_jacobian``
+    the variational equation ``Φ̇ = J(x)·Φ``, ``Φ(0) = I`` is integrated alongside, giving
+    ``∂x(t+dt)/∂x(t)``.
+
+    Parameters
+    ----------
+    states : array_like, shape (3,) or (n, 3)
+        State(s) at the start.
+    current : float
+        Held current [A].
+    dt : float
+        Interval [s].
+    formulation : {"known", "unknown"}
+        Meaning of the third state.
+    params : DriveParams
+        Drive and wear law.
+    with_jacobian : bool
+        Also integrate the variational equation.
+    rtol : float
+        LSODA's relative tolerance.
 
     Returns
     -------
     x_next : ndarray, shape like ``states``
+        The state(s) at the end.
     F : ndarray (3, 3) or (n, 3, 3), or None
+        ``∂x(t+dt)/∂x(t)`` when ``with_jacobian``.
     """
     dt = _check_dt(dt)
+    check_formulation(formulation)
     x0 = np.asarray(states, dtype=float)
     shape = x0.shape
     rows = x0.reshape(-1, 3)
     n = rows.shape[0]
     cur = float(current)
     p = params
-    if dt <= 10 * RK4_MAX_STEP:
+    if dt <= LONG_STEP:
         if with_jacobian:
-            return transition_jacobian(x0, cur, dt, p, formulation)
-        return transition(x0, cur, dt, p, formulation), None
+            return transition_jacobian(x0, cur, dt, formulation, params=p)
+        return transition(x0, cur, dt, formulation, params=p), None
     m = 12 if with_jacobian else 3
 
     def f(_t: float, y: Array) -> Array:
         y = y.reshape(n, m)
         x = y[:, :3]
         out = np.empty_like(y)
-        out[:, :3] = rhs(x, cur, p, formulation)
+        out[:, :3] = rhs(x, cur, formulation, params=p)
         if with_jacobian:
-            out[:, 3:] = (jacobian(x, p, formulation) @ y[:, 3:].reshape(n, 3, 3)).reshape(n, 9)
+            jx = jacobian(x, formulation, params=p)
+            out[:, 3:] = (jx @ y[:, 3:].reshape(n, 3, 3)).reshape(n, 9)
         return out.ravel()
 
     def jac(_t: float, y: Array) -> Array:
         # block-diagonal Newton matrix: J for x and kron(J, I3) for the row-major Φ; the
         # Hessian coupling ∂(JΦ)/∂x is left out (it only slows Newton, not the accuracy)
         y = y.reshape(n, m)
-        j = jacobian(y[:, :3], p, formulation)
+        j = jacobian(y[:, :3], formulation, params=p)
         blocks = list(j)
         if with_jacobian:
             blocks = [block_diag(ji, np.kron(ji, np.eye(3))) for ji in j]
@@ -293,3 +393,198 @@ def propagate(
         return x_next, None
     phi = y[:, 3:].reshape(n, 3, 3)
     return x_next, (phi.reshape(shape[:-1] + (3, 3)))
+
+
+def _matmul(a: Matrix3, b: Matrix3) -> Matrix3:
+    """3×3 product of nested tuples (no numpy call: this runs once per RK4 stage)."""
+    b0, b1, b2 = b
+    return tuple(
+        (
+            r[0] * b0[0] + r[1] * b1[0] + r[2] * b2[0],
+            r[0] * b0[1] + r[1] * b1[1] + r[2] * b2[1],
+            r[0] * b0[2] + r[1] * b1[2] + r[2] * b2[2],
+        )
+        for r in a
+    )
+
+
+_EYE3: Matrix3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+
+def _axpy_eye(s: float, a: Matrix3) -> Matrix3:
+    """``I + s·a`` for a 3×3 nested tuple."""
+    return (
+        (1.0 + s * a[0][0], s * a[0][1], s * a[0][2]),
+        (s * a[1][0], 1.0 + s * a[1][1], s * a[1][2]),
+        (s * a[2][0], s * a[2][1], 1.0 + s * a[2][2]),
+    )
+
+
+class SampleStep:
+    """:func:`transition` and :func:`transition_jacobian` on Python floats, for one filter.
+
+    The drive's constants of eqs. 4, 5 and 14 are folded once (``Km/J1``, ``r1/J1``, ...),
+    and one RK4 step costs a few dozen float operations instead of a few dozen numpy
+    calls. Supported: the unknown law, and the known law with the paper's linear wear
+    (eq. 15); :attr:`supported` is False otherwise (the filters then use the numpy
+    functions).
+
+    Parameters
+    ----------
+    formulation : {"known", "unknown"}
+        Meaning of the third state.
+    params : DriveParams
+        Drive and wear law.
+    """
+
+    def __init__(self, formulation: Formulation = "known", *, params: DriveParams = PAPER) -> None:
+        p = params
+        self.formulation = check_formulation(formulation)
+        self.known = formulation == "known"
+        wear = p.wear
+        self.supported = not self.known or isinstance(wear, LinearWear)
+        self._wb = float(getattr(wear, "b", 0.0))
+        self._wm = float(getattr(wear, "m", 0.0))
+        self._k = (p.Km / p.J1, p.r1 / p.J1, p.B1 / p.J1, p.r2 / p.J2, p.B2 / p.J2, p.r1, p.r2, p.c)
+
+    def _rate(self, w1: float, w2: float, x3: float, cur: float) -> tuple[float, float, float]:
+        """Eqs. 4, 5, 14 (the known law's α = b − m·D, eq. 15)."""
+        ki, p1, b1, p2, b2, r1, r2, c = self._k
+        a = self._wb - self._wm * x3 if self.known else x3
+        dv = r1 * w1 - r2 * w2
+        adv = a * dv
+        return ki * cur - p1 * adv - b1 * w1, p2 * adv - b2 * w2, c * adv * dv if self.known else 0.0
+
+    def _jac(self, w1: float, w2: float, x3: float) -> Matrix3:
+        """``∂f/∂x`` of :meth:`_rate` (the entries of :func:`fdlab.model.jacobian_at_alpha`)."""
+        _, p1, b1, p2, b2, r1, r2, c = self._k
+        dv = r1 * w1 - r2 * w2
+        if not self.known:
+            a = x3
+            return (
+                (-(b1 + a * p1 * r1), a * p1 * r2, -p1 * dv),
+                (a * p2 * r1, -(b2 + a * p2 * r2), p2 * dv),
+                (0.0, 0.0, 0.0),
+            )
+        m = self._wm
+        a = self._wb - m * x3
+        return (
+            (-(b1 + a * p1 * r1), a * p1 * r2, p1 * m * dv),
+            (a * p2 * r1, -(b2 + a * p2 * r2), -p2 * m * dv),
+            (2.0 * c * a * dv * r1, -2.0 * c * a * dv * r2, -c * m * dv * dv),
+        )
+
+    def states(self, rows: Sequence[Sequence[float]], current: float, dt: float) -> Array:
+        """:func:`transition` of each row (e.g. the sigma points of a UKF).
+
+        Parameters
+        ----------
+        rows : sequence of (ω1, ω2, x3)
+            States at ``t_k``.
+        current : float
+            Held current [A].
+        dt : float
+            Sample interval [s]; split into ``ceil(dt/RK4_MAX_STEP)`` RK4 steps.
+
+        Returns
+        -------
+        ndarray, shape (len(rows), 3)
+            The states at ``t_k + dt``.
+        """
+        if self.known:
+            rate = self._rate
+            n = _substeps(dt, None)
+            h = dt / n
+            hh, h6 = 0.5 * h, h / 6.0
+            out = []
+            for w1, w2, x3 in rows:
+                for _ in range(n):
+                    a1, a2, a3 = rate(w1, w2, x3, current)
+                    b1, b2, b3 = rate(w1 + hh * a1, w2 + hh * a2, x3 + hh * a3, current)
+                    c1, c2, c3 = rate(w1 + hh * b1, w2 + hh * b2, x3 + hh * b3, current)
+                    d1, d2, d3 = rate(w1 + h * c1, w2 + h * c2, x3 + h * c3, current)
+                    w1 += h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
+                    w2 += h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
+                    x3 += h6 * (a3 + 2.0 * b3 + 2.0 * c3 + d3)
+                out.append((w1, w2, x3))
+            return np.array(out)
+        return self._states_unknown(rows, current, dt)
+
+    def _states_unknown(self, rows: Sequence[Sequence[float]], current: float, dt: float) -> Array:
+        """:meth:`states` of the unknown law, the rate inlined (α is constant over the step)."""
+        ki, p1, b1, p2, b2, r1, r2, _ = self._k
+        n = _substeps(dt, None)
+        h = dt / n
+        hh, h6 = 0.5 * h, h / 6.0
+        u = ki * current
+        out = []
+        for w1, w2, a in rows:
+            for _ in range(n):
+                e = a * (r1 * w1 - r2 * w2)
+                f1, f2 = u - p1 * e - b1 * w1, p2 * e - b2 * w2
+                y1, y2 = w1 + hh * f1, w2 + hh * f2
+                e = a * (r1 * y1 - r2 * y2)
+                g1, g2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
+                y1, y2 = w1 + hh * g1, w2 + hh * g2
+                e = a * (r1 * y1 - r2 * y2)
+                k1, k2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
+                y1, y2 = w1 + h * k1, w2 + h * k2
+                e = a * (r1 * y1 - r2 * y2)
+                m1, m2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
+                w1 += h6 * (f1 + 2.0 * g1 + 2.0 * k1 + m1)
+                w2 += h6 * (f2 + 2.0 * g2 + 2.0 * k2 + m2)
+            out.append((w1, w2, a))
+        return np.array(out)
+
+    def state_jacobian(
+        self, state: Sequence[float], current: float, dt: float
+    ) -> tuple[Array, Array]:
+        """:func:`transition_jacobian` of one state (the EKF's prediction).
+
+        Parameters
+        ----------
+        state : (ω1, ω2, x3)
+            State at ``t_k``.
+        current : float
+            Held current [A].
+        dt : float
+            Sample interval [s].
+
+        Returns
+        -------
+        x_next : ndarray, shape (3,)
+            The state at ``t_k + dt``.
+        F : ndarray, shape (3, 3)
+            ``∂x_{k+1}/∂x_k``, the exact derivative of the RK4 map.
+        """
+        n = _substeps(dt, None)
+        h = dt / n
+        hh, h6 = 0.5 * h, h / 6.0
+        rate, jac = self._rate, self._jac
+        w1, w2, x3 = (float(v) for v in state)
+        phi: Matrix3 | None = None
+        for _ in range(n):
+            a1, a2, a3 = rate(w1, w2, x3, current)
+            y1, y2, y3 = w1 + hh * a1, w2 + hh * a2, x3 + hh * a3
+            b1, b2, b3 = rate(y1, y2, y3, current)
+            u1, u2, u3 = w1 + hh * b1, w2 + hh * b2, x3 + hh * b3
+            c1, c2, c3 = rate(u1, u2, u3, current)
+            v1, v2, v3 = w1 + h * c1, w2 + h * c2, x3 + h * c3
+            d1, d2, d3 = rate(v1, v2, v3, current)
+            j1 = jac(w1, w2, x3)
+            j2 = _matmul(jac(y1, y2, y3), _axpy_eye(hh, j1))
+            j3 = _matmul(jac(u1, u2, u3), _axpy_eye(hh, j2))
+            j4 = _matmul(jac(v1, v2, v3), _axpy_eye(h, j3))
+            step = tuple(
+                (
+                    r1[0] + h6 * (r2[0] + 2.0 * r3[0] + 2.0 * r4[0] + r5[0]),
+                    r1[1] + h6 * (r2[1] + 2.0 * r3[1] + 2.0 * r4[1] + r5[1]),
+                    r1[2] + h6 * (r2[2] + 2.0 * r3[2] + 2.0 * r4[2] + r5[2]),
+                )
+                for r1, r2, r3, r4, r5 in zip(_EYE3, j1, j2, j3, j4, strict=True)
+            )
+            phi = step if phi is None else _matmul(step, phi)
+            w1 += h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
+            w2 += h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
+            x3 += h6 * (a3 + 2.0 * b3 + 2.0 * c3 + d3)
+        return np.array((w1, w2, x3)), np.array(phi)

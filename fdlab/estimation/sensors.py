@@ -70,6 +70,17 @@ class EncoderSpec:
         ):
             object.__setattr__(self, name, _nonneg(name, getattr(self, name)))
 
+    def to_dict(self) -> dict[str, float]:
+        """The specification as plain values (``rate_Hz`` [Hz], the sigmas [rad/s], [A])."""
+        return {
+            "rate_Hz": self.rate,
+            "sigma_motor": self.sigma_motor,
+            "sigma_wheel": self.sigma_wheel,
+            "quantum_motor": self.quantum_motor,
+            "quantum_wheel": self.quantum_wheel,
+            "sigma_current": self.sigma_current,
+        }
+
     @property
     def dt(self) -> float:
         """Sample interval [s]."""
@@ -110,13 +121,46 @@ class Measurements:
 
 
 def sample_times(t_start: float, t_stop: float, spec: EncoderSpec = DEFAULT_SENSORS) -> Array:
-    """Sample instants ``t_start + k/rate`` in ``(t_start, t_stop]`` [s]."""
+    """Sample instants ``t_start + k/rate`` in ``(t_start, t_stop]`` [s].
+
+    Parameters
+    ----------
+    t_start, t_stop : float
+        The interval [s].
+    spec : EncoderSpec
+        The sensors (their rate).
+
+    Returns
+    -------
+    ndarray
+        The instants [s].
+    """
     n = int(math.floor((t_stop - t_start) * spec.rate + 1e-9))
     return t_start + np.arange(1, n + 1) / spec.rate
 
 
-def corrupt(omega: ArrayLike, spec: EncoderSpec, rng: np.random.Generator) -> Array:
-    """Noisy, optionally quantised readings of true speeds ``omega`` (n, 2) [rad/s]."""
+def corrupt(
+    omega: ArrayLike,
+    spec: EncoderSpec = DEFAULT_SENSORS,
+    rng: int | np.random.Generator | np.random.SeedSequence | None = None,
+) -> Array:
+    """Noisy, optionally quantised readings of true speeds.
+
+    Parameters
+    ----------
+    omega : array_like, shape (n, 2)
+        True ``(ω1, ω2)`` [rad/s].
+    spec : EncoderSpec
+        The sensors.
+    rng : int, Generator, SeedSequence or None
+        Randomness (:func:`numpy.random.default_rng`).
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        The readings [rad/s].
+    """
+    rng = np.random.default_rng(rng)
     w = np.asarray(omega, dtype=float)
     if w.ndim != 2 or w.shape[1] != 2:
         raise ValueError(f"omega must have shape (n, 2), got {w.shape}")
@@ -131,8 +175,8 @@ def measure(
     t: ArrayLike,
     omega: ArrayLike,
     current: ArrayLike,
-    spec: EncoderSpec,
-    rng: np.random.Generator,
+    spec: EncoderSpec = DEFAULT_SENSORS,
+    rng: int | np.random.Generator | np.random.SeedSequence | None = None,
 ) -> Measurements:
     """Sensor readings of a true trajectory sampled at ``t``.
 
@@ -145,8 +189,16 @@ def measure(
     current : array_like (n,)
         True current held on ``[t_k, t_{k+1})`` [A].
     spec : EncoderSpec
-    rng : numpy.random.Generator
+        The sensors.
+    rng : int, Generator, SeedSequence or None
+        Randomness (:func:`numpy.random.default_rng`); the speeds' noise is drawn first.
+
+    Returns
+    -------
+    Measurements
+        Instants, readings and the current the estimator receives.
     """
+    rng = np.random.default_rng(rng)
     t = np.asarray(t, dtype=float)
     z = corrupt(omega, spec, rng)
     cur = np.asarray(current, dtype=float).copy()

@@ -1,48 +1,61 @@
-"""The start-up scenario: a half-worn drive starts from rest; filter it, many times.
+"""The start-up scenario: a partly worn drive starts from rest; filter it, many times.
 
 :class:`StartupScenario` (:data:`STARTUP`): a drive at D̄ = 0.5 (true α = 5) starts from
 rest at 20 A; the filter believes it is new (α = 10) with a wide variance. One second of
-1 kHz encoder data. :func:`startup_truth` simulates the truth (with torque disturbances,
-so that the filter's process noise is a property of the truth), :func:`run_startup`
-filters one run, :func:`startup_study` runs the Monte Carlo of one filter and
-:func:`baseline_study` the eq. 24 least squares (:func:`fdlab.estimation.direct_alpha`)
-on the same runs; :func:`comparison_table` puts them side by side, with the χ² checks of
-:mod:`fdlab.estimation.consistency`.
+1 kHz encoder data. :data:`STARTUP_WORN` is a second scenario the filters' tuning was not
+chosen on (a drive at D̄ = 0.8 started at 12 A). :func:`startup_truth` simulates the truth
+(with torque disturbances, so that the filter's process noise is a property of the
+truth), :func:`run_startup` filters one run, :func:`startup_study` runs the Monte Carlo
+of one filter and :func:`baseline_study` the eq. 24 least squares
+(:func:`fdlab.estimation.direct_alpha`) on the same runs; :func:`comparison_table` puts
+them side by side and :func:`estimate_startup` is what ``fdlab estimate --scenario
+startup`` prints. Consistency is judged per instant (:mod:`fdlab.estimation.consistency`).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .. import inputs, model
-from .._choices import FILTERS
-from ..params import PAPER, DriveParams, dbar_from_alpha
+from .._choices import FILTERS, Filter, Formulation
+from ..params import PAPER, DriveParams, alpha_from_dbar, dbar_from_alpha
 from ..simulation import simulate
 from .baseline import direct_alpha
-from .consistency import check_consistency
+from .consistency import Consistency, check_consistency
 from .filters import DriveEstimator, FilterConfig, make_prior
+from .process import STATE_NAMES
 from .sensors import DEFAULT_SENSORS, EncoderSpec, corrupt, sample_times
 from .track import RAW, TrackResult, assemble_track
 
 __all__ = [
     "StartupScenario",
     "STARTUP",
+    "STARTUP_WORN",
     "startup_truth",
     "run_startup",
     "BURN_IN",
     "StartupStudy",
     "startup_study",
+    "BaselineStudy",
     "baseline_study",
     "comparison_table",
     "format_table",
+    "StartupReport",
+    "estimate_startup",
 ]
 
 Array = NDArray[np.float64]
+Seed = int | np.random.Generator | np.random.SeedSequence | None
 
 
 @dataclass(frozen=True)
@@ -52,14 +65,15 @@ class StartupScenario:
     Parameters
     ----------
     dbar_true : float
-        True D̄ at the start (0.5: α = 5 for the paper's law).
+        True D̄ at the start [–] (0.5: α = 5 for the paper's law).
     current : float
         Step current [A].
     duration : float
         Data length [s].
     prior_dbar, prior_sigma_dbar : float
-        The filter's belief (new, σ = 0.5: α = 10 ± 5).
+        The filter's belief [–] (new, σ = 0.5: α = 10 ± 5).
     sensors : EncoderSpec
+        The encoders.
     q_motor, q_wheel : float
         Torque disturbances acting on the true drive, as white-noise densities on ω̇1, ω̇2
         [(rad/s)²/s] (motor torque ripple, road load). They make the filter's process
@@ -81,61 +95,55 @@ class StartupScenario:
     q_wheel: float = 1e-4
     truth_substeps: int = 20
 
+    def to_dict(self) -> dict[str, object]:
+        """The scenario as plain values (``duration_s`` in seconds)."""
+        d = asdict(self)
+        d["duration_s"] = d.pop("duration")
+        d["current_A"] = d.pop("current")
+        return d
+
 
 STARTUP = StartupScenario()
-"""The issue's start-up: D̄ = 0.5, 20 A from rest, prior α = 10 ± 5, 1 s of 1 kHz data."""
+"""D̄ = 0.5, 20 A from rest, prior α = 10 ± 5, 1 s of 1 kHz data."""
+
+STARTUP_WORN = StartupScenario(dbar_true=0.8, current=12.0)
+"""A second start-up, not used to choose any tuning: D̄ = 0.8 (α = 2) at 12 A."""
 
 
-def startup_truth(
-    scenario: StartupScenario,
-    true_params: DriveParams = PAPER,
-    rng: np.random.Generator | list[np.random.Generator] | None = None,
-    runs: int = 1,
+def _truth(
+    scenario: StartupScenario, gens: list[np.random.Generator], params: DriveParams
 ) -> tuple[Array, Array, Array]:
-    """True start-ups: sample times (n,), states (runs, n, 3) ``(ω1, ω2, D)``, current (n,).
-
-    With the scenario's torque disturbances, the truth is integrated by RK4 on
-    :func:`fdlab.model.rhs` with ``truth_substeps`` sub-steps per sample and the disturbance
-    added on every sub-step (all runs at once); without them, by :func:`fdlab.simulate`.
-    ``rng``: one generator per run (run i's disturbances come from ``rng[i]`` only, so a
-    run does not depend on how many are made), or a single generator for all.
-    """
+    """The truth of one run per generator (run i's disturbances from ``gens[i]`` only)."""
     sc = scenario
+    runs = len(gens)
     ts = sample_times(0.0, sc.duration, sc.sensors)
-    d0 = true_params.deterioration_at(sc.dbar_true)
+    d0 = params.deterioration_at(sc.dbar_true)
     cur = np.full(ts.size, sc.current)
     if sc.q_motor == 0.0 and sc.q_wheel == 0.0:
         res = simulate(
             inputs.step(sc.current),
-            true_params,
+            params,
             t_end=ts[-1],
             initial_state=(0, 0, d0),
             t_eval=ts,
             stop_at_failure=False,
         )
         states = res.states[np.searchsorted(res.t, ts)]
-        return ts, np.broadcast_to(states, (runs,) + states.shape).copy(), cur
-    if rng is None:
-        raise ValueError("rng is required for a start-up truth with torque disturbances")
+        return ts, np.broadcast_to(states, (runs, *states.shape)).copy(), cur
     n_sub = int(sc.truth_substeps)
     h = sc.sensors.dt / n_sub
     x = np.zeros((3, runs))
     x[2] = d0
     out = np.empty((runs, ts.size, 3))
     sd = np.sqrt(np.array([sc.q_motor, sc.q_wheel]) * h)[:, None]
-    if isinstance(rng, np.random.Generator):
-        noise = rng.standard_normal((ts.size * n_sub, 2, runs))
-    else:
-        if len(rng) != runs:
-            raise ValueError(f"need one generator per run: got {len(rng)} for {runs} runs")
-        noise = np.stack([g.standard_normal((ts.size * n_sub, 2)) for g in rng], axis=-1)
+    noise = np.stack([g.standard_normal((ts.size * n_sub, 2)) for g in gens], axis=-1)
     j = 0
     for k in range(ts.size):
         for _ in range(n_sub):
-            k1 = model.rhs(x, sc.current, true_params)
-            k2 = model.rhs(x + 0.5 * h * k1, sc.current, true_params)
-            k3 = model.rhs(x + 0.5 * h * k2, sc.current, true_params)
-            k4 = model.rhs(x + h * k3, sc.current, true_params)
+            k1 = model.rhs(x, sc.current, params)
+            k2 = model.rhs(x + 0.5 * h * k1, sc.current, params)
+            k3 = model.rhs(x + 0.5 * h * k2, sc.current, params)
+            k4 = model.rhs(x + h * k3, sc.current, params)
             x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
             x[:2] += sd * noise[j]
             j += 1
@@ -143,74 +151,192 @@ def startup_truth(
     return ts, out, cur
 
 
+def startup_truth(
+    scenario: StartupScenario = STARTUP,
+    runs: int = 1,
+    *,
+    rng: Seed = None,
+    params: DriveParams = PAPER,
+) -> tuple[Array, Array, Array]:
+    """True start-ups: sample times (n,), states (runs, n, 3) ``(ω1, ω2, D)``, current (n,).
+
+    With the scenario's torque disturbances, the truth is integrated by RK4 on
+    :func:`fdlab.model.rhs` (eqs. 4, 5, 14) with ``truth_substeps`` sub-steps per sample
+    and the disturbance added on every sub-step (all runs at once); without them, by
+    :func:`fdlab.simulate`.
+
+    Parameters
+    ----------
+    scenario : StartupScenario
+        The start-up.
+    runs : int
+        Independent runs; run i draws its disturbances from the i-th generator spawned
+        from ``rng``, so a run does not depend on how many are made.
+    rng : int, Generator, SeedSequence or None
+        Randomness (:func:`numpy.random.default_rng`).
+    params : DriveParams
+        The true drive.
+
+    Returns
+    -------
+    t : ndarray (n,)
+        Sample instants [s].
+    states : ndarray (runs, n, 3)
+        True ``(ω1, ω2, D)`` at ``t``.
+    current : ndarray (n,)
+        Current held on each sample interval [A].
+    """
+    if runs < 1:
+        raise ValueError(f"runs must be >= 1, got {runs!r}")
+    return _truth(scenario, np.random.default_rng(rng).spawn(runs), params)
+
+
 def run_startup(
     config: FilterConfig,
     scenario: StartupScenario = STARTUP,
-    rng: np.random.Generator | None = None,
-    params: DriveParams = PAPER,
-    true_params: DriveParams = PAPER,
+    rng: Seed = None,
+    *,
     truth: tuple[Array, Array, Array] | None = None,
+    params: DriveParams = PAPER,
+    true_params: DriveParams | None = None,
 ) -> TrackResult:
-    """Filter one start-up; ``truth = (t, states (n, 3), current)`` (else drawn from ``rng``)."""
-    if rng is None:
-        raise ValueError("rng is required (numpy.random.Generator)")
+    """Filter one start-up.
+
+    Parameters
+    ----------
+    config : FilterConfig
+        The filter.
+    scenario : StartupScenario
+        The start-up (prior, sensors, truth disturbances).
+    rng : int, Generator, SeedSequence or None
+        Randomness of the sensor noise (and of the truth when ``truth`` is None).
+    truth : (t, states (n, 3), current), optional
+        A truth from :func:`startup_truth` (one run).
+    params : DriveParams
+        The estimator's model.
+    true_params : DriveParams, optional
+        The true drive (default ``params``).
+
+    Returns
+    -------
+    TrackResult
+        Estimates against the truth at every sample.
+    """
+    g = np.random.default_rng(rng)
+    true_params = params if true_params is None else true_params
     if truth is None:
-        ts, many, cur = startup_truth(scenario, true_params, rng, 1)
+        ts, many, cur = _truth(scenario, [g], true_params)
         states = many[0]
     else:
         ts, states, cur = truth
-    z = corrupt(states[:, :2], scenario.sensors, rng)
-    x0, P0 = make_prior(params, config.formulation, scenario.prior_dbar, scenario.prior_sigma_dbar)
-    est = DriveEstimator(params, config, x0, P0, sensors=scenario.sensors)
-    xs, Ps, nis = [], [], []
-    t_prev = 0.0
+    z = corrupt(states[:, :2], scenario.sensors, g)
+    x0, P0 = make_prior(
+        scenario.prior_dbar,
+        scenario.prior_sigma_dbar,
+        formulation=config.formulation,
+        params=params,
+    )
+    est = DriveEstimator(config, x0, P0, params=params, sensors=scenario.sensors)
+    n = ts.size
+    xs, Ps, nis = np.empty((n, 3)), np.empty((n, 3, 3)), np.empty(n)
+    dts = np.diff(ts, prepend=0.0).tolist()
+    currents = cur.tolist()
     wall0 = time.perf_counter()
-    for k in range(ts.size):
-        est.predict(float(cur[k]), ts[k] - t_prev)
-        nis.append(est.update(z[k]))
-        xs.append(est.x)
-        Ps.append(est.P)
-        t_prev = ts[k]
+    for k in range(n):
+        est.predict(currents[k], dts[k])
+        nis[k] = est.update(z[k])
+        xs[k], Ps[k] = est.x, est.P
     wall = time.perf_counter() - wall0
     return assemble_track(
-        est, list(ts), xs, Ps, [RAW] * ts.size, nis, states, true_params, wall, ts.size
+        est,
+        (ts, xs, Ps, [RAW] * n, nis),
+        states,
+        true_params=true_params,
+        wall=wall,
+        n_updates=n,
     )
 
 
 BURN_IN = 0.1
-"""Burn-in of the start-up scenario before NEES is averaged [s] (the prior α = 10 is
-wrong by 1σ and the first ~50 ms are the EKF/UKF convergence transient)."""
+"""Burn-in of the start-up scenario before consistency is judged [s] (the prior α = 10
+is wrong by 1σ and the first ~50 ms are the EKF/UKF convergence transient)."""
 
 
 @dataclass(frozen=True)
 class StartupStudy:
-    """Monte Carlo of one filter on the start-up scenario (see :func:`startup_study`)."""
+    """Monte Carlo of one filter on a start-up scenario (see :func:`startup_study`).
 
-    kind: str
-    formulation: str
+    Attributes
+    ----------
+    kind, formulation : str
+        The filter and its formulation.
+    runs : int
+        Monte Carlo runs.
+    t : ndarray (n,)
+        Sample instants [s].
+    alpha_true, alpha_hat, alpha_sigma : ndarray (runs, n)
+        True α, α̂ and its standard deviation [N·s/m].
+    dbar_true, dbar_hat, dbar_sigma : ndarray (runs, n)
+        True D̄, D̄̂ and its standard deviation [–].
+    nees : ndarray (runs, n)
+        NEES of each run at each instant (3 degrees of freedom).
+    nis : ndarray (runs, n)
+        NIS of each run at each instant (2 degrees of freedom).
+    us_per_step : float
+        Filter compute per sample [µs].
+    burn_in : float
+        Instants before this time [s] are left out of the consistency tests.
+    scenario : StartupScenario
+        The scenario.
+    """
+
+    kind: Filter
+    formulation: Formulation
     runs: int
     t: Array
-    alpha_true: Array  # (runs, n)
-    alpha_hat: Array  # (runs, n)
+    alpha_true: Array
+    alpha_hat: Array
     alpha_sigma: Array
     dbar_true: Array
     dbar_hat: Array
     dbar_sigma: Array
-    nees: Array  # (runs, n)
-    nis: Array  # (runs, n)
+    nees: Array
+    nis: Array
     us_per_step: float
     burn_in: float
+    scenario: StartupScenario = STARTUP
 
     def at(self, time_s: float) -> int:
+        """Index of the sample nearest ``time_s`` [s]."""
         return int(np.argmin(np.abs(self.t - time_s)))
 
+    def nees_test(self) -> Consistency:
+        """Per-instant ANEES against its 95 % χ²(3·runs)/runs band after the burn-in."""
+        return check_consistency(self.nees[:, self.t >= self.burn_in], 3)
+
+    def nis_test(self) -> Consistency:
+        """Per-instant ANIS against its 95 % χ²(2·runs)/runs band after the burn-in."""
+        return check_consistency(self.nis[:, self.t >= self.burn_in], 2)
+
     def summary(self, at_time: float | None = None) -> dict[str, object]:
+        """Errors at ``at_time`` [s] (default the last sample) and the consistency tests.
+
+        Parameters
+        ----------
+        at_time : float, optional
+            Instant of the error figures [s].
+
+        Returns
+        -------
+        dict
+            ``alpha_*`` and ``dbar_rmse`` at that instant over the runs, the first time
+            after which every run stays within 1 % of the true α, the ANEES (``nees_mean``)
+            and ANIS, their fractions of instants in the band, and the tests.
+        """
         k = self.t.size - 1 if at_time is None else self.at(at_time)
-        after = self.t >= self.burn_in
         a_true, a_hat = self.alpha_true[:, k], self.alpha_hat[:, k]
         rel = (a_hat - a_true) / a_true
-        ne = check_consistency(self.nees[:, after], 3)
-        ni = check_consistency(self.nis[:, after], 2)
+        ne, ni = self.nees_test(), self.nis_test()
         within = np.abs((self.alpha_hat - self.alpha_true) / self.alpha_true) < 0.01
         # first instant after which every run stays within 1 % of the truth
         stay = np.flip(np.logical_and.accumulate(np.flip(within.all(axis=0))))
@@ -230,48 +356,91 @@ class StartupStudy:
             "time_within_1pct_s": t_1pct,
             "burn_in_s": self.burn_in,
             "nees_mean": ne.mean,
-            "nees": ne.as_dict(),
-            "nis": ni.as_dict(),
+            "nis_mean": ni.mean,
+            "nees_in_band_fraction": ne.fraction_inside,
+            "nis_in_band_fraction": ni.fraction_inside,
+            "nees": ne.to_dict(),
+            "nis": ni.to_dict(),
             "us_per_step": self.us_per_step,
         }
 
+    def to_dict(self) -> dict[str, object]:
+        """:meth:`summary` at the last sample."""
+        return self.summary()
 
-def _seeds(seed: int, runs: int) -> tuple[list[np.random.Generator], list[np.random.Generator]]:
-    """Run i: truth and sensor-noise generators from the i-th child of SeedSequence(seed)."""
-    pairs = [child.spawn(2) for child in np.random.SeedSequence(seed).spawn(runs)]
-    return [np.random.default_rng(a) for a, _ in pairs], [
-        np.random.default_rng(b) for _, b in pairs
-    ]
+
+def _run_generators(
+    rng: Seed, runs: int
+) -> tuple[list[np.random.Generator], list[np.random.Generator]]:
+    """Run i: truth and sensor-noise generators from the i-th child spawned from ``rng``."""
+    pairs = [child.spawn(2) for child in np.random.default_rng(rng).spawn(runs)]
+    return [a for a, _ in pairs], [b for _, b in pairs]
+
+
+def _replay(rng: Seed) -> np.random.SeedSequence:
+    """A seed that several studies can each replay (spawning mutates a SeedSequence)."""
+    if isinstance(rng, np.random.Generator):
+        raise ValueError(
+            "rng must be a seed (int, SeedSequence or None) here: the studies replay the same runs"
+        )
+    return rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)
+
+
+def _fresh(ss: np.random.SeedSequence) -> np.random.SeedSequence:
+    """An unspawned copy of ``ss`` (same entropy, same spawn key)."""
+    return np.random.SeedSequence(ss.entropy, spawn_key=ss.spawn_key, pool_size=ss.pool_size)
 
 
 def startup_study(
-    kind: str = "ukf",
-    formulation: str = "unknown",
+    kind: Filter = "ukf",
+    formulation: Formulation = "unknown",
     runs: int = 50,
-    seed: int = 0,
+    *,
+    rng: Seed = None,
     scenario: StartupScenario = STARTUP,
-    params: DriveParams = PAPER,
     config: FilterConfig | None = None,
     burn_in: float = BURN_IN,
+    params: DriveParams = PAPER,
 ) -> StartupStudy:
-    """Run one filter on ``runs`` start-ups (truth disturbances and sensor noise from ``seed``).
+    """Run one filter on ``runs`` start-ups (truth disturbances and sensor noise from ``rng``).
 
-    Run i uses the i-th spawned child of ``SeedSequence(seed)``, so a run's answer does
-    not depend on how many runs are made or in which order.
+    Run i uses the i-th generator spawned from ``rng`` (for an integer S: the i-th child
+    of ``SeedSequence(S)``), so a run's answer does not depend on how many runs are made
+    or in which order.
+
+    Parameters
+    ----------
+    kind : {"ekf", "ukf"}
+        The filter (ignored when ``config`` is given).
+    formulation : {"known", "unknown"}
+        Its formulation (ignored when ``config`` is given).
+    runs : int
+        Monte Carlo runs; >= 1.
+    rng : int, Generator, SeedSequence or None
+        Randomness.
+    scenario : StartupScenario
+        The start-up.
+    config : FilterConfig, optional
+        A full filter configuration.
+    burn_in : float
+        Left out of the consistency tests [s].
+    params : DriveParams
+        The drive (truth and estimator).
+
+    Returns
+    -------
+    StartupStudy
+        Every run's estimates, NEES and NIS.
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs!r}")
     cfg = FilterConfig(kind, formulation) if config is None else config
-    truth_rngs, noise_rngs = _seeds(seed, runs)
-    ts, states, cur = startup_truth(scenario, params, truth_rngs, runs)
-    res = []
-    wall = 0.0
-    steps = 0
-    for i in range(runs):
-        r = run_startup(cfg, scenario, noise_rngs[i], params, params, truth=(ts, states[i], cur))
-        wall += r.wall_s
-        steps += r.n_updates
-        res.append(r)
+    truth_gens, noise_gens = _run_generators(rng, runs)
+    ts, states, cur = _truth(scenario, truth_gens, params)
+    res = [
+        run_startup(cfg, scenario, noise_gens[i], truth=(ts, states[i], cur), params=params)
+        for i in range(runs)
+    ]
 
     def stack(name: str) -> Array:
         return np.array([getattr(r, name) for r in res])
@@ -289,107 +458,269 @@ def startup_study(
         dbar_sigma=stack("dbar_sigma"),
         nees=np.array([r.nees() for r in res]),
         nis=stack("nis"),
-        us_per_step=1e6 * wall / max(steps, 1),
+        us_per_step=1e6 * sum(r.wall_s for r in res) / max(sum(r.n_updates for r in res), 1),
         burn_in=burn_in,
+        scenario=scenario,
     )
+
+
+@dataclass(frozen=True)
+class BaselineStudy:
+    """The eq. 24 least squares on the start-up runs (see :func:`baseline_study`).
+
+    Attributes
+    ----------
+    runs : int
+        Monte Carlo runs.
+    alpha_true, alpha_hat : ndarray (runs,)
+        True α at the end of the record and the estimate [N·s/m].
+    dbar_rmse : float
+        RMSE of D̄̂ = (α(0) − α̂)/α(0) (eq. 26) [–].
+    us_per_step : float
+        Compute per sample [µs].
+    """
+
+    runs: int
+    alpha_true: Array
+    alpha_hat: Array
+    dbar_rmse: float
+    us_per_step: float
+
+    def to_dict(self) -> dict[str, object]:
+        """Mean α, relative errors and RMSEs over the runs."""
+        rel = (self.alpha_hat - self.alpha_true) / self.alpha_true
+        return {
+            "filter": "eq24-ls",
+            "runs": self.runs,
+            "alpha_true": float(self.alpha_true.mean()),
+            "alpha_hat": float(self.alpha_hat.mean()),
+            "alpha_rel_error": float(rel.mean()),
+            "alpha_rel_error_max": float(np.abs(rel).max()),
+            "alpha_rmse": float(np.sqrt(np.mean((self.alpha_hat - self.alpha_true) ** 2))),
+            "dbar_rmse": self.dbar_rmse,
+            "nees_mean": None,
+            "us_per_step": self.us_per_step,
+        }
 
 
 def baseline_study(
     runs: int = 50,
-    seed: int = 0,
+    *,
+    rng: Seed = None,
     scenario: StartupScenario = STARTUP,
-    params: DriveParams = PAPER,
     window: float | None = None,
-) -> dict[str, object]:
-    """The eq. 24 least-squares estimator on the same runs (same seeds) as :func:`startup_study`.
+    params: DriveParams = PAPER,
+) -> BaselineStudy:
+    """The eq. 24 least squares on the same runs (same ``rng``) as :func:`startup_study`.
 
-    ``window=None``: one estimate from the whole record, compared with α at its end.
+    Parameters
+    ----------
+    runs : int
+        Monte Carlo runs.
+    rng : int, Generator, SeedSequence or None
+        Randomness (the same value as the study's gives the same runs).
+    scenario : StartupScenario
+        The start-up.
+    window : float, optional
+        Window of :func:`fdlab.estimation.direct_alpha` [s]; None: one estimate from the
+        whole record, compared with α at its end.
+    params : DriveParams
+        The drive.
+
+    Returns
+    -------
+    BaselineStudy
+        The last window's estimate of every run.
     """
-    truth_rngs, noise_rngs = _seeds(seed, runs)
-    ts, states, cur = startup_truth(scenario, params, truth_rngs, runs)
+    truth_gens, noise_gens = _run_generators(rng, runs)
+    ts, states, cur = _truth(scenario, truth_gens, params)
     a_hat, a_true = [], []
     wall = 0.0
     for i in range(runs):
-        z = corrupt(states[i][:, :2], scenario.sensors, noise_rngs[i])
+        z = corrupt(states[i][:, :2], scenario.sensors, noise_gens[i])
         w0 = time.perf_counter()
-        t_end, a = direct_alpha(ts, z, cur, params, window=window, t0=0.0, omega0=(0.0, 0.0))
+        t_end, a = direct_alpha(ts, z, cur, window=window, t0=0.0, omega0=(0.0, 0.0), params=params)
         wall += time.perf_counter() - w0
         idx = np.searchsorted(ts, t_end)
-        a_hat.append(a)
-        a_true.append(np.asarray(params.alpha(states[i][idx, 2])))
+        a_hat.append(a[-1])
+        a_true.append(float(params.alpha(states[i][idx[-1], 2])))
     a_hat_arr, a_true_arr = np.array(a_hat), np.array(a_true)
     a0 = params.alpha0
-    d_hat, d_true = dbar_from_alpha(a_hat_arr, a0), dbar_from_alpha(a_true_arr, a0)
-    rel = (a_hat_arr[:, -1] - a_true_arr[:, -1]) / a_true_arr[:, -1]
-    return {
-        "filter": "eq24-ls",
-        "runs": runs,
-        "alpha_true": float(a_true_arr[:, -1].mean()),
-        "alpha_hat": float(a_hat_arr[:, -1].mean()),
-        "alpha_rel_error": float(rel.mean()),
-        "alpha_rel_error_max": float(np.abs(rel).max()),
-        "alpha_rmse": float(np.sqrt(np.mean((a_hat_arr - a_true_arr)[:, -1] ** 2))),
-        "dbar_rmse": float(np.sqrt(np.mean((d_hat - d_true)[:, -1] ** 2))),
-        "nees_mean": None,
-        "us_per_step": 1e6 * wall / (runs * ts.size),
-    }
+    d_err = np.asarray(dbar_from_alpha(a_hat_arr, a0)) - np.asarray(dbar_from_alpha(a_true_arr, a0))
+    return BaselineStudy(
+        runs=runs,
+        alpha_true=a_true_arr,
+        alpha_hat=a_hat_arr,
+        dbar_rmse=float(np.sqrt(np.mean(d_err**2))),
+        us_per_step=1e6 * wall / (runs * ts.size),
+    )
+
+
+_TABLE_KEYS = ("filter", "formulation", "runs", "alpha_rmse", "dbar_rmse", "alpha_rel_error")
 
 
 def comparison_table(
     runs: int = 50,
-    seed: int = 0,
+    *,
+    rng: Seed = None,
     scenario: StartupScenario = STARTUP,
-    formulation: str = "unknown",
+    formulation: Formulation = "unknown",
     params: DriveParams = PAPER,
 ) -> list[dict[str, object]]:
-    """EKF vs UKF vs eq. 24 baseline on the start-up: RMSE of α and D̄, ANEES, time per step."""
+    """EKF vs UKF vs eq. 24 baseline on the start-up: RMSE of α and D̄, ANEES, time per step.
+
+    Parameters
+    ----------
+    runs : int
+        Monte Carlo runs (the same for the three estimators).
+    rng : int or SeedSequence or None
+        Randomness; a Generator would give each estimator different runs, so pass a seed.
+    scenario : StartupScenario
+        The start-up.
+    formulation : {"known", "unknown"}
+        The filters' formulation.
+    params : DriveParams
+        The drive.
+
+    Returns
+    -------
+    list of dict
+        One row per estimator (``filter``, ``formulation``, ``alpha_rmse``, ``dbar_rmse``,
+        ``alpha_rel_error``, ``nees_mean``, ``nees_in_band_fraction``, ``nees_passes``,
+        ``us_per_step``), the baseline last.
+    """
+    ss = _replay(rng)
     rows = []
     for kind in FILTERS:
-        s = startup_study(kind, formulation, runs, seed, scenario, params).summary()
+        s = startup_study(
+            kind, formulation, runs, rng=_fresh(ss), scenario=scenario, params=params
+        ).summary()
+        row = {k: s[k] for k in _TABLE_KEYS}
+        ne = s["nees"]
+        assert isinstance(ne, dict)
         rows.append(
-            {
-                k: s[k]
-                for k in (
-                    "filter",
-                    "formulation",
-                    "runs",
-                    "alpha_rmse",
-                    "dbar_rmse",
-                    "alpha_rel_error",
-                    "nees_mean",
-                    "us_per_step",
-                )
+            row
+            | {
+                "nees_mean": s["nees_mean"],
+                "nees_in_band_fraction": s["nees_in_band_fraction"],
+                "us_per_step": s["us_per_step"],
+                "nees_passes": ne["passes"],
             }
-            | {"nees_passes": s["nees"]["passes"]}
-        )  # type: ignore[index]
-    b = baseline_study(runs, seed, scenario, params)
+        )
+    b = baseline_study(runs, rng=_fresh(ss), scenario=scenario, params=params).to_dict()
+    b["formulation"] = "-"
     rows.append(
-        {
-            k: b[k]
-            for k in (
-                "filter",
-                "runs",
-                "alpha_rmse",
-                "dbar_rmse",
-                "alpha_rel_error",
-                "nees_mean",
-                "us_per_step",
-            )
+        {k: b[k] for k in _TABLE_KEYS}
+        | {
+            "nees_mean": None,
+            "nees_in_band_fraction": None,
+            "us_per_step": b["us_per_step"],
+            "nees_passes": None,
         }
-        | {"formulation": "-", "nees_passes": None}
     )
     return rows
 
 
 def format_table(rows: list[dict[str, object]]) -> str:
-    """A plain-text table of :func:`comparison_table` rows."""
-    head = f"{'estimator':<10}{'law':<9}{'RMSE α':>10}{'RMSE D̄':>10}{'ANEES':>8}{'µs/step':>9}"
+    """A plain-text table of :func:`comparison_table` rows.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The rows.
+
+    Returns
+    -------
+    str
+        One line per estimator under a header.
+    """
+    head = (
+        f"{'estimator':<10}{'law':<9}{'RMSE α':>10}{'RMSE D̄':>10}{'ANEES':>8}"
+        f"{'in band':>9}{'µs/step':>9}"
+    )
     lines = [head]
     for r in rows:
-        ne = r["nees_mean"]
+        ne, frac = r["nees_mean"], r["nees_in_band_fraction"]
         lines.append(
             f"{r['filter']!s:<10}{r['formulation']!s:<9}{r['alpha_rmse']:>10.4f}"
             f"{r['dbar_rmse']:>10.5f}{'—' if ne is None else f'{ne:.2f}':>8}"
-            f"{r['us_per_step']:>9.1f}"
+            f"{'—' if frac is None else f'{frac:.2f}':>9}{r['us_per_step']:>9.1f}"
         )
     return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class StartupReport:
+    """What ``fdlab estimate --scenario startup`` prints (:func:`estimate_startup`).
+
+    Attributes
+    ----------
+    study : StartupStudy
+        The filter's Monte Carlo study.
+    baseline : BaselineStudy
+        The eq. 24 least squares on the same runs.
+    params : DriveParams
+        The drive.
+    """
+
+    study: StartupStudy
+    baseline: BaselineStudy
+    params: DriveParams = PAPER
+
+    def to_dict(self) -> dict[str, object]:
+        """The scenario, :meth:`StartupStudy.summary` at the end of the record, the baseline."""
+        sc, st = self.study.scenario, self.study
+        b = self.baseline.to_dict()
+        return {
+            "scenario": "startup",
+            "state_dim": 3,
+            "state_names": list(STATE_NAMES[st.formulation]),
+            "dbar_true_initial": sc.dbar_true,
+            "current_A": sc.current,
+            "prior_alpha": float(alpha_from_dbar(sc.prior_dbar, self.params.alpha0)),
+            "prior_sigma_alpha": self.params.alpha0 * sc.prior_sigma_dbar,
+            "nees_burn_in_s": st.burn_in,
+            **st.summary(at_time=sc.duration),
+            "baseline_eq24": {
+                k: b[k] for k in ("alpha_hat", "alpha_rel_error", "alpha_rmse", "dbar_rmse")
+            },
+        }
+
+
+def estimate_startup(
+    kind: Filter = "ukf",
+    formulation: Formulation = "unknown",
+    runs: int = 50,
+    *,
+    rng: Seed = None,
+    scenario: StartupScenario = STARTUP,
+    params: DriveParams = PAPER,
+) -> StartupReport:
+    """The start-up study of one filter beside the eq. 24 baseline on the same runs.
+
+    Parameters
+    ----------
+    kind : {"ekf", "ukf"}
+        The filter.
+    formulation : {"known", "unknown"}
+        Its formulation.
+    runs : int
+        Monte Carlo runs.
+    rng : int, SeedSequence or None
+        Randomness (both studies get the same runs).
+    scenario : StartupScenario
+        The start-up.
+    params : DriveParams
+        The drive.
+
+    Returns
+    -------
+    StartupReport
+        Study and baseline; ``to_dict()`` is the command's JSON.
+    """
+    ss = _replay(rng)
+    study = startup_study(
+        kind, formulation, runs, rng=_fresh(ss), scenario=scenario, params=params
+    )
+    base = baseline_study(runs, rng=_fresh(ss), scenario=scenario, params=params)
+    return StartupReport(study, base, params)

@@ -3,17 +3,25 @@
 :class:`TrackResult` is the common output of :func:`fdlab.estimation.run_startup` and
 :func:`fdlab.estimation.run_life`; :data:`RAW`, :data:`BLOCK` and :data:`NONE` are the
 codes of its per-sample ``kind`` (raw sample, decimated block mean, prediction only).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..params import DriveParams, dbar_from_alpha
-from .filters import DriveEstimator
+from .._choices import Formulation
+from ..params import DriveParams
+from .consistency import nees
+from .filters import DriveEstimator, read_contact
 
 __all__ = ["RAW", "BLOCK", "NONE", "TrackResult", "truth_in_formulation", "assemble_track"]
 
@@ -29,24 +37,38 @@ class TrackResult:
 
     Attributes
     ----------
-    t : (n,) [s]; x, x_true : (n, 3) in the filter's formulation; P : (n, 3, 3)
-    kind : (n,) int
-        0 prediction only, 1 raw sample, 2 decimated (block-mean) measurement.
-    nis : (n,)
+    t : ndarray (n,)
+        Instants [s].
+    x, x_true : ndarray (n, 3)
+        Estimated and true state in the filter's formulation.
+    P : ndarray (n, 3, 3)
+        Covariance of ``x``.
+    kind : ndarray (n,) of int
+        :data:`NONE` prediction only, :data:`RAW` raw sample, :data:`BLOCK` decimated
+        (block-mean) measurement.
+    nis : ndarray (n,)
         NIS of each measurement (NaN where none).
-    alpha_hat, alpha_sigma, alpha_true, dbar_hat, dbar_sigma, dbar_true : (n,)
-    formulation, filter_kind : str
+    alpha_hat, alpha_sigma, alpha_true : ndarray (n,)
+        α̂, its standard deviation and the true α [N·s/m].
+    dbar_hat, dbar_sigma, dbar_true : ndarray (n,)
+        D̄̂, its standard deviation and the true D̄ [–].
+    formulation : {"known", "unknown"}
+        The filter's state formulation.
+    filter_kind : {"ekf", "ukf"}
+        The filter.
     wall_s : float
         Filter compute time (truth simulation excluded) [s].
     n_updates : int
+        Measurement updates.
     n_gated : int
+        Updates rejected by the NIS gate.
     failure_time : float or None
         True failure time [s] (life scenario).
-    startup_ends : (k,) int
+    startup_ends : ndarray (k,) of int
         Indices of the last full-rate sample of each switch-on window (life scenario).
-    switch_on_times : (k,)
+    switch_on_times : ndarray (k,)
         Instants of the switch-ons [s] (life scenario).
-    current : (n,)
+    current : ndarray (n,)
         Current on the interval ending at ``t[k]`` [A] (life scenario).
     """
 
@@ -62,13 +84,13 @@ class TrackResult:
     dbar_hat: Array
     dbar_sigma: Array
     dbar_true: Array
-    formulation: str
+    formulation: Formulation
     filter_kind: str
     wall_s: float
     n_updates: int
     n_gated: int
     failure_time: float | None = None
-    startup_ends: Array = field(default_factory=lambda: np.zeros(0, dtype=int))
+    startup_ends: NDArray[np.int_] = field(default_factory=lambda: np.zeros(0, dtype=int))
     switch_on_times: Array = field(default_factory=lambda: np.zeros(0))
     current: Array = field(default_factory=lambda: np.zeros(0))
 
@@ -78,69 +100,111 @@ class TrackResult:
         return 1e6 * self.wall_s / max(self.n_updates, 1)
 
     def nees(self) -> Array:
-        """NEES ``(x − x̂)ᵀ P⁻¹ (x − x̂)`` at every instant (:mod:`.consistency`)."""
-        e = self.x_true - self.x
-        return np.einsum("ni,ni->n", e, np.linalg.solve(self.P, e[..., None])[..., 0])
+        """NEES at every instant (:func:`fdlab.estimation.nees`) [–]."""
+        return nees(self.x_true, self.x, self.P)
 
     def dbar_rmse(self) -> float:
-        """Time-weighted RMSE of D̄̂ (each estimate held until the next one)."""
+        """Time-weighted RMSE of D̄̂ (each estimate held until the next one) [–]."""
         err2 = (self.dbar_hat - self.dbar_true) ** 2
         w = np.diff(self.t, append=self.t[-1])
         if w.sum() <= 0:
             return float(np.sqrt(err2.mean()))
         return float(np.sqrt((err2 * w).sum() / w.sum()))
 
+    def to_dict(self) -> dict[str, object]:
+        """Scalar summary (the arrays stay on the object; ``failure_time_h`` in hours)."""
+        return {
+            "filter": self.filter_kind,
+            "formulation": self.formulation,
+            "samples": int(self.t.size),
+            "updates": self.n_updates,
+            "gated": self.n_gated,
+            "dbar_rmse": self.dbar_rmse(),
+            "filter_compute_s": self.wall_s,
+            "us_per_step": self.us_per_step,
+            "failure_time_h": None if self.failure_time is None else self.failure_time / 3600.0,
+        }
 
-def truth_in_formulation(states: Array, params: DriveParams, formulation: str) -> Array:
-    """Map true states ``(ω1, ω2, D)`` to the filter's state (third entry α for "unknown")."""
+
+def truth_in_formulation(
+    states: Array, formulation: Formulation, *, params: DriveParams
+) -> Array:
+    """Map true states ``(ω1, ω2, D)`` to the filter's state (third entry α for "unknown").
+
+    Parameters
+    ----------
+    states : ndarray (n, 3)
+        True ``(ω1, ω2, D)``.
+    formulation : {"known", "unknown"}
+        The filter's formulation.
+    params : DriveParams
+        The true drive (its wear law gives α(D), eq. 15).
+
+    Returns
+    -------
+    ndarray (n, 3)
+        The truth in the filter's coordinates.
+    """
     x = np.array(states, dtype=float, copy=True)
     if formulation == "unknown":
         x[:, 2] = np.asarray(params.alpha(x[:, 2]), dtype=float)
     return x
 
 
-def _derived(x: Array, P: Array, params: DriveParams, formulation: str) -> tuple[Array, ...]:
-    s3 = np.sqrt(np.maximum(P[:, 2, 2], 0.0))
-    if formulation == "known":
-        alpha = np.asarray(params.wear.alpha(x[:, 2]), dtype=float)
-        alpha_sigma = np.abs(np.asarray(params.wear.dalpha_dD(x[:, 2]), dtype=float)) * s3
-        return alpha, alpha_sigma, x[:, 2] / params.d_max, s3 / params.d_max
-    a0 = params.alpha0
-    return x[:, 2], s3, np.asarray(dbar_from_alpha(x[:, 2], a0)), s3 / a0
-
-
 def assemble_track(
     est: DriveEstimator,
-    ts: list,
-    xs: list,
-    Ps: list,
-    kinds: list,
-    nis: list,
+    record: tuple[Sequence[float], Sequence[Array], Sequence[Array], Sequence[int], Sequence[float]],
     truth: Array,
+    *,
     true_params: DriveParams,
     wall: float,
     n_updates: int,
     **extra: object,
 ) -> TrackResult:
-    """Stack what a filter run recorded, sample by sample, into a :class:`TrackResult`."""
+    """Stack what a filter run recorded, sample by sample, into a :class:`TrackResult`.
+
+    Parameters
+    ----------
+    est : DriveEstimator
+        The filter after the run (its configuration, model and gate count are read).
+    record : (t, x, P, kind, nis)
+        Sequences of the recorded instants [s], states, covariances, kinds and NIS.
+    truth : ndarray (n, 3)
+        True ``(ω1, ω2, D)`` at the recorded instants.
+    true_params : DriveParams
+        The true drive.
+    wall : float
+        Filter compute time [s].
+    n_updates : int
+        Measurement updates made.
+    **extra
+        Further :class:`TrackResult` fields (life scenario).
+
+    Returns
+    -------
+    TrackResult
+        The run.
+    """
+    ts, xs, Ps, kinds, nis_values = record
     form = est.config.formulation
     x = np.array(xs)
     P = np.array(Ps)
-    a, sa, d, sd = _derived(x, P, est.params, form)
-    xt = truth_in_formulation(truth, true_params, form)
+    a, sa, d, sd = read_contact(
+        x[:, 2], np.sqrt(np.maximum(P[:, 2, 2], 0.0)), form, params=est.params
+    )
     return TrackResult(
         t=np.array(ts),
         x=x,
         P=P,
-        x_true=xt,
+        x_true=truth_in_formulation(truth, form, params=true_params),
         kind=np.array(kinds, dtype=int),
-        nis=np.array(nis, dtype=float),
+        nis=np.array(nis_values, dtype=float),
         alpha_hat=a,
         alpha_sigma=sa,
         alpha_true=np.asarray(true_params.alpha(truth[:, 2]), dtype=float),
         dbar_hat=d,
         dbar_sigma=sd,
-        dbar_true=truth[:, 2] / true_params.d_max,
+        dbar_true=np.asarray(true_params.dbar(truth[:, 2]), dtype=float),
         formulation=form,
         filter_kind=est.config.kind,
         wall_s=wall,

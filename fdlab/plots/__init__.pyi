@@ -1,6 +1,6 @@
 """Type stub of ``fdlab.plots`` (read by lazy_loader at run time)."""
 
-from . import analysis, control, core, estimation, linear, montecarlo, paper, prognosis
+from . import analysis, control, core, data, estimation, linear, montecarlo, paper, prognosis
 from .analysis import (
     energy_figure,
     peak_loss_figure,
@@ -18,10 +18,17 @@ from .core import (
     new_figure,
     life_figure,
 )
+from .data import (
+    fit_figure,
+    history_figure,
+    rul_histogram,
+)
 from .estimation import (
     startup_figure,
+    consistency_figure,
     nees_figure,
     life_tracking_figure,
+    estimation_figure,
 )
 from .linear import (
     pole_migration_figure,
@@ -59,9 +66,14 @@ __all__ = [
     "estimator_figure",
     "new_figure",
     "life_figure",
+    "fit_figure",
+    "history_figure",
+    "rul_histogram",
     "startup_figure",
+    "consistency_figure",
     "nees_figure",
     "life_tracking_figure",
+    "estimation_figure",
     "pole_migration_figure",
     "bode_figure",
     "step_comparison_figure",
@@ -80,6 +92,7 @@ __all__ = [
     "analysis",
     "control",
     "core",
+    "data",
     "estimation",
     "linear",
     "montecarlo",
