@@ -31,14 +31,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("logged unit", "RUL of the unit a drive log records")
     g.add_argument("--data", metavar="FILE", help="drive log (CSV/Parquet) of the unit, from new")
     g.add_argument("--current", metavar="A", help="future current while on [A]")
-    g.add_argument("--square", nargs=2, metavar=("TH", "TL"),
-                   help="future on and off times [s] (means for --usage stochastic)")
+    g.add_argument(
+        "--square",
+        nargs=2,
+        metavar=("TH", "TL"),
+        help="future on and off times [s] (means for --usage stochastic)",
+    )
     g.add_argument("--seed", default="0", metavar="S", help="seed of the RUL samples")
-    g.add_argument("--model", default="full", choices=("full", "reduced"),
-                   help="model of the remaining life: full (default, exact) or reduced (faster; "
-                   "its sharp stage is tabulated at m = 0.01)")
-    g.add_argument("--set", action="append", metavar="NAME=VALUE",
-                   help="override a Table 3 field of the drive")
+    g.add_argument(
+        "--model",
+        default="full",
+        choices=("full", "reduced"),
+        help="model of the remaining life: full (default, exact) or reduced (faster; "
+        "its sharp stage is tabulated at m = 0.01)",
+    )
+    g.add_argument(
+        "--set", action="append", metavar="NAME=VALUE", help="override a Table 3 field of the drive"
+    )
     g.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -97,8 +106,8 @@ def _data(args: argparse.Namespace) -> int:
     from ..data.identify import fit_log
     from ..data.io import read_log
     from ..data.prognosis import log_rul
+    from ..inputs import usage as make_usage
     from ..params import PAPER
-    from ..prognosis import Usage
     from ._common import finite_float, parse_set
 
     if args.usage not in USAGES:
@@ -109,7 +118,7 @@ def _data(args: argparse.Namespace) -> int:
     if amplitude <= 0:
         raise ValueError(f"--current must be > 0 A, got {amplitude!r}")
     if args.usage == "step":
-        usage = Usage("step", amplitude)
+        usage = make_usage("step", amplitude)
     else:
         if not args.square:
             raise ValueError(f"--usage {args.usage} needs --square TH TL [s]")
@@ -117,17 +126,28 @@ def _data(args: argparse.Namespace) -> int:
         tl = finite_float(args.square[1], "--square TL")
         if th <= 0 or tl <= 0:
             raise ValueError(f"--square TH TL must both be > 0 s, got {th!r} {tl!r}")
-        usage = Usage(args.usage, amplitude, th, tl)
+        usage = make_usage(args.usage, amplitude, th, tl)
     n = bounded_int(args.samples, "--samples", 10, 1000000)
     seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
     params = PAPER.with_values(**parse_set(args.set))
     log = read_log(args.data)
-    fit = fit_log(log, params=params, kind=args.filter,
-                  progress=not args.quiet and sys.stderr.isatty())
-    pred = log_rul(fit, usage, ends_on=bool(log.current[-1] > 0.5 * fit.amplitude),
-                   model=args.model, samples=n, rng=seed)
-    out = {"data": str(args.data), "rows": log.n, **pred.to_dict(),
-           "wall_s": fit.wall_s + pred.wall_s}
+    fit = fit_log(
+        log, params=params, kind=args.filter, progress=not args.quiet and sys.stderr.isatty()
+    )
+    pred = log_rul(
+        fit,
+        usage,
+        ends_on=bool(log.current[-1] > 0.5 * fit.amplitude),
+        model=args.model,
+        samples=n,
+        rng=seed,
+    )
+    out = {
+        "data": str(args.data),
+        "rows": log.n,
+        **pred.to_dict(),
+        "wall_s": fit.wall_s + pred.wall_s,
+    }
     if args.plot:
         from ..plots.data import rul_histogram
 
@@ -138,8 +158,10 @@ def _data(args: argparse.Namespace) -> int:
     else:
         print(
             f"RUL {out['rul_h']:.3f} h (90 %: {out['rul_lo_h']:.3f} - {out['rul_hi_h']:.3f} h) "
-            f"under {usage.kind} usage; failure at {out['failure_time_h']:.3f} h of the log's clock"
+            f"under {args.usage} usage; failure at {out['failure_time_h']:.3f} h of the log's clock"
         )
-        print(f"from b = {fit.b:.4g} ± {fit.b_sigma:.2g}, m*c = {fit.mc:.4g} ± {fit.mc_sigma:.2g}, "
-              f"Dbar now = {fit.dbar_now:.4f} ± {fit.dbar_now_sigma:.2g}")
+        print(
+            f"from b = {fit.b:.4g} ± {fit.b_sigma:.2g}, m*c = {fit.mc:.4g} ± {fit.mc_sigma:.2g}, "
+            f"Dbar now = {fit.dbar_now:.4f} ± {fit.dbar_now_sigma:.2g}"
+        )
     return 0

@@ -24,7 +24,7 @@ measurement, e.g. a profile of the worn surface).
    infinite variance.
 2. *Model α along the logged current.* For candidate (b, m·c) the full model is
    integrated along the log's own on/off current (the exact frozen-α exponential
-   integrator :func:`fdlab.lockstep.lives`, vectorised over candidates), giving
+   integrator :func:`fdlab.fleet.full_lives`, vectorised over candidates), giving
    ``α(t_k; b, m·c) = b·(1 − D̄(t_k))``: the contact energy of every sharp and smooth
    stage the unit went through, at the slip the model predicts for that α.
 3. *Fit.* :func:`scipy.optimize.least_squares` minimises ``Σ ((α̂_k − α(t_k))/σ_k)²``.
@@ -50,11 +50,11 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
-from .. import lockstep
-from ..estimation import FILTERS, DriveEstimator, FilterConfig
+from ..estimation.filters import FILTERS, DriveEstimator, FilterConfig
+from ..fleet.lives import full_lives
 from ..params import PAPER, DriveParams, check_positive
 from . import segments
 from .schema import DriveLog, fail
@@ -149,7 +149,7 @@ def alpha_track(
     raw_s: float = 0.1,
     block: int = 10,
 ) -> AlphaTrack:
-    """The filter's α̂ at the end of each start-up window of ``log`` (step 1 above).
+    """Estimate α̂ at the end of each start-up window of ``log`` (step 1 above).
 
     Within a window the filter runs with the known-law state ``(ω1, ω2, D)`` of a local
     linear law ``α = α_prior − (m·c)·D`` (``c = 1``, D in joules since the switch), so α
@@ -235,28 +235,46 @@ def _single(ph: segments.Phases, k0: int) -> segments.Phases:
 
 @dataclass(frozen=True)
 class _LoggedCycles:
-    """The log's on/off durations as a cycle source for :func:`fdlab.lockstep.lives`."""
+    """The log's on/off durations as a :class:`fdlab.inputs.CycleSource`.
+
+    For :func:`fdlab.fleet.full_lives`; the on phase after the last logged one never ends.
+    """
 
     amplitude: float
     t_high: tuple[float, ...]
     t_low: tuple[float, ...]
 
-    def cycles(self, k0: int, k1: int) -> tuple[Array, Array]:
+    @property
+    def mean_period(self) -> float:
+        """``inf`` [s]: the last on phase never ends."""
+        return math.inf
+
+    def cycles(
+        self,
+        k0: int,
+        k1: int,
+        rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
+        units: int | None = None,
+    ) -> tuple[Array, Array]:
+        """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1`` (as logged)."""
         th = np.full(k1 - k0, math.inf)
         tl = np.ones(k1 - k0)
         n = len(self.t_high)
         lo, hi = min(k0, n), min(k1, n)
         th[: hi - lo] = self.t_high[lo:hi]
         tl[: hi - lo] = self.t_low[lo:hi]
-        return th, np.maximum(tl, 1e-9)
+        tl = np.maximum(tl, 1e-9)
+        if units is not None:
+            th, tl = (np.broadcast_to(x, (int(units), x.size)).copy() for x in (th, tl))
+        return th, tl
 
 
 def model_alpha(
     log_phases: segments.Phases,
     t0: float,
-    times: Array,
-    b: Array,
-    mc: Array,
+    times: ArrayLike,
+    b: ArrayLike,
+    mc: ArrayLike,
     params: DriveParams = PAPER,
     eps: float = 1e-2,
 ) -> Array:
@@ -276,7 +294,7 @@ def model_alpha(
     ]
     rel = np.asarray(times, dtype=float) - t0
     n = b.size
-    _, dbar = lockstep.lives(
+    _, dbar = full_lives(
         units,
         [src] * n,
         threshold=0.99,
@@ -346,6 +364,7 @@ class WearLawFit:
         return float(self.cov[0, 1] / math.sqrt(self.cov[0, 0] * self.cov[1, 1]))
 
     def to_dict(self) -> dict[str, object]:
+        """Return the fit as JSON-ready values (what ``fdlab fit --json`` prints)."""
         tr = self.track
         return {
             "b": self.b,
@@ -533,7 +552,7 @@ class _NoBar:
         pass
 
 
-def _progress(show: bool, total: int):  # noqa: ANN202
+def _progress(show: bool, total: int):
     if not show:
         return _NoBar()
     from tqdm import tqdm

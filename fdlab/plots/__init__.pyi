@@ -1,6 +1,17 @@
 """Type stub of ``fdlab.plots`` (read by lazy_loader at run time)."""
 
-from . import analysis, control, core, data, estimation, linear, montecarlo, paper, prognosis
+from . import (
+    analysis,
+    control,
+    core,
+    data,
+    estimation,
+    explorer,
+    linear,
+    montecarlo,
+    paper,
+    prognosis,
+)
 from .analysis import (
     energy_figure,
     peak_loss_figure,
@@ -29,6 +40,11 @@ from .estimation import (
     nees_figure,
     life_tracking_figure,
     estimation_figure,
+)
+from .explorer import (
+    Slider,
+    widgets_enabled,
+    explore,
 )
 from .linear import (
     pole_migration_figure,
@@ -74,6 +90,9 @@ __all__ = [
     "nees_figure",
     "life_tracking_figure",
     "estimation_figure",
+    "Slider",
+    "widgets_enabled",
+    "explore",
     "pole_migration_figure",
     "bode_figure",
     "step_comparison_figure",
@@ -94,6 +113,7 @@ __all__ = [
     "core",
     "data",
     "estimation",
+    "explorer",
     "linear",
     "montecarlo",
     "paper",
