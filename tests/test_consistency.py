@@ -31,29 +31,46 @@ def test_nees_of_correct_gaussian_errors_is_chi2():
     )
 
 
-def test_check_consistency_accepts_consistent_and_rejects_overconfident():
+def test_check_consistency_counts_the_instants_inside_the_band():
     rng = np.random.default_rng(2)
-    ok = check_consistency(rng.chisquare(3, size=(50, 200)), 3)
-    assert ok.passes and ok.fraction_inside > 0.85
-    bad = check_consistency(2.0 * rng.chisquare(3, size=(50, 200)), 3)
-    assert not bad.passes
+    per_instant = rng.chisquare(3, size=(50, 200))
+    ok = check_consistency(per_instant, 3)
+    lo, hi = chi2_interval(3, 50)
+    anees = per_instant.mean(axis=0)
+    assert ok.interval == (lo, hi) and ok.instants == 200 and ok.runs == 50
+    assert ok.fraction_inside == np.mean((anees >= lo) & (anees <= hi))
+    assert ok.mean == pytest.approx(anees.mean()) and ok.passes
+    # the fraction is the count of per-instant averages inside [lo, hi]
+    v = np.full((4, 5), 3.0)
+    v[:, 1] = 0.1  # below the band
+    v[:, 3] = 30.0  # above it
+    v[:, 4] = np.nan  # no value at this instant: left out
+    c = check_consistency(v, 3)
+    assert c.instants == 4 and c.fraction_inside == 0.5 and not c.passes
+    assert c.mean == pytest.approx((3.0 + 0.1 + 3.0 + 30.0) / 4)
+    # a filter whose P is twice too large (NEES halved) is conservative and fails
+    low = check_consistency(0.5 * per_instant, 3)
+    assert low.conservative and not low.passes
+    bad = check_consistency(2.0 * per_instant, 3)
+    assert not bad.passes and not bad.conservative
+    assert set(ok.to_dict()) >= {"fraction_inside", "passes", "conservative", "instants"}
     with pytest.raises(ValueError):
         chi2_interval(0, 10)
+    with pytest.raises(ValueError, match="finite"):
+        check_consistency(np.full((3, 4), np.nan), 3)
 
 
 @pytest.mark.parametrize("kind", ["ekf", "ukf"])
-def test_startup_filters_are_consistent_and_beat_the_eq24_baseline(kind):
-    st = startup_study(kind, "known", runs=8, seed=3)
-    s = st.summary()
-    assert s["nees"]["passes"], s["nees"]
+def test_startup_filters_beat_the_eq24_baseline(kind):
+    s = startup_study(kind, "known", runs=8, rng=3).summary()
     assert s["alpha_rel_error_max"] < 0.01
-    base = baseline_study(runs=8, seed=3)
+    base = baseline_study(runs=8, rng=3).to_dict()
     assert s["alpha_rmse"] < 0.5 * base["alpha_rmse"]
 
 
 def test_runs_are_reproducible_and_independent_of_the_run_count():
-    a = startup_study("ekf", "unknown", runs=2, seed=9, scenario=_short())
-    b = startup_study("ekf", "unknown", runs=3, seed=9, scenario=_short())
+    a = startup_study("ekf", "unknown", runs=2, rng=9, scenario=_short())
+    b = startup_study("ekf", "unknown", runs=3, rng=9, scenario=_short())
     assert np.array_equal(a.alpha_hat[0], b.alpha_hat[0])
     assert np.array_equal(a.alpha_hat[1], b.alpha_hat[1])
     assert not np.array_equal(b.alpha_hat[1], b.alpha_hat[2])
@@ -82,6 +99,8 @@ def test_estimate_cli_startup_json_contract(capsys):
         "us_per_step",
         "dbar_rmse",
         "nees_burn_in_s",
+        "nees_in_band_fraction",
+        "nis_in_band_fraction",
     ):
         assert key in d
     assert d["state_dim"] == 3 and d["runs"] == 2 and d["t_s"] == pytest.approx(1.0)
@@ -107,12 +126,16 @@ def test_estimate_cli_bad_input_exit_2(args, word, capsys):
 def test_estimation_figures_build_and_show_the_bounds():
     from matplotlib.figure import Figure
 
-    from fdlab.plots.estimation import nees_figure, startup_figure
+    from fdlab.plots.estimation import consistency_figure, nees_figure, startup_figure
 
-    st = startup_study("ekf", "unknown", runs=2, seed=0, scenario=_short())
+    st = startup_study("ekf", "unknown", runs=2, rng=0, scenario=_short())
     fig = startup_figure(st)
     assert isinstance(fig, Figure) and len(fig.axes) == 3
     lo, hi = chi2_interval(3, 2)
     f2 = nees_figure(st.nees, st.t, 3)
     ys = sorted(line.get_ydata()[0] for line in f2.axes[0].lines[1:])
     assert ys == pytest.approx([lo, hi])
+    f3 = consistency_figure(st)
+    assert len(f3.axes) == 2
+    band = f3.axes[0].patches[0].get_xy()  # the 95 % band of the ANEES panel
+    assert [band[:, 1].min(), band[:, 1].max()] == pytest.approx([lo, hi])

@@ -20,14 +20,14 @@ def _states(n=8):
 
 def test_rhs_and_jacobian_equal_the_model_inside_the_physical_range():
     for x in _states():
-        assert np.allclose(discrete.rhs(x, 20.0, PAPER), model.rhs(x, 20.0, PAPER), rtol=1e-13)
-        assert np.allclose(discrete.jacobian(x, PAPER), model.jacobian(x, PAPER), rtol=1e-13)
+        assert np.allclose(discrete.rhs(x, 20.0), model.rhs(x, 20.0, PAPER), rtol=1e-13)
+        assert np.allclose(discrete.jacobian(x), model.jacobian(x, PAPER), rtol=1e-13)
 
 
 def test_unknown_formulation_is_the_model_at_frozen_alpha():
     for x in _states():
         alpha = PAPER.alpha(x[2])
-        f = discrete.rhs([x[0], x[1], alpha], 20.0, PAPER, "unknown")
+        f = discrete.rhs([x[0], x[1], alpha], 20.0, "unknown")
         assert np.allclose(f[:2], model.rhs(x, 20.0, PAPER)[:2], rtol=1e-13) and f[2] == 0.0
 
 
@@ -37,24 +37,24 @@ def test_transition_jacobian_matches_finite_differences(formulation, dt):
     for x in _states(4):
         if formulation == "unknown":
             x = np.array([x[0], x[1], PAPER.alpha(x[2])])
-        xn, F = discrete.transition_jacobian(x, 20.0, dt, PAPER, formulation)
+        xn, F = discrete.transition_jacobian(x, 20.0, dt, formulation)
         fd = np.zeros((3, 3))
         for j in range(3):
             h = 1e-6 * max(1.0, abs(x[j]))
             e = np.zeros(3)
             e[j] = h
             fd[:, j] = (
-                discrete.transition(x + e, 20.0, dt, PAPER, formulation)
-                - discrete.transition(x - e, 20.0, dt, PAPER, formulation)
+                discrete.transition(x + e, 20.0, dt, formulation)
+                - discrete.transition(x - e, 20.0, dt, formulation)
             ) / (2 * h)
         assert np.allclose(F, fd, rtol=1e-6, atol=1e-8)
-        assert np.allclose(xn, discrete.transition(x, 20.0, dt, PAPER, formulation))
+        assert np.allclose(xn, discrete.transition(x, 20.0, dt, formulation))
 
 
 def test_transition_is_vectorised_row_by_row():
     xs = _states(5)
-    many = discrete.transition(xs, 20.0, 1e-3, PAPER)
-    one = np.array([discrete.transition(x, 20.0, 1e-3, PAPER) for x in xs])
+    many = discrete.transition(xs, 20.0, 1e-3)
+    one = np.array([discrete.transition(x, 20.0, 1e-3) for x in xs])
     assert np.allclose(many, one, rtol=1e-14)
 
 
@@ -69,7 +69,7 @@ def test_one_ms_transition_agrees_with_the_adaptive_simulator():
     y = x
     out = []
     for _ in t:
-        y = discrete.transition(y, 20.0, 1e-3, PAPER)
+        y = discrete.transition(y, 20.0, 1e-3)
         out.append(y)
     err = np.abs(np.array(out) - ref).max(axis=0)
     assert err[0] < 0.05 and err[1] < 1e-3 and err[2] < 1e-3  # ≪ σ = 0.5, 0.05 rad/s
@@ -77,7 +77,7 @@ def test_one_ms_transition_agrees_with_the_adaptive_simulator():
 
 def test_steady_state_is_a_fixed_point_of_the_transition():
     w1, w2 = model.steady_state(20.0, 7.0, PAPER)
-    x = discrete.transition([w1, w2, 7.0], 20.0, 1e-3, PAPER, "unknown")
+    x = discrete.transition([w1, w2, 7.0], 20.0, 1e-3, "unknown")
     assert np.allclose(x, [w1, w2, 7.0], rtol=1e-12)
 
 
@@ -85,14 +85,14 @@ def test_long_propagation_matches_the_simulator_and_its_jacobian_fd():
     w1, w2 = model.steady_state(20.0, 7.0, PAPER)
     x0 = np.array([w1 + 1.0, w2 - 0.1, 300.0])
     res = simulate(inputs.step(20.0), PAPER, t_end=500.0, initial_state=x0, rtol=1e-10)
-    x1, F = discrete.propagate(x0, 20.0, 500.0, PAPER, with_jacobian=True, rtol=1e-10)
+    x1, F = discrete.propagate(x0, 20.0, 500.0, with_jacobian=True, rtol=1e-10)
     assert np.allclose(x1, res.states[-1], rtol=1e-6)
     for j, h in ((1, 1e-3), (2, 1e-2)):
         e = np.zeros(3)
         e[j] = h
         fd = (
-            discrete.propagate(x0 + e, 20.0, 500.0, PAPER, rtol=1e-11)[0]
-            - discrete.propagate(x0 - e, 20.0, 500.0, PAPER, rtol=1e-11)[0]
+            discrete.propagate(x0 + e, 20.0, 500.0, rtol=1e-11)[0]
+            - discrete.propagate(x0 - e, 20.0, 500.0, rtol=1e-11)[0]
         ) / (2 * h)
         assert np.allclose(F[:, j], fd, rtol=1e-4, atol=1e-6)
 
@@ -109,13 +109,13 @@ def test_long_propagation_matches_the_simulator_and_its_jacobian_fd():
 )
 def test_bad_initial_covariance_is_a_clear_error(P0, word):
     with pytest.raises(ValueError, match=word):
-        DriveEstimator(PAPER, FilterConfig("ukf"), np.zeros(3), P0)
+        DriveEstimator(FilterConfig("ukf"), np.zeros(3), P0)
 
 
 def test_bad_shapes_and_options_are_clear_errors():
     with pytest.raises(ValueError, match="x0"):
-        DriveEstimator(PAPER, FilterConfig("ekf"), np.zeros(4), np.eye(3))
-    est = DriveEstimator(PAPER, FilterConfig("ekf"))
+        DriveEstimator(FilterConfig("ekf"), np.zeros(4), np.eye(3))
+    est = DriveEstimator(FilterConfig("ekf"))
     est.predict(20.0)
     with pytest.raises(ValueError, match="shape"):
         est.update(np.zeros(3))
@@ -124,9 +124,9 @@ def test_bad_shapes_and_options_are_clear_errors():
     with pytest.raises(ValueError, match="formulation"):
         FilterConfig("ekf", "partly")
     with pytest.raises(ValueError, match="dt"):
-        discrete.transition(np.zeros(3), 20.0, 0.0, PAPER)
+        discrete.transition(np.zeros(3), 20.0, 0.0)
     with pytest.raises(ValueError, match="R"):
-        DriveEstimator(PAPER, R=np.eye(3))
+        DriveEstimator(R=np.eye(3))
 
 
 def test_random_walk_variance_grows_with_time_not_with_the_number_of_steps():
@@ -135,10 +135,10 @@ def test_random_walk_variance_grows_with_time_not_with_the_number_of_steps():
     w1, w2 = model.steady_state(20.0, 7.0, PAPER)
     x0, P0 = np.array([w1, w2, 7.0]), np.diag([1e-4, 1e-4, 0.01])
     cfg = FilterConfig("ekf", "unknown", q_third=1e-3, drift_time=0.0)
-    fine = DriveEstimator(PAPER, cfg, x0, P0)
+    fine = DriveEstimator(cfg, x0, P0)
     for _ in range(1000):
         fine.predict(20.0, 1e-3)
-    coarse = DriveEstimator(PAPER, cfg, x0, P0)
+    coarse = DriveEstimator(cfg, x0, P0)
     coarse.predict(20.0, 1.0)
     assert fine.P[2, 2] == pytest.approx(0.01 + 1e-3 * 1.0, rel=1e-9)
     assert coarse.P[2, 2] == pytest.approx(fine.P[2, 2], rel=1e-9)
@@ -147,7 +147,7 @@ def test_random_walk_variance_grows_with_time_not_with_the_number_of_steps():
 @pytest.mark.parametrize("kind", ["ekf", "ukf"])
 @pytest.mark.parametrize("formulation", ["known", "unknown"])
 def test_startup_floor_alpha_within_one_percent_after_one_second(kind, formulation):
-    truth = startup_truth(STARTUP, PAPER, np.random.default_rng(7), 2)
+    truth = startup_truth(STARTUP, 2, rng=7)
     for i in range(2):
         r = run_startup(
             FilterConfig(kind, formulation),
@@ -163,8 +163,8 @@ def test_startup_floor_alpha_within_one_percent_after_one_second(kind, formulati
 
 def _steady_run(kind, n, z_fn, gate=0.9999):
     w1, w2 = model.steady_state(20.0, 5.0, PAPER)
-    x0, P0 = make_prior(PAPER, "unknown", 0.5, 0.05, omega=(w1, w2), sigma_omega=(0.5, 0.05))
-    est = DriveEstimator(PAPER, FilterConfig(kind, "unknown", gate_probability=gate), x0, P0)
+    x0, P0 = make_prior(0.5, 0.05, formulation="unknown", omega=(w1, w2), sigma_omega=(0.5, 0.05))
+    est = DriveEstimator(FilterConfig(kind, "unknown", gate_probability=gate), x0, P0)
     rng = np.random.default_rng(11)
     for k in range(n):
         est.predict(20.0)
@@ -203,10 +203,10 @@ def test_eq24_direct_estimator_recovers_a_frozen_alpha_from_clean_data():
     t = sample_times(0.0, 0.5)
     res = simulate(inputs.step(20.0), p, t_end=0.5, t_eval=t, rtol=1e-10, atol=1e-10)
     x = res.states[np.searchsorted(res.t, t)]
-    _, a = direct_alpha(t, x[:, :2], np.full(t.size, 20.0), p, t0=0.0, omega0=(0.0, 0.0))
+    _, a = direct_alpha(t, x[:, :2], np.full(t.size, 20.0), t0=0.0, omega0=(0.0, 0.0), params=p)
     assert a[-1] == pytest.approx(6.0, rel=2e-3)
     z = corrupt(x[:, :2], DEFAULT_SENSORS, np.random.default_rng(0))
-    tw, aw = direct_alpha(t, z, np.full(t.size, 20.0), p, window=0.1, t0=0.0)
+    tw, aw = direct_alpha(t, z, np.full(t.size, 20.0), window=0.1, t0=0.0, params=p)
     assert tw.size == 5 and np.all(np.abs(aw / 6.0 - 1.0) < 0.2)
 
 

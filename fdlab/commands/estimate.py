@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
 from .._choices import ESTIMATION_SCENARIOS, FILTERS, FORMULATIONS
 from ._common import bounded_int, emit_json
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .._choices import Formulation
+    from ..estimation.life import LifeStudy
+    from ..estimation.startup import StartupReport
 
 HELP = "estimate α and D̄ with a filterpy EKF or UKF (start-up, whole life, or a drive log)"
 
@@ -59,14 +65,14 @@ def run(args: argparse.Namespace) -> int:
     kind, scenario = args.filter, args.scenario
     if args.data is not None:
         return _data(args, kind)
-    form = args.formulation or ("unknown" if scenario == "startup" else "known")
+    form: Formulation = args.formulation or ("unknown" if scenario == "startup" else "known")
     seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
     progress = not args.quiet and sys.stderr.isatty()
     if scenario == "startup":
         from ..estimation.startup import estimate_startup
 
         runs = bounded_int(args.runs or "50", "--runs", 1, 10000)
-        result = estimate_startup(kind, form, runs, rng=seed)
+        result: StartupReport | LifeStudy = estimate_startup(kind, form, runs, rng=seed)
     else:
         from ..estimation.life import life_study
 

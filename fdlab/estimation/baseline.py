@@ -65,29 +65,29 @@ def direct_alpha(
         α̂ of each window [N·s/m] (NaN if the window carries no slip).
     """
     p = params
-    t = np.asarray(t, dtype=float)
-    z = np.asarray(z, dtype=float)
-    cur = np.asarray(current, dtype=float)
-    if z.shape != (t.size, 2) or cur.shape != t.shape:
-        raise ValueError(f"t, z, current shapes disagree: {t.shape}, {z.shape}, {cur.shape}")
+    tk: Array = np.asarray(t, dtype=float)
+    zk: Array = np.asarray(z, dtype=float)
+    cur: Array = np.asarray(current, dtype=float)
+    if zk.shape != (tk.size, 2) or cur.shape != tk.shape:
+        raise ValueError(f"t, z, current shapes disagree: {tk.shape}, {zk.shape}, {cur.shape}")
     if t0 is not None:
         w0 = (0.0, 0.0) if omega0 is None else omega0
-        t = np.r_[t0, t]
-        z = np.vstack([np.asarray(w0, dtype=float), z])
+        tk = np.r_[t0, tk]
+        zk = np.vstack([np.asarray(w0, dtype=float), zk])
         cur = np.r_[cur[0], cur]
-    dv = p.r1 * z[:, 0] - p.r2 * z[:, 1]
-    g = (p.r1 / p.J1) * (p.Km * cur - p.B1 * z[:, 0]) + (p.r2 / p.J2) * p.B2 * z[:, 1]
+    dv = p.r1 * zk[:, 0] - p.r2 * zk[:, 1]
+    g = (p.r1 / p.J1) * (p.Km * cur - p.B1 * zk[:, 0]) + (p.r2 / p.J2) * p.B2 * zk[:, 1]
     k = p.r1**2 / p.J1 + p.r2**2 / p.J2
     if window is None:
-        edges = np.array([0, t.size - 1])
+        edges = np.array([0, tk.size - 1])
     else:
-        n_win = max(1, int(round(window / np.median(np.diff(t)))))
-        edges = np.arange(0, t.size, n_win)
-        if edges[-1] != t.size - 1:
-            edges = np.r_[edges, t.size - 1]
+        n_win = max(1, int(round(window / np.median(np.diff(tk)))))
+        edges = np.arange(0, tk.size, n_win)
+        if edges[-1] != tk.size - 1:
+            edges = np.r_[edges, tk.size - 1]
     t_end, alpha = [], []
     for a, b in zip(edges[:-1], edges[1:], strict=True):
-        ts, dvs, gs = t[a : b + 1], dv[a : b + 1], g[a : b + 1]
+        ts, dvs, gs = tk[a : b + 1], dv[a : b + 1], g[a : b + 1]
         h = np.diff(ts)
         # the current is held on [t_k, t_{k+1}): left-point rule for g's current term,
         # trapezoid for the speed terms

@@ -146,7 +146,7 @@ class Consistency:
         return self.mean < self.dof
 
     def to_dict(self) -> dict[str, object]:
-        """The test as plain values (``passes`` and ``conservative`` included)."""
+        """Return the test as plain values (``passes`` and ``conservative`` included)."""
         return {
             "mean": self.mean,
             "interval": list(self.interval),

@@ -70,6 +70,10 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+
+DRIFT_SCALE = 0.01
+"""Default ``FilterConfig.drift_scale`` of the unknown law [N·s/m]."""
+
 _H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 
 
@@ -91,20 +95,23 @@ class FilterConfig:
         Spectral density of the third state's random walk: D [1/s] (known law) or α
         [(N·s/m)²/s] (unknown law). ``None``: 1e-6 for D (the law is exact, a little noise
         keeps P regular), 1e-4 for α (the floor of the random walk; the wear-driven part
-        is ``drift_time``'s).
+        is ``drift_scale``'s).
     gate_probability : float or None
         NIS gate: reject a measurement whose NIS exceeds ``chi2.ppf(gate_probability, 2)``;
         ``None`` disables gating. Default 0.9999 (threshold 18.4).
     merwe : (alpha, beta, kappa)
         :class:`~filterpy.kalman.MerweScaledSigmaPoints` parameters (UKF only).
-    drift_time : float or None
-        Unknown law only: let the α random walk's density follow the estimated wear,
-        ``q_α = q_third + drift_time·(m·c·P̂c)²`` with ``P̂c = α̂·Δv̂²`` (eqs. 9, 14, 15 with
-        the nominal m): α moves only while the contact dissipates power, fast in a sharp
-        stage and hardly at all in the smooth stage. ``drift_time`` [s] is the memory over
-        which the drift must be absorbed; 0 disables it (a plain random walk). ``None``:
-        0.2 s for the unknown law (it absorbs the ≈ 2 % drop of α in the first second of a
-        half-worn start-up; judged on fresh seeds and a second scenario in the tests).
+    drift_scale : float or None
+        Unknown law only: let the α random walk's density follow the estimated wear rate,
+        ``q_α = q_third + drift_scale·|α̇̂|`` with ``|α̇̂| = m·c·α̂·Δv̂²`` (eqs. 9, 14, 15
+        with the nominal m; Δv̂ = r1·ω̂1 − r2·ω̂2) [N·s/m]: α moves only while the contact
+        dissipates power, fast in a sharp stage and hardly at all in the smooth stage.
+        Linear in the rate, because the α information per second grows with Δv² as the
+        rate does: a density ∝ rate² makes the filter conservative at the start of a
+        start-up and overconfident at its end. 0 disables it (a plain random walk).
+        ``None``: 0.01 N·s/m for the unknown law (chosen on the start-up's seed 0 from
+        0.003, 0.01 and 0.02; judged on a fresh seed and on :data:`STARTUP_WORN` in the
+        tests), 0 for the known law.
     plain : bool
         Use filterpy's stock ``predict``/``update`` with the numpy
         :func:`fdlab.estimation.transition` per sigma point (the unoptimised reference
@@ -118,7 +125,7 @@ class FilterConfig:
     q_third: float | None = None
     gate_probability: float | None = 0.9999
     merwe: tuple[float, float, float] = (0.1, 2.0, 0.0)
-    drift_time: float | None = None
+    drift_scale: float | None = None
     plain: bool = False
 
     def __post_init__(self) -> None:
@@ -131,10 +138,10 @@ class FilterConfig:
                 raise ValueError(f"{name} must be finite and in [0, inf), got {v!r}")
         if self.q_third is not None and not (math.isfinite(self.q_third) and self.q_third >= 0):
             raise ValueError(f"q_third must be finite and in [0, inf), got {self.q_third!r}")
-        if self.drift_time is not None and not (
-            math.isfinite(self.drift_time) and self.drift_time >= 0
+        if self.drift_scale is not None and not (
+            math.isfinite(self.drift_scale) and self.drift_scale >= 0
         ):
-            raise ValueError(f"drift_time must be finite and >= 0 s, got {self.drift_time!r}")
+            raise ValueError(f"drift_scale must be finite and >= 0 N·s/m, got {self.drift_scale!r}")
         g = self.gate_probability
         if g is not None and not (0.0 < g < 1.0):
             raise ValueError(f"gate_probability must be in (0, 1) or None, got {g!r}")
@@ -147,11 +154,11 @@ class FilterConfig:
         return 1e-6 if self.formulation == "known" else 1e-4
 
     @property
-    def drift_time_value(self) -> float:
-        """The drift time in use [s] (``drift_time`` or its default)."""
-        if self.drift_time is not None:
-            return float(self.drift_time)
-        return 0.2 if self.formulation == "unknown" else 0.0
+    def drift_scale_value(self) -> float:
+        """The drift scale in use [N·s/m] (``drift_scale`` or its default)."""
+        if self.drift_scale is not None:
+            return float(self.drift_scale)
+        return DRIFT_SCALE if self.formulation == "unknown" else 0.0
 
     def Q(self, dt: float) -> Array:
         """Process-noise covariance over ``dt`` [s]: ``diag(q)·dt`` (std ∝ √dt).
@@ -164,17 +171,16 @@ class FilterConfig:
         Returns
         -------
         ndarray, shape (3, 3)
-            The covariance, before the state-dependent drift of ``drift_time``.
+            The covariance, before the state-dependent drift of ``drift_scale``.
         """
         return np.diag([self.q_motor, self.q_wheel, self.q_third_value]) * dt
 
     def to_dict(self) -> dict[str, object]:
-        """The configuration, defaults resolved, for JSON."""
+        """Return the configuration, defaults resolved, for JSON."""
         d = asdict(self)
         d["merwe"] = list(self.merwe)
         d["q_third"] = self.q_third_value
-        d["drift_time_s"] = self.drift_time_value
-        del d["drift_time"]
+        d["drift_scale"] = self.drift_scale_value
         return d
 
 
@@ -211,7 +217,7 @@ class Estimate:
     gated: bool = False
 
     def to_dict(self) -> dict[str, object]:
-        """The estimate with lists for the arrays (``t_s`` in seconds)."""
+        """Return the estimate with lists for the arrays (``t_s`` in seconds)."""
         return {
             "t_s": self.t,
             "x": self.x.tolist(),
@@ -354,13 +360,13 @@ class _Adapter(Protocol):
 
     filter: Any
 
-    def state(self) -> tuple[Array, Array]: ...  # noqa: D102
+    def state(self) -> tuple[Array, Array]: ...
 
-    def predict(self, current: float, dt: float, Q: Array) -> None: ...  # noqa: D102
+    def predict(self, current: float, dt: float, Q: Array) -> None: ...
 
-    def update(self, z: Array, R: Array) -> float: ...  # noqa: D102
+    def update(self, z: Array, R: Array) -> float: ...
 
-    def undo(self) -> None: ...  # noqa: D102
+    def undo(self) -> None: ...
 
 
 class _Transition:
@@ -402,12 +408,15 @@ def _symmetrise(P: Array) -> None:
 class _DriveEKF(ExtendedKalmanFilter):
     """filterpy EKF whose ``predict_x`` hook is the RK4 transition and its exact Jacobian."""
 
+    x: Array
+    F: Array
+
     def __init__(self, transition: _Transition) -> None:
         super().__init__(dim_x=3, dim_z=2)
         self._transition = transition
 
-    def predict_x(self, u: tuple[float, float] = (0.0, 0.0)) -> None:  # type: ignore[override]
-        """filterpy's hook: ``x ← F(x, I)`` over ``dt``, with ``F = ∂F/∂x``; ``u = (I, dt)``."""
+    def predict_x(self, u: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Filterpy's hook: ``x ← F(x, I)`` over ``dt``, with ``F = ∂F/∂x``; ``u = (I, dt)``."""
         current, dt = u
         x, self.F = self._transition.one(self.x[:, 0], current, dt)
         self.x = x.reshape(3, 1)
@@ -473,7 +482,7 @@ def _cholesky_upper(A: Array) -> Array:
                 d2 = a22 - l20 * l20 - l21 * l21
                 if d2 > 0.0:
                     return np.array(((l00, l10, l20), (0.0, l11, l21), (0.0, 0.0, math.sqrt(d2))))
-    return np.linalg.cholesky(A).T
+    return np.asarray(np.linalg.cholesky(A).T, dtype=float)
 
 
 class _SigmaPoints(MerweScaledSigmaPoints):
@@ -500,7 +509,7 @@ def _unscented_transform(
     mean_fn: Any = None,  # noqa: ARG001 - filterpy's UT signature
     residual_fn: Any = None,  # noqa: ARG001 - filterpy's UT signature
 ) -> tuple[Array, Array]:
-    """filterpy's ``UT`` hook: mean ``Σ Wm·χ`` and covariance ``Σ Wc·(χ − x)(χ − x)ᵀ + noise``."""
+    """Filterpy's ``UT`` hook: mean ``Σ Wm·χ`` and covariance ``Σ Wc·(χ − x)(χ − x)ᵀ + noise``."""
     x = Wm @ sigmas
     y = sigmas - x
     P = (y.T * Wc) @ y
@@ -510,7 +519,7 @@ def _unscented_transform(
 
 
 def _inverse_2x2(S: Array) -> Array:
-    """filterpy's ``inv`` hook for the 2×2 innovation covariance (closed form)."""
+    """Filterpy's ``inv`` hook for the 2×2 innovation covariance (closed form)."""
     (a, b), (c, d) = S.tolist()
     det = a * d - b * c
     return np.array(((d / det, -b / det), (-c / det, a / det)))
@@ -519,13 +528,13 @@ def _inverse_2x2(S: Array) -> Array:
 class _DriveUKF(UnscentedKalmanFilter):
     """filterpy UKF with all sigma points propagated in one call (filterpy's hooks)."""
 
-    def compute_process_sigmas(self, dt, fx=None, **fx_args):  # type: ignore[no-untyped-def] # noqa: ANN001
-        """filterpy's hook: propagate every sigma point with one call of ``fx``."""
+    def compute_process_sigmas(self, dt: float, fx: Any = None, **fx_args: Any) -> None:
+        """Filterpy's hook: propagate every sigma point with one call of ``fx``."""
         sigmas = self.points_fn.sigma_points(self.x, self.P)
         self.sigmas_f = (fx or self.fx)(sigmas, dt, **fx_args)
 
     def cross_variance(self, x: Array, z: Array, sigmas_f: Array, sigmas_h: Array) -> Array:
-        """filterpy's hook: ``Σ Wc·(χ − x)(γ − z)ᵀ`` as one matrix product."""
+        """Filterpy's hook: ``Σ Wc·(χ − x)(γ − z)ᵀ`` as one matrix product."""
         return ((sigmas_f - x).T * self.Wc) @ (sigmas_h - z)
 
 
@@ -648,8 +657,8 @@ class DriveEstimator:
         self.last_gated = False
         self._q = (config.q_motor, config.q_wheel, config.q_third_value)
         self._q_diag = np.diag(self._q)
-        # the drift of α (unknown law): q_α += drift_time·(m·c·α̂·Δv̂²)² (eqs. 9, 14, 15)
-        drift = config.drift_time_value if form == "unknown" else 0.0
+        # the drift of α (unknown law): q_α += drift_scale·m·c·α̂·Δv̂² (eqs. 9, 14, 15)
+        drift = config.drift_scale_value if form == "unknown" else 0.0
         wear = params.wear
         slope = wear.m if isinstance(wear, LinearWear) else -float(wear.dalpha_dD(0.0))
         self._drift = (drift, slope * params.c, params.r1, params.r2)
@@ -677,7 +686,7 @@ class DriveEstimator:
         return np.array(self._adapter.state()[1], dtype=float)
 
     def estimate(self) -> Estimate:
-        """The current estimate with α̂, D̄̂ and their standard deviations.
+        """Return the current estimate with α̂, D̄̂ and their standard deviations.
 
         Returns
         -------
@@ -694,7 +703,9 @@ class DriveEstimator:
         )
 
     # --- filtering ----------------------------------------------------------------
-    def predict(self, current: float, dt: float | None = None, q_third: float | None = None) -> None:
+    def predict(
+        self, current: float, dt: float | None = None, q_third: float | None = None
+    ) -> None:
         """Propagate over ``dt`` [s] (default one sample) with the current held [A].
 
         Long intervals (> 20 ms) use the implicit integrator of
@@ -719,7 +730,7 @@ class DriveEstimator:
             w1, w2, a = self._adapter.state()[0].tolist()
             dv = r1 * w1 - r2 * w2
             rate = mc * max(a, 0.0) * dv * dv
-            q3 += drift * rate * rate
+            q3 += drift * rate
         Q = self._q_diag * dt
         Q[2, 2] = q3 * dt
         self._adapter.predict(float(current), dt, Q)

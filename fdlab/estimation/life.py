@@ -96,7 +96,7 @@ class LifeScenario:
     sensors: EncoderSpec = DEFAULT_SENSORS
 
     def design(self) -> dict[str, object]:
-        """The sampling design as plain values."""
+        """Return the sampling design as plain values."""
         return {
             "window_on_s": [self.window_on_min, self.window_on_max],
             "window_on_rule": "3 tau2(alpha_hat), clipped",
@@ -308,7 +308,7 @@ class LifeStudy:
         return [tr.nis[(tr.kind != NONE) & self._after_first_start(tr)] for tr in self.tracks]
 
     def to_dict(self) -> dict[str, object]:
-        """What ``fdlab estimate --scenario life --json`` prints.
+        """Return what ``fdlab estimate --scenario life --json`` prints.
 
         The errors of α are at the end of the last start-up window of the first run
         (``alpha_at_h``). The band fractions are per run (one run: the one-instant 95 %

@@ -93,7 +93,7 @@ def check_formulation(formulation: str) -> Formulation:
     """
     if formulation not in FORMULATIONS:
         raise ValueError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
-    return formulation  # type: ignore[return-value]
+    return formulation
 
 
 def _alpha_and_slope(third: Array, params: DriveParams, formulation: str) -> tuple[Array, Array]:
@@ -453,7 +453,11 @@ class SampleStep:
         a = self._wb - self._wm * x3 if self.known else x3
         dv = r1 * w1 - r2 * w2
         adv = a * dv
-        return ki * cur - p1 * adv - b1 * w1, p2 * adv - b2 * w2, c * adv * dv if self.known else 0.0
+        return (
+            ki * cur - p1 * adv - b1 * w1,
+            p2 * adv - b2 * w2,
+            c * adv * dv if self.known else 0.0,
+        )
 
     def _jac(self, w1: float, w2: float, x3: float) -> Matrix3:
         """``∂f/∂x`` of :meth:`_rate` (the entries of :func:`fdlab.model.jacobian_at_alpha`)."""

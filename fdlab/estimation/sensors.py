@@ -71,7 +71,7 @@ class EncoderSpec:
             object.__setattr__(self, name, _nonneg(name, getattr(self, name)))
 
     def to_dict(self) -> dict[str, float]:
-        """The specification as plain values (``rate_Hz`` [Hz], the sigmas [rad/s], [A])."""
+        """Return the specification as plain values (``rate_Hz`` [Hz], the sigmas [rad/s], [A])."""
         return {
             "rate_Hz": self.rate,
             "sigma_motor": self.sigma_motor,

@@ -96,7 +96,7 @@ class StartupScenario:
     truth_substeps: int = 20
 
     def to_dict(self) -> dict[str, object]:
-        """The scenario as plain values (``duration_s`` in seconds)."""
+        """Return the scenario as plain values (``duration_s`` in seconds)."""
         d = asdict(self)
         d["duration_s"] = d.pop("duration")
         d["current_A"] = d.pop("current")
@@ -113,7 +113,7 @@ STARTUP_WORN = StartupScenario(dbar_true=0.8, current=12.0)
 def _truth(
     scenario: StartupScenario, gens: list[np.random.Generator], params: DriveParams
 ) -> tuple[Array, Array, Array]:
-    """The truth of one run per generator (run i's disturbances from ``gens[i]`` only)."""
+    """Simulate the truth of one run per generator (run i's disturbances from ``gens[i]`` only)."""
     sc = scenario
     runs = len(gens)
     ts = sample_times(0.0, sc.duration, sc.sensors)
@@ -158,7 +158,7 @@ def startup_truth(
     rng: Seed = None,
     params: DriveParams = PAPER,
 ) -> tuple[Array, Array, Array]:
-    """True start-ups: sample times (n,), states (runs, n, 3) ``(ω1, ω2, D)``, current (n,).
+    """Simulate true start-ups: times (n,), states (runs, n, 3) ``(ω1, ω2, D)``, current (n,).
 
     With the scenario's torque disturbances, the truth is integrated by RK4 on
     :func:`fdlab.model.rhs` (eqs. 4, 5, 14) with ``truth_substeps`` sub-steps per sample
@@ -378,7 +378,7 @@ def _run_generators(
 
 
 def _replay(rng: Seed) -> np.random.SeedSequence:
-    """A seed that several studies can each replay (spawning mutates a SeedSequence)."""
+    """Return a seed that several studies can each replay (spawning mutates a SeedSequence)."""
     if isinstance(rng, np.random.Generator):
         raise ValueError(
             "rng must be a seed (int, SeedSequence or None) here: the studies replay the same runs"
@@ -387,7 +387,7 @@ def _replay(rng: Seed) -> np.random.SeedSequence:
 
 
 def _fresh(ss: np.random.SeedSequence) -> np.random.SeedSequence:
-    """An unspawned copy of ``ss`` (same entropy, same spawn key)."""
+    """Return an unspawned copy of ``ss`` (same entropy, same spawn key)."""
     return np.random.SeedSequence(ss.entropy, spawn_key=ss.spawn_key, pool_size=ss.pool_size)
 
 
@@ -511,7 +511,7 @@ def baseline_study(
     window: float | None = None,
     params: DriveParams = PAPER,
 ) -> BaselineStudy:
-    """The eq. 24 least squares on the same runs (same ``rng``) as :func:`startup_study`.
+    """Run the eq. 24 least squares on the runs (same ``rng``) of :func:`startup_study`.
 
     Parameters
     ----------
@@ -622,7 +622,7 @@ def comparison_table(
 
 
 def format_table(rows: list[dict[str, object]]) -> str:
-    """A plain-text table of :func:`comparison_table` rows.
+    """Format :func:`comparison_table` rows as a plain-text table.
 
     Parameters
     ----------
@@ -668,7 +668,7 @@ class StartupReport:
     params: DriveParams = PAPER
 
     def to_dict(self) -> dict[str, object]:
-        """The scenario, :meth:`StartupStudy.summary` at the end of the record, the baseline."""
+        """Return the scenario, :meth:`StartupStudy.summary` at the record's end, the baseline."""
         sc, st = self.study.scenario, self.study
         b = self.baseline.to_dict()
         return {
@@ -696,7 +696,7 @@ def estimate_startup(
     scenario: StartupScenario = STARTUP,
     params: DriveParams = PAPER,
 ) -> StartupReport:
-    """The start-up study of one filter beside the eq. 24 baseline on the same runs.
+    """Run the start-up study of one filter beside the eq. 24 baseline on the same runs.
 
     Parameters
     ----------
@@ -719,8 +719,6 @@ def estimate_startup(
         Study and baseline; ``to_dict()`` is the command's JSON.
     """
     ss = _replay(rng)
-    study = startup_study(
-        kind, formulation, runs, rng=_fresh(ss), scenario=scenario, params=params
-    )
+    study = startup_study(kind, formulation, runs, rng=_fresh(ss), scenario=scenario, params=params)
     base = baseline_study(runs, rng=_fresh(ss), scenario=scenario, params=params)
     return StartupReport(study, base, params)

@@ -12,11 +12,10 @@ friction drive system", ESREL 2016.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from .._choices import Formulation
 from ..params import DriveParams
@@ -126,9 +125,7 @@ class TrackResult:
         }
 
 
-def truth_in_formulation(
-    states: Array, formulation: Formulation, *, params: DriveParams
-) -> Array:
+def truth_in_formulation(states: Array, formulation: Formulation, *, params: DriveParams) -> Array:
     """Map true states ``(ω1, ω2, D)`` to the filter's state (third entry α for "unknown").
 
     Parameters
@@ -153,7 +150,7 @@ def truth_in_formulation(
 
 def assemble_track(
     est: DriveEstimator,
-    record: tuple[Sequence[float], Sequence[Array], Sequence[Array], Sequence[int], Sequence[float]],
+    record: tuple[ArrayLike, ArrayLike, ArrayLike, ArrayLike, ArrayLike],
     truth: Array,
     *,
     true_params: DriveParams,

@@ -188,7 +188,7 @@ def life_tracking_figure(track: TrackResult) -> Figure:
 
 
 def estimation_figure(result: StartupReport | LifeStudy) -> Figure:
-    """The figure of ``fdlab estimate --plot``: start-up (first 0.3 s) or the first life.
+    """Draw the figure of ``fdlab estimate --plot``: start-up (first 0.3 s) or the first life.
 
     Parameters
     ----------
