@@ -8,7 +8,7 @@ the README quotes its figures and ``tests/test_estimation_claims.py`` recomputes
   runs, seed 0, EKF and UKF, unknown and known law; the eq. 24 least squares on the same
   runs.
 * ``startup_worn``: :data:`fdlab.estimation.STARTUP_WORN` (D̄ = 0.8 at 12 A), the second
-  scenario no tuning was chosen on, 50 runs, seed 0, unknown law.
+  scenario, 50 runs, seed 0, unknown law.
 * ``startup_fresh``: the start-up on seed 1 (the tuning was chosen on seed 0).
 * ``life``: :func:`fdlab.estimation.life_study` (Fig. 10 duty cycle, new to failure),
   EKF, known and unknown law, seed 0.

@@ -134,7 +134,7 @@ def test_random_walk_variance_grows_with_time_not_with_the_number_of_steps():
     # must not depend on how T is cut: q·T whether in 1000 steps or one
     w1, w2 = model.steady_state(20.0, 7.0, PAPER)
     x0, P0 = np.array([w1, w2, 7.0]), np.diag([1e-4, 1e-4, 0.01])
-    cfg = FilterConfig("ekf", "unknown", q_third=1e-3, drift_time=0.0)
+    cfg = FilterConfig("ekf", "unknown", q_third=1e-3, drift_gain=0.0)
     fine = DriveEstimator(cfg, x0, P0)
     for _ in range(1000):
         fine.predict(20.0, 1e-3)
@@ -229,3 +229,34 @@ def test_life_tracking_over_five_duty_cycles(kind):
     assert np.abs(tr.dbar_hat - tr.dbar_true)[after].max() < 0.005
     # the design: full-rate samples only in the windows, a handful of decimated ones
     assert (tr.kind == 2).sum() < 60 and (tr.kind == 1).sum() < 6 * 1100 + 5 * 600
+
+
+def test_life_block_means_average_raw_readings_through_the_sensor_model(monkeypatch):
+    # a decimated measurement is the mean of block_samples raw 1 kHz readings of the
+    # simulated speeds ending at its instant, each read through corrupt() - not the true
+    # speed at one instant plus N(0, R/block_samples)
+    from dataclasses import replace
+
+    from fdlab.estimation import life
+
+    sc = replace(life.LIFE, t_end=10010.0, coarse_interval=2000.0, block_samples=50)
+    grid, kind, blocks = life._segment_grid(0.0, 10000.0, True, 1.0, sc)
+    coarse = grid[kind == life.BLOCK]
+    assert coarse.tolist() == [2001.0, 4001.0, 6001.0, 8001.0]
+    b = blocks.reshape(coarse.size, 50)
+    assert b[:, -1] == pytest.approx(coarse) and np.diff(b, axis=1) == pytest.approx(1e-3)
+    calls = []
+    real = life.corrupt
+
+    def spy(omega, spec, rng):
+        calls.append(np.array(omega))
+        return real(omega, spec, rng)
+
+    monkeypatch.setattr(life, "corrupt", spy)
+    tr = life.run_life(FilterConfig("ekf", "known"), sc, 3)
+    # per switch-on segment: the measurement grid, then the 4 x 50 raw block readings
+    raw_blocks = [c for c in calls if c.shape[0] == 4 * 50]
+    assert len(raw_blocks) == 1
+    speeds = raw_blocks[0].reshape(4, 50, 2)
+    assert np.all(np.ptp(speeds[:, :, 0], axis=1) > 0)  # 50 distinct simulated instants
+    assert (tr.kind == life.BLOCK).sum() == 4

@@ -71,8 +71,8 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-DRIFT_SCALE = 0.01
-"""Default ``FilterConfig.drift_scale`` of the unknown law [N·s/m]."""
+DRIFT_GAIN = 0.002
+"""Default ``FilterConfig.drift_gain`` of the unknown law [–]."""
 
 _H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 
@@ -95,23 +95,24 @@ class FilterConfig:
         Spectral density of the third state's random walk: D [1/s] (known law) or α
         [(N·s/m)²/s] (unknown law). ``None``: 1e-6 for D (the law is exact, a little noise
         keeps P regular), 1e-4 for α (the floor of the random walk; the wear-driven part
-        is ``drift_scale``'s).
+        is ``drift_gain``'s).
     gate_probability : float or None
         NIS gate: reject a measurement whose NIS exceeds ``chi2.ppf(gate_probability, 2)``;
         ``None`` disables gating. Default 0.9999 (threshold 18.4).
     merwe : (alpha, beta, kappa)
         :class:`~filterpy.kalman.MerweScaledSigmaPoints` parameters (UKF only).
-    drift_scale : float or None
+    drift_gain : float or None
         Unknown law only: let the α random walk's density follow the estimated wear rate,
-        ``q_α = q_third + drift_scale·|α̇̂|`` with ``|α̇̂| = m·c·α̂·Δv̂²`` (eqs. 9, 14, 15
-        with the nominal m; Δv̂ = r1·ω̂1 − r2·ω̂2) [N·s/m]: α moves only while the contact
-        dissipates power, fast in a sharp stage and hardly at all in the smooth stage.
-        Linear in the rate, because the α information per second grows with Δv² as the
-        rate does: a density ∝ rate² makes the filter conservative at the start of a
-        start-up and overconfident at its end. 0 disables it (a plain random walk).
-        ``None``: 0.01 N·s/m for the unknown law (chosen on the start-up's seed 0 from
-        0.003, 0.01 and 0.02; judged on a fresh seed and on :data:`STARTUP_WORN` in the
-        tests), 0 for the known law.
+        ``q_α = q_third + drift_gain·α̂·|α̇̂|`` with ``|α̇̂| = m·c·α̂·Δv̂²`` (eqs. 9, 14, 15
+        with the nominal m; ``Δv̂ = r1·ω̂1 − r2·ω̂2``) [–]: α moves only while the contact
+        dissipates power, fast in a sharp stage and hardly at all in the smooth stage. The
+        filter's model of α is a random walk while the true α falls steadily; the density
+        sets the balance between the lag this leaves and the variance the filter reports.
+        ``∝ |α̇̂|²`` (a fixed memory) left the start-up's ANEES below its band early and
+        above it late; ``∝ |α̇̂|`` fitted one α only. 0 disables it (a plain random walk).
+        ``None``: :data:`DRIFT_GAIN` for the unknown law (chosen on the start-up, seed 0;
+        judged on a fresh seed and on :data:`fdlab.estimation.STARTUP_WORN` in the tests),
+        0 for the known law.
     plain : bool
         Use filterpy's stock ``predict``/``update`` with the numpy
         :func:`fdlab.estimation.transition` per sigma point (the unoptimised reference
@@ -125,7 +126,7 @@ class FilterConfig:
     q_third: float | None = None
     gate_probability: float | None = 0.9999
     merwe: tuple[float, float, float] = (0.1, 2.0, 0.0)
-    drift_scale: float | None = None
+    drift_gain: float | None = None
     plain: bool = False
 
     def __post_init__(self) -> None:
@@ -138,10 +139,10 @@ class FilterConfig:
                 raise ValueError(f"{name} must be finite and in [0, inf), got {v!r}")
         if self.q_third is not None and not (math.isfinite(self.q_third) and self.q_third >= 0):
             raise ValueError(f"q_third must be finite and in [0, inf), got {self.q_third!r}")
-        if self.drift_scale is not None and not (
-            math.isfinite(self.drift_scale) and self.drift_scale >= 0
+        if self.drift_gain is not None and not (
+            math.isfinite(self.drift_gain) and self.drift_gain >= 0
         ):
-            raise ValueError(f"drift_scale must be finite and >= 0 N·s/m, got {self.drift_scale!r}")
+            raise ValueError(f"drift_gain must be finite and >= 0, got {self.drift_gain!r}")
         g = self.gate_probability
         if g is not None and not (0.0 < g < 1.0):
             raise ValueError(f"gate_probability must be in (0, 1) or None, got {g!r}")
@@ -154,11 +155,11 @@ class FilterConfig:
         return 1e-6 if self.formulation == "known" else 1e-4
 
     @property
-    def drift_scale_value(self) -> float:
-        """The drift scale in use [N·s/m] (``drift_scale`` or its default)."""
-        if self.drift_scale is not None:
-            return float(self.drift_scale)
-        return DRIFT_SCALE if self.formulation == "unknown" else 0.0
+    def drift_gain_value(self) -> float:
+        """The drift gain in use [–] (``drift_gain`` or its default)."""
+        if self.drift_gain is not None:
+            return float(self.drift_gain)
+        return DRIFT_GAIN if self.formulation == "unknown" else 0.0
 
     def Q(self, dt: float) -> Array:
         """Process-noise covariance over ``dt`` [s]: ``diag(q)·dt`` (std ∝ √dt).
@@ -171,7 +172,7 @@ class FilterConfig:
         Returns
         -------
         ndarray, shape (3, 3)
-            The covariance, before the state-dependent drift of ``drift_scale``.
+            The covariance, before the state-dependent drift of ``drift_gain``.
         """
         return np.diag([self.q_motor, self.q_wheel, self.q_third_value]) * dt
 
@@ -180,7 +181,7 @@ class FilterConfig:
         d = asdict(self)
         d["merwe"] = list(self.merwe)
         d["q_third"] = self.q_third_value
-        d["drift_scale"] = self.drift_scale_value
+        d["drift_gain"] = self.drift_gain_value
         return d
 
 
@@ -657,8 +658,8 @@ class DriveEstimator:
         self.last_gated = False
         self._q = (config.q_motor, config.q_wheel, config.q_third_value)
         self._q_diag = np.diag(self._q)
-        # the drift of α (unknown law): q_α += drift_scale·m·c·α̂·Δv̂² (eqs. 9, 14, 15)
-        drift = config.drift_scale_value if form == "unknown" else 0.0
+        # the drift of α (unknown law): q_α += drift_gain·α̂·m·c·α̂·Δv̂² (eqs. 9, 14, 15)
+        drift = config.drift_gain_value if form == "unknown" else 0.0
         wear = params.wear
         slope = wear.m if isinstance(wear, LinearWear) else -float(wear.dalpha_dD(0.0))
         self._drift = (drift, slope * params.c, params.r1, params.r2)
@@ -729,8 +730,8 @@ class DriveEstimator:
         if drift > 0.0:
             w1, w2, a = self._adapter.state()[0].tolist()
             dv = r1 * w1 - r2 * w2
-            rate = mc * max(a, 0.0) * dv * dv
-            q3 += drift * rate
+            a = max(a, 0.0)
+            q3 += drift * a * (mc * a * dv * dv)
         Q = self._q_diag * dt
         Q[2, 2] = q3 * dt
         self._adapter.predict(float(current), dt, Q)
