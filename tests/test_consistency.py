@@ -137,5 +137,5 @@ def test_estimation_figures_build_and_show_the_bounds():
     assert ys == pytest.approx([lo, hi])
     f3 = consistency_figure(st)
     assert len(f3.axes) == 2
-    band = f3.axes[0].patches[0].get_xy()  # the 95 % band of the ANEES panel
-    assert [band[:, 1].min(), band[:, 1].max()] == pytest.approx([lo, hi])
+    band = f3.axes[0].patches[0]  # the 95 % band of the ANEES panel
+    assert [band.get_y(), band.get_y() + band.get_height()] == pytest.approx([lo, hi])
