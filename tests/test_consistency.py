@@ -5,8 +5,8 @@ import pytest
 from scipy.stats import chi2
 
 from fdlab.cli import main
+from fdlab.estimation import baseline_study, startup_study
 from fdlab.estimation.consistency import check_consistency, chi2_interval, nees, nis
-from fdlab.estimation.startup import baseline_study, startup_study
 
 
 def test_chi2_interval_covers_95_percent_of_simulated_anees():

@@ -11,8 +11,8 @@ from ._common import bounded_int, emit_json
 
 if TYPE_CHECKING:  # pragma: no cover
     from .._choices import Formulation
+    from ..estimation.comparison import StartupReport
     from ..estimation.life import LifeStudy
-    from ..estimation.startup import StartupReport
 
 HELP = "estimate α and D̄ with a filterpy EKF or UKF (start-up, whole life, or a drive log)"
 
@@ -69,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     seed = bounded_int(args.seed, "--seed", 0, 2**63 - 1)
     progress = not args.quiet and sys.stderr.isatty()
     if scenario == "startup":
-        from ..estimation.startup import estimate_startup
+        from ..estimation.comparison import estimate_startup
 
         runs = bounded_int(args.runs or "50", "--runs", 1, 10000)
         result: StartupReport | LifeStudy = estimate_startup(kind, form, runs, rng=seed)

@@ -1,8 +1,16 @@
 """Type stub of ``fdlab.estimation`` (read by lazy_loader at run time)."""
 
-from . import baseline, consistency, filters, life, process, sensors, startup, track
+from . import baseline, comparison, consistency, filters, life, process, sensors, startup, track
 from .baseline import (
     direct_alpha,
+)
+from .comparison import (
+    BaselineStudy,
+    baseline_study,
+    comparison_table,
+    format_table,
+    StartupReport,
+    estimate_startup,
 )
 from .consistency import (
     nees,
@@ -57,12 +65,6 @@ from .startup import (
     BURN_IN,
     StartupStudy,
     startup_study,
-    BaselineStudy,
-    baseline_study,
-    comparison_table,
-    format_table,
-    StartupReport,
-    estimate_startup,
 )
 from .track import (
     RAW,
@@ -75,6 +77,12 @@ from .track import (
 
 __all__ = [
     "direct_alpha",
+    "BaselineStudy",
+    "baseline_study",
+    "comparison_table",
+    "format_table",
+    "StartupReport",
+    "estimate_startup",
     "nees",
     "nis",
     "chi2_interval",
@@ -117,12 +125,6 @@ __all__ = [
     "BURN_IN",
     "StartupStudy",
     "startup_study",
-    "BaselineStudy",
-    "baseline_study",
-    "comparison_table",
-    "format_table",
-    "StartupReport",
-    "estimate_startup",
     "RAW",
     "BLOCK",
     "NONE",
@@ -130,6 +132,7 @@ __all__ = [
     "truth_in_formulation",
     "assemble_track",
     "baseline",
+    "comparison",
     "consistency",
     "filters",
     "life",

@@ -13,9 +13,10 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+    from ..estimation.comparison import StartupReport
     from ..estimation.consistency import Consistency
     from ..estimation.life import LifeStudy
-    from ..estimation.startup import StartupReport, StartupStudy
+    from ..estimation.startup import StartupStudy
     from ..estimation.track import TrackResult
 
 __all__ = [
