@@ -110,7 +110,8 @@ def startup_runs(
         The true drive.
     """
     from .estimation.sensors import corrupt
-    from .estimation.startup import STARTUP, startup_truth
+    from .estimation.startup import STARTUP
+    from .estimation.startup import _truth as startup_truth  # one generator per run, given
 
     if not (isinstance(runs, int | np.integer) and runs >= 1):
         raise ValueError(f"runs must be an integer >= 1, got {runs!r}")
@@ -119,7 +120,7 @@ def startup_runs(
     sc = replace(STARTUP if scenario is None else scenario, duration=float(duration))
     children = np.random.default_rng(rng).spawn(int(runs))
     pairs = [child.spawn(2) for child in children]
-    t, states, current = startup_truth(sc, params, [a for a, _ in pairs], int(runs))
+    t, states, current = startup_truth(sc, [a for a, _ in pairs], params)
     z = np.stack([corrupt(states[i, :, :2], sc.sensors, b) for i, (_, b) in enumerate(pairs)])
     return StartupRuns(t, states, current, z, sc)
 
@@ -291,19 +292,23 @@ def filter_runs(
     if not (math.isfinite(burn_in) and burn_in >= 0.0):
         raise ValueError(f"burn_in must be finite and >= 0 s, got {burn_in!r}")
     sc = data.scenario
-    x0, P0 = make_prior(params, config.formulation, sc.prior_dbar, sc.prior_sigma_dbar)
+    x0, P0 = make_prior(
+        sc.prior_dbar, sc.prior_sigma_dbar, formulation=config.formulation, params=params
+    )
     n = data.t.size
     dt = np.diff(data.t, prepend=0.0)
     xs = np.empty((data.runs, n, 3))
     Ps = np.empty((data.runs, n, 3, 3))
     nis = np.empty((data.runs, n))
     for i in range(data.runs):
-        est = DriveEstimator(params, config, x0, P0, sensors=sc.sensors, R=R)
+        est = DriveEstimator(config, x0, P0, params=params, sensors=sc.sensors, R=R)
         for k in range(n):
             est.predict(float(data.current[k]), float(dt[k]))
             nis[i, k] = est.update(data.z[i, k])
             xs[i, k], Ps[i, k] = est.x, est.P
-    truth = np.stack([truth_in_formulation(s, params, config.formulation) for s in data.states])
+    truth = np.stack(
+        [truth_in_formulation(s, config.formulation, params=params) for s in data.states]
+    )
     alpha_true = np.asarray(params.alpha(data.states[..., 2]), dtype=float)
     if config.formulation == "unknown":
         alpha_hat, alpha_sigma = xs[..., 2], np.sqrt(Ps[..., 2, 2])
@@ -417,14 +422,14 @@ def sigma_point_cloud(
         raise ValueError(f"samples must be >= 10, got {samples!r}")
     P = np.diag(s**2)
     cloud = np.random.default_rng(rng).multivariate_normal(m, P, size=int(samples))
-    after = transition(cloud, current, dt, params, "unknown")
+    after = transition(cloud, current, dt, "unknown", params=params)
     points = MerweScaledSigmaPoints(3, alpha=merwe[0], beta=merwe[1], kappa=merwe[2])
     sig = points.sigma_points(m, P)
-    sig_after = transition(sig, current, dt, params, "unknown")
+    sig_after = transition(sig, current, dt, "unknown", params=params)
     ut_mean = points.Wm @ sig_after
     dev = sig_after - ut_mean
     ut_cov = (points.Wc[:, None] * dev).T @ dev
-    ekf_mean, F = transition_jacobian(m, current, dt, params, "unknown")
+    ekf_mean, F = transition_jacobian(m, current, dt, "unknown", params=params)
     return SigmaPointCloud(
         dt=float(dt),
         current=float(current),

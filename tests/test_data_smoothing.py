@@ -23,7 +23,7 @@ class _NoBar:
 
 def _textbook_extended_rts(plan, R, x0, P0):
     """Forward EKF recording priors, then x_s = x + G (x_s⁺ − x⁻⁺), P_s = P + G (P_s⁺ − P⁻⁺) Gᵀ."""
-    est = DriveEstimator(PAPER, _config("ekf"), x0, P0, R=R, t0=float(plan.t[0]))
+    est = DriveEstimator(_config("ekf"), x0, P0, params=PAPER, R=R, t0=float(plan.t[0]))
     est.update(np.where(plan.count[0] > 0, plan.z[0], x0[:2]), _R(R, plan.count[0]))
     xs, Ps, xp, Pp, Fs = [est.x], [est.P], [None], [None], []
     for i in range(1, plan.t.size):

@@ -67,7 +67,7 @@ def test_the_consistency_figure_reports_the_fraction_inside_the_band() -> None:
     t = np.linspace(0.0, 1.0, 101)
     nees = rng.chisquare(3, size=(20, t.size))
     nis = 0.5 * rng.chisquare(2, size=(20, t.size))  # a conservative NIS
-    text = _texts(diagrams.consistency_figure(t, nees, nis, burn_in=0.1))
+    text = _texts(diagrams.consistency_band_figure(t, nees, nis, burn_in=0.1))
     for values, dof in ((nees, 3), (nis, 2)):
         c = fd.estimation.check_consistency(values[:, t >= 0.1], dof)
         assert f"{100 * c.fraction_inside:.0f} % inside" in text

@@ -32,7 +32,7 @@ log_omega = fd.estimation.corrupt(omega, spec, rng)
 # The filter believes the drive new (D̄ = 0 ± 0.3); the unknown-law formulation estimates α
 # directly, as one would for a unit whose wear law nobody knows.
 est = fd.estimation.DriveEstimator(
-    fd.PAPER, fd.estimation.FilterConfig("ukf", formulation="unknown"), prior_sigma_dbar=0.3
+    fd.estimation.FilterConfig("ukf", formulation="unknown"), prior_sigma_dbar=0.3
 )
 track = np.array(
     [

@@ -204,7 +204,7 @@ def alpha_track(
         s0 = np.where(have, np.array(sig), 1e3)
         x0 = np.array([zm[0, 0], zm[0, 1], 0.0])
         P0 = np.diag([s0[0] ** 2, s0[1] ** 2, (prior_rel_sigma * alpha_prior / mc) ** 2])
-        est = DriveEstimator(local, cfg, x0, P0, R=R, t0=float(tm[0]))
+        est = DriveEstimator(cfg, x0, P0, params=local, R=R, t0=float(tm[0]))
         current = float(log.current[k0])
         for i in range(1, tm.size):
             est.predict(current, float(tm[i] - tm[i - 1]))

@@ -129,7 +129,7 @@ def coast_down(log: DriveLog, fit: WearLawFit, window: float = 1.0) -> CoastDown
         x = x0.copy()
         xs[0] = x[:, :2]
         for i in range(1, n_steps):
-            x = process.transition(x, 0.0, step, unit, "known", substeps=1)
+            x = process.transition(x, 0.0, step, "known", params=unit, substeps=1)
             xs[i] = x[:, :2]
         return (1.0 - frac) * xs[k, seg] + frac * xs[k + 1, seg]
 

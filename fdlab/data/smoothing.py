@@ -262,7 +262,7 @@ start-up (0.1–0.5 N·s/m in a fraction of a second for m·c = 0.01–0.05) wit
 
 def _config(kind: str) -> FilterConfig:
     # a plain random walk for α (no nominal-law drift: the law is what the history shows)
-    return FilterConfig(kind, "unknown", q_third=Q_BURST, drift_time=0.0)
+    return FilterConfig(kind, "unknown", q_third=Q_BURST, drift_gain=0.0)
 
 
 Q_COAST = 1e-6
@@ -290,7 +290,7 @@ def _prior(plan: MeasurementPlan, params: DriveParams, sig: tuple[float, float])
 
 def _ekf(plan, params, R, x0, P0, bar):
     cfg = _config("ekf")
-    est = DriveEstimator(params, cfg, x0, P0, R=R, t0=float(plan.t[0]))
+    est = DriveEstimator(cfg, x0, P0, params=params, R=R, t0=float(plan.t[0]))
     est.update(np.where(plan.count[0] > 0, plan.z[0], x0[:2]), _R(R, plan.count[0]))
     k = plan.t.size
     xs, Ps = np.empty((k, 3)), np.empty((k, 3, 3))
@@ -364,7 +364,7 @@ def _ukf(plan, params, R, x0, P0, bar):
 
     def fx(x: Array, dt: _Interval) -> Array:
         f._dt_last = float(dt)
-        return process.propagate(x, dt.current, float(dt), params, "unknown")[0]
+        return process.propagate(x, dt.current, float(dt), "unknown", params=params)[0]
 
     f = _BatchUKF(
         dim_x=3,

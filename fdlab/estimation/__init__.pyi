@@ -1,8 +1,16 @@
 """Type stub of ``fdlab.estimation`` (read by lazy_loader at run time)."""
 
-from . import baseline, consistency, filters, life, process, sensors, startup, track
+from . import baseline, comparison, consistency, filters, life, process, sensors, startup, track
 from .baseline import (
     direct_alpha,
+)
+from .comparison import (
+    BaselineStudy,
+    baseline_study,
+    comparison_table,
+    format_table,
+    StartupReport,
+    estimate_startup,
 )
 from .consistency import (
     nees,
@@ -10,6 +18,7 @@ from .consistency import (
     chi2_interval,
     Consistency,
     check_consistency,
+    REQUIRED_FRACTION,
 )
 from .filters import (
     FILTERS,
@@ -18,11 +27,14 @@ from .filters import (
     DriveEstimator,
     make_prior,
     check_covariance,
+    read_contact,
 )
 from .life import (
     LifeScenario,
     LIFE,
     run_life,
+    LifeStudy,
+    life_study,
 )
 from .process import (
     FORMULATIONS,
@@ -34,6 +46,7 @@ from .process import (
     transition_jacobian,
     propagate,
     RK4_MAX_STEP,
+    SampleStep,
 )
 from .sensors import (
     EncoderSpec,
@@ -46,14 +59,12 @@ from .sensors import (
 from .startup import (
     StartupScenario,
     STARTUP,
+    STARTUP_WORN,
     startup_truth,
     run_startup,
     BURN_IN,
     StartupStudy,
     startup_study,
-    baseline_study,
-    comparison_table,
-    format_table,
 )
 from .track import (
     RAW,
@@ -66,20 +77,30 @@ from .track import (
 
 __all__ = [
     "direct_alpha",
+    "BaselineStudy",
+    "baseline_study",
+    "comparison_table",
+    "format_table",
+    "StartupReport",
+    "estimate_startup",
     "nees",
     "nis",
     "chi2_interval",
     "Consistency",
     "check_consistency",
+    "REQUIRED_FRACTION",
     "FILTERS",
     "FilterConfig",
     "Estimate",
     "DriveEstimator",
     "make_prior",
     "check_covariance",
+    "read_contact",
     "LifeScenario",
     "LIFE",
     "run_life",
+    "LifeStudy",
+    "life_study",
     "FORMULATIONS",
     "STATE_NAMES",
     "check_formulation",
@@ -89,6 +110,7 @@ __all__ = [
     "transition_jacobian",
     "propagate",
     "RK4_MAX_STEP",
+    "SampleStep",
     "EncoderSpec",
     "DEFAULT_SENSORS",
     "Measurements",
@@ -97,14 +119,12 @@ __all__ = [
     "corrupt",
     "StartupScenario",
     "STARTUP",
+    "STARTUP_WORN",
     "startup_truth",
     "run_startup",
     "BURN_IN",
     "StartupStudy",
     "startup_study",
-    "baseline_study",
-    "comparison_table",
-    "format_table",
     "RAW",
     "BLOCK",
     "NONE",
@@ -112,6 +132,7 @@ __all__ = [
     "truth_in_formulation",
     "assemble_track",
     "baseline",
+    "comparison",
     "consistency",
     "filters",
     "life",

@@ -2,6 +2,11 @@
 
 The baseline the filters of :mod:`fdlab.estimation.filters` are compared with: no model
 of the noise, no prior, one α per window of measured speeds.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -11,7 +16,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..params import DriveParams
+from ..params import PAPER, DriveParams
 
 __all__ = ["direct_alpha"]
 
@@ -22,10 +27,11 @@ def direct_alpha(
     t: ArrayLike,
     z: ArrayLike,
     current: ArrayLike,
-    params: DriveParams,
+    *,
     window: float | None = None,
     t0: float | None = None,
     omega0: tuple[float, float] | None = None,
+    params: DriveParams = PAPER,
 ) -> tuple[Array, Array]:
     """Least-squares α from measured speeds over windows, eq. 24 in integrated form.
 
@@ -36,13 +42,20 @@ def direct_alpha(
 
     Parameters
     ----------
-    t, z, current : array_like
-        Sample times (n,) [s], measured (ω1, ω2) (n, 2) [rad/s], current (n,) [A].
-    params : DriveParams
+    t : array_like, shape (n,)
+        Sample times [s].
+    z : array_like, shape (n, 2)
+        Measured (ω1, ω2) [rad/s].
+    current : array_like, shape (n,)
+        Current held on each sample interval [A].
     window : float, optional
         Window length [s]; default the whole record (one estimate).
-    t0, omega0 : optional
-        A known start (e.g. at rest, ``t0 = 0``, ``omega0 = (0, 0)``) prepended to the record.
+    t0 : float, optional
+        Time of a known start prepended to the record (e.g. ``0`` for a start from rest) [s].
+    omega0 : (float, float), optional
+        The speeds at ``t0`` [rad/s] (default at rest).
+    params : DriveParams
+        The drive (the estimator's model: everything but α).
 
     Returns
     -------
@@ -52,29 +65,29 @@ def direct_alpha(
         α̂ of each window [N·s/m] (NaN if the window carries no slip).
     """
     p = params
-    t = np.asarray(t, dtype=float)
-    z = np.asarray(z, dtype=float)
-    cur = np.asarray(current, dtype=float)
-    if z.shape != (t.size, 2) or cur.shape != t.shape:
-        raise ValueError(f"t, z, current shapes disagree: {t.shape}, {z.shape}, {cur.shape}")
+    tk: Array = np.asarray(t, dtype=float)
+    zk: Array = np.asarray(z, dtype=float)
+    cur: Array = np.asarray(current, dtype=float)
+    if zk.shape != (tk.size, 2) or cur.shape != tk.shape:
+        raise ValueError(f"t, z, current shapes disagree: {tk.shape}, {zk.shape}, {cur.shape}")
     if t0 is not None:
         w0 = (0.0, 0.0) if omega0 is None else omega0
-        t = np.r_[t0, t]
-        z = np.vstack([np.asarray(w0, dtype=float), z])
+        tk = np.r_[t0, tk]
+        zk = np.vstack([np.asarray(w0, dtype=float), zk])
         cur = np.r_[cur[0], cur]
-    dv = p.r1 * z[:, 0] - p.r2 * z[:, 1]
-    g = (p.r1 / p.J1) * (p.Km * cur - p.B1 * z[:, 0]) + (p.r2 / p.J2) * p.B2 * z[:, 1]
+    dv = p.r1 * zk[:, 0] - p.r2 * zk[:, 1]
+    g = (p.r1 / p.J1) * (p.Km * cur - p.B1 * zk[:, 0]) + (p.r2 / p.J2) * p.B2 * zk[:, 1]
     k = p.r1**2 / p.J1 + p.r2**2 / p.J2
     if window is None:
-        edges = np.array([0, t.size - 1])
+        edges = np.array([0, tk.size - 1])
     else:
-        n_win = max(1, int(round(window / np.median(np.diff(t)))))
-        edges = np.arange(0, t.size, n_win)
-        if edges[-1] != t.size - 1:
-            edges = np.r_[edges, t.size - 1]
+        n_win = max(1, int(round(window / np.median(np.diff(tk)))))
+        edges = np.arange(0, tk.size, n_win)
+        if edges[-1] != tk.size - 1:
+            edges = np.r_[edges, tk.size - 1]
     t_end, alpha = [], []
     for a, b in zip(edges[:-1], edges[1:], strict=True):
-        ts, dvs, gs = t[a : b + 1], dv[a : b + 1], g[a : b + 1]
+        ts, dvs, gs = tk[a : b + 1], dv[a : b + 1], g[a : b + 1]
         h = np.diff(ts)
         # the current is held on [t_k, t_{k+1}): left-point rule for g's current term,
         # trapezoid for the speed terms

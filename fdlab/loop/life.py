@@ -401,7 +401,7 @@ def ukf_feedback(
         var = belief["var"] + q_alpha * max(rec.t[0] - belief["t"], 0.0)
         x0 = [z[0, 0], z[0, 1], belief["alpha"]]
         P0 = np.diag([sensors.R[0, 0], sensors.R[1, 1], var])
-        est = DriveEstimator(params, config, x0, P0, sensors=sensors, t0=float(rec.t[0]))
+        est = DriveEstimator(config, x0, P0, params=params, sensors=sensors, t0=float(rec.t[0]))
         e = None
         for j in range(1, n):
             e = est.step(z[j], float(rec.current[j - 1]), dt)

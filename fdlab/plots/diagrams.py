@@ -5,7 +5,7 @@
 * :func:`kalman_cycle_diagram`: the Kalman filter's predict/update cycle with its equations.
 * :func:`sigma_points_figure`: a prior pushed through one prediction by a Monte Carlo cloud,
   the unscented transform's sigma points and the EKF's linearisation.
-* :func:`consistency_figure`: per-instant ANEES and ANIS against their two-sided bands.
+* :func:`consistency_band_figure`: per-instant ANEES and ANIS against their two-sided bands.
 * :func:`filter_tuning_figure`: the explorer of notebook 05 (Q and R against α̂ and NEES).
 * :func:`prognostic_metrics_figure`: the α-λ cone (half-width ε), the prognostic horizon
   and the relative accuracy of a sequence of RUL predictions.
@@ -39,7 +39,7 @@ __all__ = [
     "loop_diagram",
     "kalman_cycle_diagram",
     "sigma_points_figure",
-    "consistency_figure",
+    "consistency_band_figure",
     "filter_tuning_figure",
     "prognostic_metrics_figure",
     "derating_figure",
@@ -254,7 +254,7 @@ def sigma_points_figure(cloud: SigmaPointCloud) -> Figure:
     return fig
 
 
-def consistency_figure(
+def consistency_band_figure(
     t: ArrayLike,
     nees: ArrayLike,
     nis: ArrayLike,

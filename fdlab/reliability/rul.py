@@ -322,7 +322,7 @@ def contact_energy(
     for i in np.nonzero(dt > coast)[0]:
         p_i = params.with_values(b=float(a[i]))
         x1, _ = discrete.propagate(
-            np.array([x[i, 0], x[i, 1], 0.0]), float(cur[i + 1]), float(dt[i]), p_i, "known"
+            np.array([x[i, 0], x[i, 1], 0.0]), float(cur[i + 1]), float(dt[i]), "known", params=p_i
         )
         inc[i] = max(float(x1[2]), 0.0) / params.c
     return np.r_[0.0, np.cumsum(inc)]

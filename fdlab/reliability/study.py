@@ -189,7 +189,13 @@ def run_rul(
     sc = LIFE if known else replace(LIFE, q_third_coast=1e-6)
     root = np.random.SeedSequence(unit_seed if seed is None else seed)
     noise_ss, sample_ss, model_ss = root.spawn(3)  # the first two as before a third existed
-    track = run_life(FilterConfig(kind, form), sc, np.random.default_rng(noise_ss), PAPER, unit)
+    track = run_life(
+        FilterConfig(kind, form),
+        sc,
+        np.random.default_rng(noise_ss),
+        params=PAPER,
+        true_params=unit,
+    )
     if track.failure_time is None:
         raise RuntimeError("the tracked unit did not fail within the simulated horizon")
     rng = np.random.default_rng(sample_ss)
