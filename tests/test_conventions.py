@@ -35,15 +35,13 @@ FORBIDDEN = re.compile(
 
 # Files that do not comply yet, each with the number of offending lines (owners remove them).
 KNOWN: dict[str, int] = {
-    "benchmarks/bench_estimation.py": 1,
-    "fdlab/estimation/process.py": 1,
     "tests/test_notebooks_series.py": 1,
     "tests/test_reduced.py": 1,
 }
 
 
 # Python files over the limit (their owners split them; the list only shrinks).
-KNOWN_LONG = {"docs/_ext/fdlab_sphinx.py"}
+KNOWN_LONG: set[str] = set()
 
 
 def _files() -> list[Path]:

@@ -20,7 +20,7 @@ def test_filter_runs_equal_the_startup_study_for_the_same_seed(data: ex.StartupR
     config = fd.estimation.FilterConfig("ukf", "unknown")
     mine = ex.filter_runs(data, config)
     scenario = replace(fd.estimation.STARTUP, duration=0.2)
-    study = fd.estimation.startup_study("ukf", "unknown", runs=2, seed=0, scenario=scenario)
+    study = fd.estimation.startup_study("ukf", "unknown", runs=2, rng=0, scenario=scenario)
     np.testing.assert_allclose(mine.alpha_hat, study.alpha_hat, rtol=1e-12)
     np.testing.assert_allclose(mine.nees, study.nees, rtol=1e-9)
     np.testing.assert_allclose(mine.nis, study.nis, rtol=1e-9)

@@ -35,7 +35,7 @@ Examples
 >>> est = DriveEstimator(FilterConfig("ukf"), prior_dbar=0.0, prior_sigma_dbar=0.3)
 >>> e = est.step(np.array([0.9, 0.01]), 20.0)     # z = (ω1, ω2) [rad/s], current [A]
 >>> round(e.alpha, 3), e.dbar_sigma < 0.3
-(10.0, True)
+(10.247, True)
 
 References
 ----------
@@ -244,7 +244,7 @@ def read_contact(
     third : array_like
         D [–] or α [N·s/m].
     sigma_third : array_like
-        Its standard deviation.
+        Its standard deviation [the unit of the third state: – for D, N·s/m for α].
     formulation : {"known", "unknown"}
         Meaning of the third state.
     params : DriveParams

@@ -237,7 +237,7 @@ def reduced_model_error(
     params : DriveParams
         The drive, its linear wear law included.
     threshold : float
-        Failure at D̄ = threshold.
+        Failure at D̄ = threshold [–].
     points : int
         Instants compared, ≥ 2.
     """

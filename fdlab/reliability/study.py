@@ -114,7 +114,7 @@ class RULCoverage:
     units : int
         Lives pooled.
     lambdas : tuple of float
-        Fractions of the prediction window at which the intervals are judged.
+        Fractions of the prediction window at which the intervals are judged [–].
     coverage : ndarray (len(lambdas),)
         Fraction of the lives whose interval at ``t_λ`` contains the true RUL [–].
     coverage_all : float
@@ -143,7 +143,21 @@ class RULCoverage:
 def rul_coverage(
     studies: list[RULStudy], lambdas: tuple[float, ...] = (0.25, 0.5, 0.75)
 ) -> RULCoverage:
-    """Pool the interval coverage and α-λ passes of several :class:`RULStudy` lives."""
+    """Pool the interval coverage and α-λ passes of several :class:`RULStudy` lives.
+
+    Parameters
+    ----------
+    studies : list of RULStudy
+        One study per unit (each a whole life with its predictions).
+    lambdas : tuple of float
+        The fractions of each life [–] at which coverage and α-λ are judged.
+
+    Returns
+    -------
+    RULCoverage
+        The coverage of the 90 % intervals per λ and over all predictions, and the α-λ
+        pass rate per λ.
+    """
     if not studies:
         raise ValueError("studies must hold at least one RULStudy")
     mets = [s.metrics(lambdas=lambdas) for s in studies]
