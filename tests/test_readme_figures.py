@@ -26,10 +26,12 @@ def _markers() -> list[tuple[str, str]]:
     return out
 
 
-@pytest.mark.parametrize(("where", "marker"), _markers() or [("none", "")])
+def test_the_readme_quotes_its_figures_through_markers() -> None:
+    assert len(_markers()) >= 100  # 118 when written: a figure losing its marker fails here
+
+
+@pytest.mark.parametrize(("where", "marker"), _markers())
 def test_marker_matches_result_file(where: str, marker: str) -> None:
-    if not marker:
-        pytest.skip("README quotes no marked figure yet")
     m = update_figures.MARKER.fullmatch(marker)
     assert m is not None
     assert update_figures.render(m) == marker, f"{where}: run python benchmarks/update_figures.py"
