@@ -104,7 +104,13 @@ def test_the_filtered_copy_holds_only_the_closure(tmp_path):
     modules = closure.closure(["fdlab.inputs"])
     closure.filtered_copy(modules, tmp_path)
     files = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*.py"))
-    assert files == ["fdlab/__init__.py", "fdlab/_choices.py", "fdlab/inputs.py", "fdlab/params.py"]
+    assert files == [
+        "fdlab/__init__.py",
+        "fdlab/_choices.py",
+        "fdlab/_errors.py",
+        "fdlab/inputs.py",
+        "fdlab/params.py",
+    ]
     site = sorted({os.path.dirname(h) for h, _n in sandbox.site_folders()})
     code = (
         f"import sys; sys.path[:0] = [{str(tmp_path)!r}]; sys.path += {site!r}; import fdlab; "
