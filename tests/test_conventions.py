@@ -34,10 +34,7 @@ FORBIDDEN = re.compile(
 )
 
 # Files that do not comply yet, each with the number of offending lines (owners remove them).
-KNOWN: dict[str, int] = {
-    "tests/test_notebooks_series.py": 1,
-    "tests/test_reduced.py": 1,
-}
+KNOWN: dict[str, int] = {}
 
 
 # Python files over the limit (their owners split them; the list only shrinks).

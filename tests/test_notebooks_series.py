@@ -1,6 +1,6 @@
 """The notebook series is complete, consistently numbered, and every notebook has the template.
 
-The series (docs/CONVENTIONS.md, issue 7): 00-index, 01-model-and-sharp-stage,
+The series (docs/CONVENTIONS.md): 00-index, 01-model-and-sharp-stage,
 02-life-and-duty-cycle, 03-monte-carlo, 04-linear-analysis, 05-estimation, 06-prognosis,
 07-reliability-adaptive-control. Each notebook follows one template, checked on its MyST Markdown
 source: a title, learning goals, the idea with the paper's equation numbers, a reading after the

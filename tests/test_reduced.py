@@ -15,7 +15,7 @@ from fdlab.simulation import simulate
 def test_quasi_steady_slip_is_the_paper_value_and_solves_the_mechanics():
     rate = quasi_steady_wear_rate(20.0, 10.0, PAPER)
     assert np.sqrt(rate / 10.0) == pytest.approx(7e-3, rel=0.05)  # "slip ≈ 7 mm/s"
-    # over 9980 s of smooth running: ≈ 4.7 of D (MODEL.md / brief)
+    # over 9980 s of smooth running: ≈ 4.7 of D (the model page, docs/model.md)
     assert rate * 9980 == pytest.approx(4.7, rel=0.05)
 
 
