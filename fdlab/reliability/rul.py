@@ -37,15 +37,23 @@ from ..inputs import FIG10, CycleSource, DutyCycle, ExponentialSquare
 from ..params import DRIVE_FIELDS, PAPER, DriveParams
 
 __all__ = [
+    "SHARP_STAGE_S",
     "RULPrediction",
     "predict_rul",
     "rul_samples",
+    "settle_sharp_stage",
     "reduced_model_error",
     "contact_energy",
     "WearLawEstimator",
 ]
 
 Array = NDArray[np.float64]
+
+SHARP_STAGE_S = 20.0
+"""Time after a switch-on [s] from which the reduced model takes over (at most half the on
+time): by then the sharp stage's transient has died out (τ2 ≤ 16 s up to D̄ = 0.99) and the
+quasi-steady flow holds. :func:`settle_sharp_stage` runs the full model up to it,
+:func:`reduced_model_error` measures the reduced model's error from it."""
 
 
 @dataclass(frozen=True)
@@ -197,6 +205,73 @@ def rul_samples(
     return ttf
 
 
+def settle_sharp_stage(
+    duration: float,
+    speeds: ArrayLike,
+    alpha: ArrayLike,
+    b: ArrayLike,
+    m: ArrayLike,
+    current: float,
+    params: DriveParams = PAPER,
+) -> Array:
+    """α [N·s/m] after the rest of a sharp stage, run with the full model (eqs. 1–2, 14–15).
+
+    A prediction made a few seconds after a switch-on (at the end of the filter's
+    full-rate window) finds the sharp stage unfinished: the slip is still large and
+    wears the contact for a while. The reduced model assumes the stage has passed, so
+    without this step the predicted RUL is too long by the wear of the rest of the
+    stage (up to 0.2 % of the RUL, several times the interval's width late in life).
+    Each sample starts from the estimated speeds and its own ``D = (b − α)/m`` and is
+    integrated at ``current`` for ``duration`` seconds by :func:`fdlab.fleet.full_lives`.
+
+    Parameters
+    ----------
+    duration : float
+        Time left until the reduced model takes over [s], ≥ 0.
+    speeds : array_like (2,)
+        Roller and wheel speeds at the start ``(ω1, ω2)`` [rad/s] (the filter's estimate;
+        their uncertainty is neglected: it only shapes the short transient).
+    alpha, b, m : array_like (n,)
+        Samples of α and of the linear law's b [N·s/m] and m [–].
+    current : float
+        Motor current through the interval [A].
+    params : DriveParams
+        Drive fields (B1 … c) of the model.
+
+    Returns
+    -------
+    ndarray (n,)
+        α at the end of the interval [N·s/m].
+
+    References
+    ----------
+    Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+    friction drive system", ESREL 2016.
+    """
+    from ..fleet import full_lives
+
+    a = np.array(alpha, dtype=float, ndmin=1)
+    b = np.broadcast_to(np.asarray(b, dtype=float), a.shape)
+    m = np.broadcast_to(np.asarray(m, dtype=float), a.shape)
+    if not (math.isfinite(duration) and duration >= 0):
+        raise ValueError(f"duration must be finite and >= 0 [s], got {duration!r}")
+    if duration == 0 or a.size == 0:
+        return a
+    w = np.asarray(speeds, dtype=float)
+    state0 = np.column_stack([np.full(a.size, w[0]), np.full(a.size, w[1]), (b - a) / m])
+    units = [params.with_values(b=float(bi), m=float(mi)) for bi, mi in zip(b, m, strict=True)]
+    final: dict[str, Array] = {}
+    full_lives(
+        units,
+        [DutyCycle(current, math.inf, 1.0)] * a.size,
+        horizon=np.full(a.size, float(duration)),
+        initial_state=state0,
+        final_state=final,
+        threshold=1.0 - 1e-9,
+    )
+    return np.asarray(b - m * final["deterioration"], dtype=float)
+
+
 def predict_rul(
     t: float,
     alpha: ArrayLike,
@@ -207,9 +282,25 @@ def predict_rul(
     on_remaining: float | None = None,
     rng: np.random.Generator | None = None,
     threshold: float = 0.99,
+    *,
+    speeds: ArrayLike | None = None,
+    settle: float = 0.0,
 ) -> RULPrediction:
-    """RUL distribution at time ``t`` [s] from samples of (α, b, m) (see :func:`rul_samples`)."""
-    s = rul_samples(alpha, b, m, usage, params, on_remaining, rng, threshold)
+    """RUL distribution at time ``t`` [s] from samples of (α, b, m) (see :func:`rul_samples`).
+
+    With ``speeds`` (the estimated ``(ω1, ω2)`` [rad/s] at ``t``) and ``settle`` > 0 [s],
+    the rest of an unfinished sharp stage is run first with the full model
+    (:func:`settle_sharp_stage`, at the usage's current) and the reduced model takes over
+    from there; ``on_remaining`` is then counted from ``t`` as before.
+    """
+    if speeds is not None and settle > 0.0:
+        if on_remaining is not None:
+            settle = min(settle, on_remaining)
+        alpha = settle_sharp_stage(settle, speeds, alpha, b, m, usage.amplitude, params)
+        left = None if on_remaining is None else on_remaining - settle
+        s = settle + rul_samples(alpha, b, m, usage, params, left, rng, threshold)
+    else:
+        s = rul_samples(alpha, b, m, usage, params, on_remaining, rng, threshold)
     return RULPrediction.from_samples(t, s)
 
 
@@ -266,7 +357,7 @@ def _model_error(
     if not math.isfinite(life):
         raise ValueError("the unit does not fail within the horizon: no model error to measure")
     constant = math.isinf(high)
-    settle = 0.0 if constant else min(20.0, 0.5 * high)
+    settle = 0.0 if constant else min(SHARP_STAGE_S, 0.5 * high)
     if constant:
         at = life * np.linspace(0.05, 0.95, n)
     else:

@@ -31,6 +31,7 @@ from ..inputs import FIG10, CycleSource, ExponentialSquare
 from ..params import PAPER, DriveParams
 from .metrics import alpha_lambda, interval_coverage, prognostic_horizon, relative_accuracy
 from .rul import (
+    SHARP_STAGE_S,
     RULPrediction,
     WearLawEstimator,
     contact_energy,
@@ -247,7 +248,10 @@ def run_rul(
                 )
             )
         alpha = np.maximum(alpha, 1e-6)
-        pred = predict_rul(t_k, alpha, b, m, usage, PAPER, remaining, rng)
+        settle = max(t_on + SHARP_STAGE_S - t_k, 0.0)  # the rest of the sharp stage
+        pred = predict_rul(
+            t_k, alpha, b, m, usage, PAPER, remaining, rng, speeds=track.x[k, :2], settle=settle
+        )
         preds.append(pred.with_model_error(model_sigma, model_rng))
     wall = time.perf_counter() - wall0
     return RULStudy(scenario, unit, track, preds, eol, laws, wall, model_sigma)
