@@ -61,15 +61,28 @@ def main() -> None:
             mets = [s.metrics() for s in studies]
             ph = [m["prognostic_horizon_h"] / m["life_h"] for m in mets]
             ra = [m["relative_accuracy_mean"] for m in mets]
+            per_unit = [
+                {
+                    "unit": u,
+                    "life_h": m["life_h"],
+                    "interval_coverage_90": m["interval_coverage_90"],
+                    "rul_pred_h": m["alpha_lambda"]["rul_pred_h"],
+                    "alpha_lambda_pass": m["alpha_lambda"]["pass"],
+                }
+                for u, m in enumerate(mets)
+            ]
             figures[form] = {
                 "scenario": scenario,
                 **cov.to_dict(),
+                "coverage_binomial_sigma": float(np.sqrt(0.9 * 0.1 / args.units)),
+                "alpha_lambda_pass_all": bool(np.all(cov.alpha_lambda_pass == 1.0)),
                 "prognostic_horizon_over_life_median": float(np.median(ph)),
                 "relative_accuracy_mean": float(np.mean(ra)),
                 "model_rel_sigma": studies[0].model_rel_sigma,
                 "cpu_s_per_life": float(np.mean([d[1] for d in done])),
+                "per_unit": per_unit,
             }
-            print(form, figures[form], flush=True)
+            print(form, {k: v for k, v in figures[form].items() if k != "per_unit"}, flush=True)
     write_result("rul", figures)
 
 

@@ -37,6 +37,30 @@ def test_rul_from_mid_life_matches_the_full_simulator():
     assert t0 + pred == pytest.approx(full, rel=2e-3)
 
 
+@pytest.mark.parametrize(
+    "cycle, plain_err, settled_err", [(20, 1.298e-3, 1.58e-4), (30, 1.006e-2, 1.36e-4)]
+)
+def test_rul_a_second_after_a_switch_on_runs_the_rest_of_the_sharp_stage(
+    cycle, plain_err, settled_err
+):
+    # 1 s into a Fig. 10 cycle (where a prediction is made, at the end of the filter's
+    # full-rate window) the sharp stage is unfinished: the reduced model alone misses its
+    # wear (the RUL is long by 0.13 % at cycle 20, 1 % at cycle 30); run with the full
+    # model to 20 s after the switch-on first, it is off by the model's own error.
+    sq = inputs.square(20, 10000, 10)
+    full = simulate(sq, PAPER).failure_time
+    t0 = cycle * 10010.0 + 1.0
+    r = simulate(sq, PAPER, t_end=t0)
+    alpha = PAPER.alpha(r.deterioration[-1])
+    plain = rul_samples([alpha], [10.0], [0.01], on_remaining=10000.0 - 1.0)[0]
+    speeds = [r.omega_motor[-1], r.omega_wheel[-1]]
+    settled = predict_rul(
+        t0, [alpha], [10.0], [0.01], on_remaining=9999.0, speeds=speeds, settle=19.0
+    ).median
+    assert (t0 + plain - full) / (full - t0) == pytest.approx(plain_err, rel=0.01)
+    assert (t0 + settled - full) / (full - t0) == pytest.approx(settled_err, rel=0.02)
+
+
 def test_steady_usage_rul_scales_as_one_over_m():
     # the quasi-steady flow is dΦ/dt = m·c·K²: at the same α, twice m is half the time
     a = np.array([6.0, 3.0])
