@@ -17,6 +17,7 @@ future usage assumed to be the same square (or another :class:`fdlab.inputs.Cycl
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, replace
 
@@ -39,7 +40,16 @@ from .rul import (
     reduced_model_error,
 )
 
-__all__ = ["SCENARIOS", "RULStudy", "RULCoverage", "rul_coverage", "unit_for", "run_rul"]
+__all__ = [
+    "SCENARIOS",
+    "RULStudy",
+    "RULCoverage",
+    "rul_coverage",
+    "unit_for",
+    "track_unit",
+    "predict_along",
+    "run_rul",
+]
 
 Array = NDArray[np.float64]
 
@@ -179,44 +189,78 @@ def unit_for(scenario: str, unit_seed: int = 0) -> DriveParams:
     raise ValueError(f"scenario must be one of {SCENARIOS}, got {scenario!r}")
 
 
-def run_rul(
+def track_unit(
     scenario: str = "internal",
     unit_seed: int = 0,
     kind: str = "ekf",
-    usage: CycleSource = FIG10,
-    n_samples: int = 400,
-    seed: int | None = None,
-) -> RULStudy:
-    """Track a unit's life, predict its RUL after every start-up, and return the study.
+    rng: int | np.random.SeedSequence | None = None,
+) -> tuple[DriveParams, TrackResult]:
+    """Track the whole life of a scenario's unit: the true unit and the filter's track.
 
-    ``seed`` (default: ``unit_seed``) drives the sensor noise and the RUL sampling. The
-    intervals include the reduced model's own error (:func:`reduced_model_error` of the
-    nominal drive under ``usage``, :meth:`RULPrediction.with_model_error`).
+    Parameters
+    ----------
+    scenario : {"paper-square", "internal"}
+        See the module doc.
+    unit_seed : int
+        Seed of the unit's m, b (``internal``).
+    kind : {"ekf", "ukf"}
+        The filter.
+    rng : int or SeedSequence, optional
+        Randomness of the sensor noise (default ``unit_seed``).
     """
     if scenario not in SCENARIOS:
         raise ValueError(f"scenario must be one of {SCENARIOS}, got {scenario!r}")
-    if n_samples < 10:
-        raise ValueError(f"n_samples must be >= 10, got {n_samples!r}")
-    wall0 = time.perf_counter()
     unit = unit_for(scenario, unit_seed)
     known = scenario == "paper-square"
-    form = "known" if known else "unknown"
     sc = LIFE if known else replace(LIFE, q_third_coast=1e-6)
-    root = np.random.SeedSequence(unit_seed if seed is None else seed)
-    noise_ss, sample_ss, model_ss = root.spawn(3)  # the first two as before a third existed
     track = run_life(
-        FilterConfig(kind, form),
+        FilterConfig(kind, "known" if known else "unknown"),
         sc,
-        np.random.default_rng(noise_ss),
+        np.random.default_rng(unit_seed if rng is None else rng),
         params=PAPER,
         true_params=unit,
     )
     if track.failure_time is None:
         raise RuntimeError("the tracked unit did not fail within the simulated horizon")
-    rng = np.random.default_rng(sample_ss)
-    model_rng = np.random.default_rng(model_ss)
+    return unit, track
+
+
+def predict_along(
+    track: TrackResult,
+    usage: CycleSource = FIG10,
+    n_samples: int = 400,
+    rng: np.random.SeedSequence | int | None = None,
+) -> tuple[list[RULPrediction], list[tuple[float, float, float, float]], float]:
+    """Predict the RUL after every start-up of a tracked life.
+
+    Parameters
+    ----------
+    track : TrackResult
+        A whole life from :func:`track_unit` (its formulation decides known/unknown law).
+    usage : CycleSource
+        Assumed future usage.
+    n_samples : int
+        RUL samples per prediction, ≥ 10.
+    rng : SeedSequence or int, optional
+        Randomness of the RUL sampling and of the model error.
+
+    Returns
+    -------
+    predictions : list of RULPrediction
+        One per start-up.
+    wear_law : list of (b̂, m̂, σb, σm)
+        The learned law after each start-up (unknown law; empty for the known law).
+    model_rel_sigma : float
+        The reduced model's own relative error, included in the intervals [–].
+    """
+    if n_samples < 10:
+        raise ValueError(f"n_samples must be >= 10, got {n_samples!r}")
+    if track.failure_time is None:
+        raise ValueError("track must be a whole life (failure_time set)")
+    known = track.formulation == "known"
+    rng = np.random.default_rng(rng)
+    model_rng = rng.spawn(1)[0]
     model_sigma = reduced_model_error(usage=usage, params=PAPER)
-    eol = float(track.failure_time)
     energy = contact_energy(track.t, track.x, track.alpha_hat, track.current, PAPER)
     law = WearLawEstimator(c=PAPER.c)
     preds: list[RULPrediction] = []
@@ -253,5 +297,50 @@ def run_rul(
             t_k, alpha, b, m, usage, PAPER, remaining, rng, speeds=track.x[k, :2], settle=settle
         )
         preds.append(pred.with_model_error(model_sigma, model_rng))
+    return preds, laws, model_sigma
+
+
+def run_rul(
+    scenario: str = "internal",
+    unit_seed: int = 0,
+    kind: str = "ekf",
+    usage: CycleSource = FIG10,
+    n_samples: int = 400,
+    rng: int | np.random.SeedSequence | None = None,
+) -> RULStudy:
+    """Track a unit's life, predict its RUL after every start-up, and return the study.
+
+    :func:`track_unit`, then :func:`predict_along`. The intervals include the reduced
+    model's own error (:func:`reduced_model_error` of the nominal drive under ``usage``,
+    :meth:`RULPrediction.with_model_error`).
+
+    Parameters
+    ----------
+    scenario : {"paper-square", "internal"}
+        See the module doc.
+    unit_seed : int
+        Seed of the unit's m, b (``internal``).
+    kind : {"ekf", "ukf"}
+        The filter.
+    usage : CycleSource
+        Assumed future usage.
+    n_samples : int
+        RUL samples per prediction, ≥ 10.
+    rng : int or SeedSequence, optional
+        Root of the randomness (default ``unit_seed``): its first child drives the sensor
+        noise, its second the RUL sampling.
+    """
+    if n_samples < 10:
+        raise ValueError(f"n_samples must be >= 10, got {n_samples!r}")
+    wall0 = time.perf_counter()
+    root = (
+        rng
+        if isinstance(rng, np.random.SeedSequence)
+        else np.random.SeedSequence(unit_seed if rng is None else rng)
+    )
+    noise_ss, predict_ss = root.spawn(2)
+    unit, track = track_unit(scenario, unit_seed, kind, noise_ss)
+    preds, laws, model_sigma = predict_along(track, usage, n_samples, predict_ss)
     wall = time.perf_counter() - wall0
+    eol = float(track.failure_time or math.nan)
     return RULStudy(scenario, unit, track, preds, eol, laws, wall, model_sigma)
