@@ -83,12 +83,14 @@ def public_modules(package: str) -> list[Path]:
 
 
 def _import_lines(entries: list[tuple[str, list[str]]], modules: list[str]) -> list[str]:
-    first = f"from . import {', '.join(modules)}"
+    # ``name as name``: the stub convention for an explicit re-export (PEP 484), so the
+    # stub needs no ``__all__`` of its own that would repeat every module's
+    first = f"from . import {', '.join(f'{m} as {m}' for m in modules)}"
     if len(first) > 100:
-        first = "from . import (\n" + "".join(f"    {m},\n" for m in modules) + ")"
+        first = "from . import (\n" + "".join(f"    {m} as {m},\n" for m in modules) + ")"
     lines = [first]
     for mod, names in entries:
-        body = "".join(f"    {n},\n" for n in names)
+        body = "".join(f"    {n} as {n},\n" for n in names)
         lines.append(f"from .{mod} import (\n{body})")
     return lines
 
@@ -98,18 +100,15 @@ def expected_stub(package: str | None) -> str:
     if package is None:
         modules = sorted(MODULES + SUBPACKAGES)
         entries = [(m, list(names)) for m, names in CORE.items()]
-        names = [n for _, ns in entries for n in ns] + modules
         doc = '"""Type stub of ``fdlab`` (read by lazy_loader at run time)."""'
         extra = ["", "__version__: str"]
     else:
         paths = public_modules(package)
         modules = [p.stem for p in paths]
         entries = [(p.stem, module_all(p)) for p in paths]
-        names = [n for _, ns in entries for n in ns] + modules
         doc = f'"""Type stub of ``fdlab.{package}`` (read by lazy_loader at run time)."""'
         extra = []
-    all_body = "".join(f'    "{n}",\n' for n in names)
-    lines = [doc, "", *_import_lines(entries, modules), *extra, "", f"__all__ = [\n{all_body}]"]
+    lines = [doc, "", *_import_lines(entries, modules), *extra]
     return "\n".join(lines) + "\n"
 
 

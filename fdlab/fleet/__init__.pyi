@@ -1,37 +1,20 @@
 """Type stub of ``fdlab.fleet`` (read by lazy_loader at run time)."""
 
-from . import lives, propagator, reduced
+from . import lives as lives, propagator as propagator, reduced as reduced
 from .lives import (
-    supported,
-    full_lives,
+    supported as supported,
+    full_lives as full_lives,
 )
 from .propagator import (
-    phi_integral,
-    FrozenAlphaPropagator,
-    ZeroOrderHold,
+    phi_integral as phi_integral,
+    FrozenAlphaPropagator as FrozenAlphaPropagator,
+    ZeroOrderHold as ZeroOrderHold,
 )
 from .reduced import (
-    phi,
-    smooth_time,
-    alpha_after,
-    SharpStageTable,
-    sharp_stage_table,
-    reduced_lives,
+    phi as phi,
+    smooth_time as smooth_time,
+    alpha_after as alpha_after,
+    SharpStageTable as SharpStageTable,
+    sharp_stage_table as sharp_stage_table,
+    reduced_lives as reduced_lives,
 )
-
-__all__ = [
-    "supported",
-    "full_lives",
-    "phi_integral",
-    "FrozenAlphaPropagator",
-    "ZeroOrderHold",
-    "phi",
-    "smooth_time",
-    "alpha_after",
-    "SharpStageTable",
-    "sharp_stage_table",
-    "reduced_lives",
-    "lives",
-    "propagator",
-    "reduced",
-]
