@@ -166,7 +166,9 @@ def test_fd_simulate_is_the_simulator_function_in_a_fresh_interpreter():
     )
     failure_h, kind = _fresh(code)
     assert kind == "function"
-    assert failure_h == pytest.approx(96.50520073614776, rel=1e-12)
+    # 96.505 h; the adaptive solver's path over 35 cycles differs across CPUs and numpy/scipy
+    # builds by ~2e-7 relative (96.5051671 to 96.5052007 seen), far inside its tolerance
+    assert failure_h == pytest.approx(96.50519, rel=1e-6)
 
 
 def test_all_names_the_whole_library():
