@@ -27,6 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import quad, solve_ivp, trapezoid
 
 from . import model
+from ._docs import doc as _doc
 from .inputs import Schedule, check_current
 from .params import PAPER, DriveParams, InputError, check_positive
 from .simulation import SimulationResult, check_threshold
@@ -86,6 +87,7 @@ class EnergyBalance:
         return dict(self.__dict__)
 
 
+@_doc
 def energy_balance(result: SimulationResult) -> EnergyBalance:
     """Integrate eqs. 6–9 along ``result``: where the electric energy goes.
 
@@ -96,8 +98,7 @@ def energy_balance(result: SimulationResult) -> EnergyBalance:
 
     Parameters
     ----------
-    result : SimulationResult
-        The trajectory.
+    {result}
 
     Returns
     -------
@@ -186,6 +187,7 @@ def _rate_at(deterioration: float, current: float, params: DriveParams) -> float
     return float(model.quasi_steady_wear_rate(current, params.alpha(deterioration), params))
 
 
+@_doc
 def quasi_steady_life(
     current: float = 20.0,
     params: DriveParams = PAPER,
@@ -205,8 +207,7 @@ def quasi_steady_life(
     ----------
     current : float
         Constant motor current [A], ≥ 0 (0: an infinite life).
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     initial_deterioration : float
         D at the start [–], in ``[0, Dmax]``.
     threshold : float
@@ -238,6 +239,7 @@ def quasi_steady_life(
     return float(val)
 
 
+@_doc
 def quasi_steady_trajectory(
     current: float = 20.0,
     params: DriveParams = PAPER,
@@ -255,8 +257,7 @@ def quasi_steady_trajectory(
     ----------
     current : float
         Constant motor current [A], > 0.
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     initial_deterioration : float
         D at the start [–].
     threshold : float
@@ -318,6 +319,7 @@ class SingleCallRun:
         }
 
 
+@_doc
 def single_call_run(
     schedule: Schedule,
     params: DriveParams = PAPER,
@@ -337,16 +339,10 @@ def single_call_run(
 
     Parameters
     ----------
-    schedule : Schedule
-        The current I(t) [A].
-    params : DriveParams
-        Table 3 and the wear law.
-    t_end : float
-        End of the integration [s], > 0.
+    {schedule params t_end}
     max_step : float
         Largest step ``solve_ivp`` may take [s], > 0 (``inf``: no cap, scipy's default).
-    threshold : float
-        Failure at D̄ = threshold (eq. 22) [–], in (0, 1).
+    {threshold}
     method : str
         The ``solve_ivp`` method; the analytic Jacobian is passed.
 
@@ -381,6 +377,7 @@ def single_call_run(
     return SingleCallRun(t_end, float(max_step), failure, float(sol.y[2, -1]), int(sol.t.size - 1))
 
 
+@_doc
 def single_call_failure_time(
     schedule: Schedule,
     params: DriveParams = PAPER,
@@ -393,14 +390,7 @@ def single_call_failure_time(
 
     Parameters
     ----------
-    schedule : Schedule
-        The current I(t) [A].
-    params : DriveParams
-        Table 3 and the wear law.
-    t_end : float
-        End of the integration [s], > 0.
-    threshold : float
-        Failure at D̄ = threshold (eq. 22) [–], in (0, 1).
+    {schedule params t_end threshold}
     method : {"LSODA", "BDF", "Radau"}
         The ``solve_ivp`` method.
 
@@ -453,6 +443,7 @@ class WearBudget:
         return out
 
 
+@_doc
 def wear_budget(result: SimulationResult, window: float = 5.0) -> WearBudget:
     """Split ``result``'s deterioration into sharp-stage and smooth-stage shares.
 
@@ -461,8 +452,7 @@ def wear_budget(result: SimulationResult, window: float = 5.0) -> WearBudget:
 
     Parameters
     ----------
-    result : SimulationResult
-        The trajectory.
+    {result}
     window : float
         How long after each switch counts as sharp [s].
 
@@ -523,6 +513,7 @@ class TimeScales:
         }
 
 
+@_doc
 def time_scales(
     current: float = 20.0, deterioration: float = 0.0, params: DriveParams = PAPER
 ) -> TimeScales:
@@ -538,8 +529,7 @@ def time_scales(
         Motor current [A].
     deterioration : float
         D [–].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
 
     Returns
     -------

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._docs import doc as _doc
 from .params import PAPER, DriveParams
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -54,14 +55,14 @@ __all__ = [
 Array = NDArray[np.float64]
 
 
+@_doc
 @dataclass(frozen=True)
 class StartupRuns:
     """Truth and encoder readings of ``runs`` start-ups, drawn once, filtered many times.
 
     Attributes
     ----------
-    t : ndarray, shape (n,)
-        Sample instants [s].
+    {sample_instants}
     states : ndarray, shape (runs, n, 3)
         True (ω1 [rad/s], ω2 [rad/s], D [–]) at the samples.
     current : ndarray, shape (n,)
@@ -125,14 +126,14 @@ def startup_runs(
     return StartupRuns(t, states, current, z, sc)
 
 
+@_doc
 @dataclass(frozen=True)
 class FilterRuns:
     """One filter tuning run over every start-up of a :class:`StartupRuns`.
 
     Attributes
     ----------
-    t : ndarray, shape (n,)
-        Sample instants [s].
+    {sample_instants}
     alpha_hat, alpha_sigma, alpha_true : ndarray, shape (runs, n)
         α̂, its standard deviation and the true α [N·s/m].
     nees, nis : ndarray, shape (runs, n)
@@ -152,39 +153,29 @@ class FilterRuns:
     burn_in: float
     label: str
 
+    @_doc
     def band(self, which: str = "nees", probability: float = 0.95) -> tuple[float, float]:
         """Two-sided band of the per-instant average over the runs (χ² of runs·dof).
 
-        Parameters
-        ----------
-        which : {"nees", "nis"}
-            The normalised square.
-        probability : float
-            Probability of the band [–].
+        {band_section}
         """
         from .estimation.consistency import chi2_interval
 
         return chi2_interval(self._dof(which), self.nees.shape[0], probability)
 
+    @_doc
     def average(self, which: str = "nees") -> Array:
         """Per-instant average over the runs (ANEES or ANIS), shape (n,).
 
-        Parameters
-        ----------
-        which : {"nees", "nis"}
-            The normalised square.
+        {which_section}
         """
         return np.asarray(np.nanmean(self._values(which), axis=0), dtype=float)
 
+    @_doc
     def fraction_inside(self, which: str = "nees", probability: float = 0.95) -> float:
         """Fraction of the instants after the burn-in whose average lies inside the band.
 
-        Parameters
-        ----------
-        which : {"nees", "nis"}
-            The normalised square.
-        probability : float
-            Probability of the band [–].
+        {band_section}
         """
         from .estimation.consistency import check_consistency
 
@@ -193,26 +184,20 @@ class FilterRuns:
             self._values(which)[:, after], self._dof(which), probability
         ).fraction_inside
 
+    @_doc
     def fraction_below(self, which: str = "nees", probability: float = 0.95) -> float:
         """Fraction of the instants after the burn-in below the band (a conservative filter).
 
-        Parameters
-        ----------
-        which : {"nees", "nis"}
-            The normalised square.
-        probability : float
-            Probability of the band [–].
+        {band_section}
         """
         after = self.t >= self.burn_in
         return float(np.mean(self.average(which)[after] < self.band(which, probability)[0]))
 
+    @_doc
     def mean_after_burn_in(self, which: str = "nees") -> float:
         """Time average of the per-instant average after the burn-in.
 
-        Parameters
-        ----------
-        which : {"nees", "nis"}
-            The normalised square.
+        {which_section}
         """
         return float(np.mean(self.average(which)[self.t >= self.burn_in]))
 
@@ -450,6 +435,7 @@ def sigma_point_cloud(
     )
 
 
+@_doc
 def example_predictions() -> tuple[Array, Array, float]:
     """Return a fixed sequence of RUL predictions for defining the prognostic metrics.
 
@@ -463,8 +449,7 @@ def example_predictions() -> tuple[Array, Array, float]:
         Prediction times [s].
     rul : ndarray, shape (19,)
         Predicted RUL [s].
-    eol : float
-        True end of life [s].
+    {eol}
     """
     hour = 3600.0
     eol = 100.0 * hour

@@ -21,6 +21,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._docs import ENTRIES, PARAMETERS, fill_doc
 from .params import DriveParams, LinearWear
 
 __all__ = [
@@ -52,20 +53,33 @@ STATE_NAMES = ("omega_motor", "omega_wheel", "deterioration")
 
 Array = NDArray[np.float64]
 
+_SPEEDS = """
+omega_motor, omega_wheel : array_like
+    Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
+"""
+_STATE = """
+omega_motor, omega_wheel, deterioration : array_like
+    Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
+    (clipped to ``[0, Dmax]`` for α).
+"""
+# the drive's arguments, described once: ``{params}``, ``{speeds}`` (with params), ``{contact}``
+_doc = fill_doc(
+    params=ENTRIES["params"],
+    speeds=(PARAMETERS, _SPEEDS, ENTRIES["params"]),
+    contact=(PARAMETERS, _STATE, ENTRIES["params"]),
+)
 
+
+@_doc
 def slip_speed(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
     """Slip speed ``Δv = v1 − v2 = r1·ω1 − r2·ω2`` [m/s] (eq. 1).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {speeds}
     """
     return params.r1 * np.asarray(omega_motor) - params.r2 * np.asarray(omega_wheel)
 
 
+@_doc
 def contact_alpha(deterioration: ArrayLike, params: DriveParams) -> Array:
     """Contact coefficient ``α(D)`` [N·s/m] (eq. 15), D clipped to ``[0, Dmax]``.
 
@@ -73,60 +87,45 @@ def contact_alpha(deterioration: ArrayLike, params: DriveParams) -> Array:
     ----------
     deterioration : array_like
         Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     """
     return np.asarray(params.alpha(deterioration), dtype=float)
 
 
+@_doc
 def contact_force(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Contact force ``Fc = α·Δv`` [N] (eq. 1).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     return contact_alpha(deterioration, params) * slip_speed(omega_motor, omega_wheel, params)
 
 
+@_doc
 def torque_load(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Load torque seen by the motor ``TL = Fc·r1`` [N·m] (eq. 2).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r1
 
 
+@_doc
 def torque_load_wheel(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Source torque seen by the wheel ``TL* = Fc·r2`` [N·m] (eq. 3).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r2
 
 
+@_doc
 def power_motor(current: ArrayLike, omega_motor: ArrayLike, params: DriveParams) -> Array:
     """Electric power converted by the motor ``Pmotor = Km·I·ω1`` [W] (Table 2).
 
@@ -136,46 +135,36 @@ def power_motor(current: ArrayLike, omega_motor: ArrayLike, params: DriveParams)
         Motor current I [A].
     omega_motor : array_like
         Roller (motor) speed ω1 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     """
     return params.Km * np.asarray(current) * np.asarray(omega_motor)
 
 
+@_doc
 def power_load(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Power transferred to the load ``PL = TL·ω1`` [W] (Table 2, eq. 6).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     return torque_load(omega_motor, omega_wheel, deterioration, params) * np.asarray(omega_motor)
 
 
+@_doc
 def power_load_wheel(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Power received by the wheel through the contact ``PL* = TL*·ω2`` [W] (Table 2, eq. 7).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     return torque_load_wheel(omega_motor, omega_wheel, deterioration, params) * np.asarray(
         omega_wheel
     )
 
 
+@_doc
 def power_damping_motor(omega_motor: ArrayLike, params: DriveParams) -> Array:
     """Motor viscous loss ``PB1 = B1·ω1²`` [W] (Table 2).
 
@@ -183,12 +172,12 @@ def power_damping_motor(omega_motor: ArrayLike, params: DriveParams) -> Array:
     ----------
     omega_motor : array_like
         Roller (motor) speed ω1 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     """
     return params.B1 * np.asarray(omega_motor) ** 2
 
 
+@_doc
 def power_damping_wheel(omega_wheel: ArrayLike, params: DriveParams) -> Array:
     """Wheel viscous loss ``PB2 = B2·ω2²`` [W] (Table 2).
 
@@ -196,38 +185,28 @@ def power_damping_wheel(omega_wheel: ArrayLike, params: DriveParams) -> Array:
     ----------
     omega_wheel : array_like
         Wheel speed ω2 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     """
     return params.B2 * np.asarray(omega_wheel) ** 2
 
 
+@_doc
 def power_contact(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Power dissipated in the contact ``Pc = PL − PL* = α·Δv²`` [W] (eqs. 8–9).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     dv = slip_speed(omega_motor, omega_wheel, params)
     return contact_alpha(deterioration, params) * dv * dv
 
 
+@_doc
 def efficiency(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
     """Transmission efficiency ``η = PL*/PL = v2/v1`` [–] (eqs. 10–11); NaN where v1 = 0.
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {speeds}
     """
     v1 = params.r1 * np.asarray(omega_motor, dtype=float)
     v2 = params.r2 * np.asarray(omega_wheel, dtype=float)
@@ -236,15 +215,11 @@ def efficiency(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DrivePara
     return out
 
 
+@_doc
 def kinetic_energy(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
     """Kinetic energy of roller and wheel ``½J1ω1² + ½J2ω2²`` [J].
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {speeds}
     """
     w1 = np.asarray(omega_motor)
     w2 = np.asarray(omega_wheel)
@@ -340,6 +315,7 @@ def jacobian_at_alpha(
     return jac
 
 
+@_doc
 def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
     """Time derivative of ``(ω1, ω2, D)`` (eqs. 4, 5, 14; the state form 32–33).
 
@@ -349,8 +325,7 @@ def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
         ω1 [rad/s], ω2 [rad/s], D [–].
     current : array_like
         Motor current I [A], scalar or shape (n,).
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
 
     Returns
     -------
@@ -368,6 +343,7 @@ def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
     return np.moveaxis(out, -1, 0)
 
 
+@_doc
 def jacobian(state: ArrayLike, params: DriveParams) -> Array:
     """Analytic Jacobian ``∂f/∂x`` of :func:`rhs` at one state, shape (3, 3).
 
@@ -378,8 +354,7 @@ def jacobian(state: ArrayLike, params: DriveParams) -> Array:
     ----------
     state : array_like, shape (3,)
         ω1 [rad/s], ω2 [rad/s], D [–].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
 
     Returns
     -------
@@ -455,6 +430,7 @@ def quasi_steady_wear_rate(current: ArrayLike, alpha: ArrayLike, params: DrivePa
     return params.c * a * dv * dv
 
 
+@_doc
 def signals(
     t: ArrayLike, states: ArrayLike, current: ArrayLike, params: DriveParams
 ) -> dict[str, Array]:
@@ -468,8 +444,7 @@ def signals(
         Columns ω1 [rad/s], ω2 [rad/s], D [–].
     current : array_like, shape (n,)
         I [A].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
 
     Returns
     -------
@@ -506,6 +481,7 @@ def signals(
     }
 
 
+@_doc
 def make_rhs(
     params: DriveParams, i_start: float, slope: float, t_start: float
 ) -> tuple[Callable[[float, Array], list[float]], Callable[[float, Array], Array]]:
@@ -516,8 +492,7 @@ def make_rhs(
 
     Parameters
     ----------
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     i_start : float
         Current at the start of the piece [A].
     slope : float

@@ -45,6 +45,7 @@ from scipy.integrate import solve_ivp
 
 from .. import model
 from .._choices import OBSERVABILITY_MODES
+from .._docs import linear_doc as _doc
 from ..estimation.sensors import DEFAULT_SENSORS, EncoderSpec
 from ..inputs import check_current
 from ..params import PAPER, DriveParams, InputError, check_positive
@@ -171,6 +172,7 @@ def _startup_state(current: float, d: float, t: float, params: DriveParams) -> A
     return sol.y[:, -1]
 
 
+@_doc
 def observability_vs_dbar(
     current: float,
     dbars: ArrayLike,
@@ -183,12 +185,7 @@ def observability_vs_dbar(
 
     Parameters
     ----------
-    current : float
-        Motor current I [A].
-    dbars : array_like
-        D̄ of each point [–].
-    params : DriveParams
-        Table 3 and the wear law.
+    {current dbars params}
     mode : {"steady", "startup"}
         ``"steady"``: at the quasi-steady point (I, D̄). ``"startup"``: at ``t_startup``
         seconds after switching I on from rest (default 50 ms, near the slip peak).
@@ -263,6 +260,7 @@ class Gramian:
         return float(np.linalg.cond(s @ self.information @ s))
 
 
+@_doc
 def observability_gramian(
     initial_state: ArrayLike,
     current: float,
@@ -279,8 +277,7 @@ def observability_gramian(
         (ω1 [rad/s], ω2 [rad/s], D [–]) at the start of the window.
     current : float
         Constant current over the window [A].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     window : float
         Length [s]; samples at ``k/rate`` for k = 1 … ``round(window·rate)``.
     sensors : EncoderSpec
@@ -329,51 +326,28 @@ def observability_gramian(
     )
 
 
+@_doc
 def steady_gramian(current: float, dbar: float, params: DriveParams = PAPER, **kw: Any) -> Gramian:
     """:func:`observability_gramian` starting at the quasi-steady point (I, D̄).
 
-    Parameters
-    ----------
-    current : float
-        Motor current I [A].
-    dbar : float
-        D̄ [–].
-    params : DriveParams
-        Table 3 and the wear law.
-    **kw
-        ``window`` and ``sensors`` of :func:`observability_gramian`.
-
-    Returns
-    -------
-    Gramian
+    {gramian_at}
     """
     return observability_gramian(
         operating_point(current, dbar, params).states, current, params, **kw
     )
 
 
+@_doc
 def startup_gramian(current: float, dbar: float, params: DriveParams = PAPER, **kw: Any) -> Gramian:
     """:func:`observability_gramian` of a start-up: I switched on from rest at D̄.
 
-    Parameters
-    ----------
-    current : float
-        Motor current I [A].
-    dbar : float
-        D̄ [–].
-    params : DriveParams
-        Table 3 and the wear law.
-    **kw
-        ``window`` and ``sensors`` of :func:`observability_gramian`.
-
-    Returns
-    -------
-    Gramian
+    {gramian_at}
     """
     d = params.deterioration_at(check_dbar("dbar", dbar))
     return observability_gramian((0.0, 0.0, d), current, params, **kw)
 
 
+@_doc
 def crb_vs_dbar(
     current: float,
     dbars: ArrayLike,
@@ -386,12 +360,7 @@ def crb_vs_dbar(
 
     Parameters
     ----------
-    current : float
-        Motor current I [A].
-    dbars : array_like
-        D̄ of each point [–].
-    params : DriveParams
-        Table 3 and the wear law.
+    {current dbars params}
     mode : {"steady", "startup"}
         Start each window at the quasi-steady point or at rest (a start-up).
     window : float

@@ -23,6 +23,7 @@ import control as ct
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._docs import linear_doc as _doc
 from ..params import PAPER, DriveParams, InputError, check_positive
 from .system import (
     INPUT_NAME,
@@ -55,6 +56,7 @@ def default_frequencies() -> Array:
     return np.logspace(-2, 4, 400)
 
 
+@_doc
 def frequency_responses(
     current: float,
     dbars: ArrayLike,
@@ -70,14 +72,10 @@ def frequency_responses(
 
     Parameters
     ----------
-    current : float
-        Motor current I [A].
+    {current}
     dbars : array_like
         D̄ of each response [–].
-    output : {"omega_motor", "omega_wheel", "v2", "slip_speed"}
-        The channel's output.
-    params : DriveParams
-        Table 3 and the wear law.
+    {output params}
     omega : array_like, optional
         Frequencies [rad/s]; default :func:`default_frequencies`.
 
@@ -139,6 +137,7 @@ class ChannelSummary:
         return d
 
 
+@_doc
 def channel_summary(
     current: float, dbar: float, output: str = "v2", params: DriveParams = PAPER
 ) -> ChannelSummary:
@@ -146,14 +145,7 @@ def channel_summary(
 
     Parameters
     ----------
-    current : float
-        Motor current I [A].
-    dbar : float
-        D̄ [–].
-    output : {"omega_motor", "omega_wheel", "v2", "slip_speed"}
-        The channel's output.
-    params : DriveParams
-        Table 3 and the wear law.
+    {current dbar output params}
 
     Returns
     -------
@@ -197,6 +189,7 @@ def channel_summary(
 
 
 # --- linear versus nonlinear -----------------------------------------------------------------
+@_doc
 @dataclass(frozen=True)
 class StepComparison:
     """Responses to small current steps δI from a quasi-steady point: linear vs nonlinear.
@@ -205,8 +198,7 @@ class StepComparison:
     ----------
     current : float
         Operating current [A].
-    dbar : float
-        Operating D̄ [–].
+    {dbar_operating}
     steps : ndarray, shape (k,)
         δI [A].
     t : ndarray, shape (n,)
@@ -252,6 +244,7 @@ class StepComparison:
         return float(np.polyfit(np.log(self.steps), np.log(self.max_error[:, j]), 1)[0])
 
 
+@_doc
 def compare_small_steps(
     current: float,
     dbar: float,
@@ -272,12 +265,10 @@ def compare_small_steps(
     ----------
     current : float
         Operating current I [A].
-    dbar : float
-        Operating D̄ [–].
+    {dbar_operating}
     steps : array_like
         At least two current steps δI [A], > 0.
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     t_end : float
         Length of the responses [s].
     n_points : int

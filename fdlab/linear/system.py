@@ -41,6 +41,7 @@ friction drive system", ESREL 2016.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import control as ct
@@ -48,6 +49,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import model
+from .._docs import linear_doc as _doc
 from ..inputs import check_current
 from ..model import quasi_steady_wear_rate
 from ..params import PAPER, DriveParams, InputError, check_positive
@@ -128,6 +130,31 @@ def _outputs(x: ArrayLike, p: DriveParams, with_dbar: bool) -> Array:
     return np.array(y)
 
 
+def _io_system(
+    update: Callable[[float, Array, Array, dict], Array],
+    p: DriveParams,
+    *,
+    name: str,
+    mechanical: bool,
+    params: dict[str, float] | None = None,
+) -> ct.NonlinearIOSystem:
+    """Wrap an update function in the drive's (or its mechanical subsystem's) signals."""
+
+    def output(_t: float, x: Array, _u: Array, _prm: dict) -> Array:
+        return _outputs(x, p, not mechanical)
+
+    return ct.nlsys(
+        update,
+        output,
+        states=list(MECH_STATE_NAMES if mechanical else STATE_NAMES),
+        inputs=[INPUT_NAME],
+        outputs=list(MECH_OUTPUT_NAMES if mechanical else OUTPUT_NAMES),
+        params=params,
+        name=name,
+    )
+
+
+@_doc
 def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.NonlinearIOSystem:
     """Build the nonlinear drive (eqs. 31–33) as a :class:`control.NonlinearIOSystem`.
 
@@ -138,10 +165,7 @@ def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.Nonl
 
     Parameters
     ----------
-    params : DriveParams
-        Table 3 and the wear law.
-    name : str
-        The system's python-control name.
+    {params name}
 
     Returns
     -------
@@ -152,19 +176,10 @@ def drive_system(params: DriveParams = PAPER, *, name: str = "drive") -> ct.Nonl
     def update(_t: float, x: Array, u: Array, _prm: dict) -> Array:
         return model.rhs(x, u[0], p)
 
-    def output(_t: float, x: Array, _u: Array, _prm: dict) -> Array:
-        return _outputs(x, p, True)
-
-    return ct.nlsys(
-        update,
-        output,
-        states=list(STATE_NAMES),
-        inputs=[INPUT_NAME],
-        outputs=list(OUTPUT_NAMES),
-        name=name,
-    )
+    return _io_system(update, p, name=name, mechanical=False)
 
 
+@_doc
 def mechanical_system(
     params: DriveParams = PAPER, deterioration: float = 0.0, *, name: str = "drive_mech"
 ) -> ct.NonlinearIOSystem:
@@ -179,12 +194,10 @@ def mechanical_system(
 
     Parameters
     ----------
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     deterioration : float
         The frozen D [–] (the parameter's default).
-    name : str
-        The system's python-control name.
+    {name}
 
     Returns
     -------
@@ -196,28 +209,19 @@ def mechanical_system(
         d = prm.get("deterioration", deterioration)
         return model.rhs((x[0], x[1], d), u[0], p)[:2]
 
-    def output(_t: float, x: Array, _u: Array, _prm: dict) -> Array:
-        return _outputs(x, p, False)
-
-    return ct.nlsys(
-        update,
-        output,
-        states=list(MECH_STATE_NAMES),
-        inputs=[INPUT_NAME],
-        outputs=list(MECH_OUTPUT_NAMES),
-        params={"deterioration": float(deterioration)},
-        name=name,
+    return _io_system(
+        update, p, name=name, mechanical=True, params={"deterioration": float(deterioration)}
     )
 
 
+@_doc
 @dataclass(frozen=True)
 class OperatingPoint:
     """A quasi-steady operating point on the wear path (D frozen, ω̇1 = ω̇2 = 0).
 
     Attributes
     ----------
-    current : float
-        I [A].
+    {current_short}
     dbar, deterioration, alpha : float
         D̄ [–], D [–] and α(D) [N·s/m].
     omega_motor, omega_wheel : float
@@ -259,6 +263,7 @@ class OperatingPoint:
         return dict(self.__dict__)
 
 
+@_doc
 def operating_point(
     current: float,
     dbar: float,
@@ -271,12 +276,7 @@ def operating_point(
 
     Parameters
     ----------
-    current : float
-        Motor current I [A], ≥ 0.
-    dbar : float
-        Normalised deterioration D̄ [–] in [0, 0.999].
-    params : DriveParams
-        Table 3 and the wear law.
+    {current_on dbar_range params}
     initial_guess : (float, float)
         Start of the root search for (ω1, ω2) [rad/s]; the default (rest) works because
         the mechanics are linear for frozen D.
@@ -331,6 +331,7 @@ def operating_point(
     )
 
 
+@_doc
 def linearize_at(
     current: float,
     dbar: float,
@@ -346,10 +347,7 @@ def linearize_at(
     ----------
     current : float
         Operating current I [A], ≥ 0.
-    dbar : float
-        Normalised deterioration D̄ [–] in [0, 0.999].
-    params : DriveParams
-        Table 3 and the wear law.
+    {dbar_range params}
     mechanical_only : bool
         False (default): the 3-state model (states ``omega_motor, omega_wheel,
         deterioration``; outputs ``omega_motor, omega_wheel, v2, slip_speed, dbar``), with
@@ -406,21 +404,18 @@ def linearize_at(
     )
 
 
+@_doc
 def jacobian_at(current: float, dbar: float, params: DriveParams = PAPER) -> Array:
     """Analytic ``∂f/∂x`` (:func:`fdlab.model.jacobian`), shape (3, 3), at the quasi-steady point.
 
     Parameters
     ----------
-    current : float
-        Motor current I [A], ≥ 0.
-    dbar : float
-        Normalised deterioration D̄ [–] in [0, 0.999].
-    params : DriveParams
-        Table 3 and the wear law.
+    {current_on dbar_range params}
     """
     return model.jacobian(operating_point(current, dbar, params).states, params)
 
 
+@_doc
 def wear_pole_slow_manifold(
     current: float, dbar: float, params: DriveParams = PAPER, rel_step: float = 1e-4
 ) -> float:
@@ -433,12 +428,7 @@ def wear_pole_slow_manifold(
 
     Parameters
     ----------
-    current : float
-        Motor current I [A], ≥ 0.
-    dbar : float
-        Normalised deterioration D̄ [–] in [0, 0.999].
-    params : DriveParams
-        Table 3 and the wear law.
+    {current_on dbar_range params}
     rel_step : float
         Difference step as a fraction of Dmax [–].
 
@@ -455,14 +445,14 @@ def wear_pole_slow_manifold(
     return (g[1] - g[0]) / (hi - lo)
 
 
+@_doc
 @dataclass(frozen=True)
 class PoleMigration:
     """Poles of the 3-state linearization along the wear path at one current.
 
     Attributes
     ----------
-    current : float
-        I [A].
+    {current_short}
     dbar, alpha : ndarray, shape (n,)
         D̄ [–] and α [N·s/m] of each point.
     mechanical : ndarray, shape (n, 2)
@@ -499,17 +489,16 @@ def _split_poles(poles: Array) -> tuple[Array, float]:
     return np.delete(re, k), float(re[k])
 
 
+@_doc
 def pole_migration(current: float, dbars: ArrayLike, params: DriveParams = PAPER) -> PoleMigration:
     """Poles of :func:`linearize_at` (3-state) for each D̄ in ``dbars``.
 
     Parameters
     ----------
-    current : float
-        Motor current I [A].
+    {current}
     dbars : array_like
         D̄ of each point [–], in [0, 0.999].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
 
     Returns
     -------
@@ -535,6 +524,7 @@ def pole_migration(current: float, dbars: ArrayLike, params: DriveParams = PAPER
     )
 
 
+@_doc
 def dc_gains(current: float, dbar: float, params: DriveParams = PAPER) -> dict[str, float]:
     """DC gains of the mechanical linearization I → (ω1, ω2, v2, Δv) [unit/A].
 
@@ -543,12 +533,7 @@ def dc_gains(current: float, dbar: float, params: DriveParams = PAPER) -> dict[s
 
     Parameters
     ----------
-    current : float
-        Motor current I [A], ≥ 0.
-    dbar : float
-        Normalised deterioration D̄ [–] in [0, 0.999].
-    params : DriveParams
-        Table 3 and the wear law.
+    {current_on dbar_range params}
 
     Returns
     -------
@@ -561,6 +546,7 @@ def dc_gains(current: float, dbar: float, params: DriveParams = PAPER) -> dict[s
     return dict(zip(MECH_OUTPUT_NAMES, (float(v) for v in g), strict=True))
 
 
+@_doc
 def steady_state_slopes(
     current: float, dbar: float, params: DriveParams = PAPER, step: float = 1e-3
 ) -> dict[str, float]:
@@ -570,12 +556,7 @@ def steady_state_slopes(
 
     Parameters
     ----------
-    current : float
-        Motor current I [A], ≥ 0.
-    dbar : float
-        Normalised deterioration D̄ [–] in [0, 0.999].
-    params : DriveParams
-        Table 3 and the wear law.
+    {current_on dbar_range params}
     step : float
         Difference step in I [A].
 

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from .._choices import CONTROL_SCENARIOS, FEEDBACKS, ControlScenario, Feedback
+from .._docs import loop_doc as _doc
 from ..inputs import Schedule
 from ..params import PAPER, DriveParams
 from .life import LifeResult, _cycle_source, closed_loop_life, open_loop_life
@@ -94,6 +95,7 @@ class LoopComparison:
         }
 
 
+@_doc
 def compare_lives(
     usage: Schedule,
     ctrl: PIController,
@@ -109,22 +111,14 @@ def compare_lives(
 
     Parameters
     ----------
-    usage : Schedule
-        An on/off current (see :func:`fdlab.loop.closed_loop_life`).
-    ctrl : PIController
-        The speed controller.
-    policy : AdaptivePolicy
-        The adaptation.
-    feedback : {"true", "estimated"}
-        The D̄ the adaptation uses.
+    {usage speed_ctrl policy feedback}
     rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
         Randomness of the measurement noise.
     open_loop : LifeResult, optional
         The open-loop life on this usage, if already computed.
     progress : bool
         Show a tqdm bar of the closed loop's D̄ on stderr.
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -167,18 +161,17 @@ def control_usage(scenario: ControlScenario, rng: RNGLike = None) -> Schedule:
     return random_square(_seed_sequence(rng))
 
 
+@_doc
 @dataclass(frozen=True)
 class ControlStudy:
     """What ``fdlab control`` computes: the design, its margins and the comparison.
 
     Parameters
     ----------
-    scenario : {"paper-square", "external"}
-        The usage (:func:`control_usage`).
+    {scenario}
     feedback : {"true", "estimated"}
         The D̄ the adaptation used.
-    policy : AdaptivePolicy
-        The adaptation.
+    {policy}
     ctrl : PIController
         The designed controller.
     margins : tuple of dict
@@ -232,6 +225,7 @@ class ControlStudy:
         return out
 
 
+@_doc
 def control_study(
     scenario: ControlScenario = "paper-square",
     *,
@@ -250,10 +244,7 @@ def control_study(
 
     Parameters
     ----------
-    scenario : {"paper-square", "external"}
-        The usage (:func:`control_usage`).
-    feedback : {"true", "estimated"}
-        The D̄ the adaptation uses.
+    {scenario feedback}
     policy : AdaptivePolicy
         The adaptation (e.g. :func:`fdlab.loop.policy_from_spec`).
     rate : float
@@ -264,8 +255,7 @@ def control_study(
         Randomness of the external usage and of the measurement noise.
     progress : bool
         Show tqdm bars of the closed loops' D̄ on stderr.
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------

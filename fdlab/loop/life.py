@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._choices import FEEDBACKS, Feedback
+from .._docs import loop_doc as _doc
 from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
 from ..inputs import CycleSource, Schedule, as_cycle_source
@@ -153,6 +154,7 @@ def _cycle_source(usage: Schedule) -> CycleSource:
     return src
 
 
+@_doc
 def closed_loop_life(
     usage: Schedule,
     ctrl: PIController,
@@ -185,8 +187,7 @@ def closed_loop_life(
         An on/off current (:data:`fdlab.inputs.FIG10`, ``inputs.square(20, th, tl)`` or
         :func:`fdlab.reliability.random_square`); only its timing is used: "on" asks for
         ``v_nominal``, "off" for 0.
-    ctrl : PIController
-        The speed controller.
+    {speed_ctrl}
     policy : AdaptivePolicy
         The adaptation (derating, soft stages, off phase).
     feedback : {"true", "estimated"}
@@ -204,8 +205,7 @@ def closed_loop_life(
     rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
         Randomness of the measurement noise (normalised with
         :func:`numpy.random.default_rng`); unused without noise.
-    threshold : float
-        Failure at D̄ ≥ threshold [–].
+    {threshold}
     horizon : float
         Longest simulated time [s] (default 3000 h).
     settle : (float, float)
@@ -216,8 +216,7 @@ def closed_loop_life(
         Name of the result (plots, tables).
     progress : bool
         Show a tqdm bar of D̄ on stderr.
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -347,6 +346,7 @@ def _progress_bar(label: str, threshold: float) -> Any:
     return tqdm(total=round(100 * threshold), unit="% D̄", desc=label, leave=False)
 
 
+@_doc
 def ukf_feedback(
     sensors: EncoderSpec,
     dt: float,
@@ -369,8 +369,7 @@ def ukf_feedback(
     ----------
     sensors : EncoderSpec
         The encoders as read at the controller rate (:func:`fdlab.loop.averaged_sensors`).
-    dt : float
-        Controller sample interval [s].
+    {dt}
     window : float
         Length of each start's window the filter reads [s].
     q_alpha : float
@@ -412,6 +411,7 @@ def ukf_feedback(
     return update
 
 
+@_doc
 def open_loop_life(
     usage: Schedule, *, threshold: float = 0.99, params: DriveParams = PAPER
 ) -> LifeResult:
@@ -421,10 +421,7 @@ def open_loop_life(
     ----------
     usage : Schedule
         An on/off current (see :func:`closed_loop_life`).
-    threshold : float
-        Failure at D̄ ≥ threshold [–].
-    params : DriveParams
-        The drive (Table 3).
+    {threshold params}
 
     Returns
     -------

@@ -20,6 +20,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.linalg import solve_discrete_lyapunov
 
+from .._docs import loop_doc as _doc
 from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
 from ..params import PAPER, DriveParams
@@ -28,6 +29,7 @@ from .pi import PIController
 __all__ = ["averaged_sensors", "noise_wear_rate"]
 
 
+@_doc
 def averaged_sensors(spec: EncoderSpec, dt: float) -> EncoderSpec:
     """Return the encoder as the controller sees it: ``spec.rate`` samples averaged over ``dt``.
 
@@ -38,8 +40,7 @@ def averaged_sensors(spec: EncoderSpec, dt: float) -> EncoderSpec:
     ----------
     spec : EncoderSpec
         The encoders.
-    dt : float
-        Controller sample interval [s].
+    {dt}
 
     Returns
     -------
@@ -55,6 +56,7 @@ def averaged_sensors(spec: EncoderSpec, dt: float) -> EncoderSpec:
     )
 
 
+@_doc
 def noise_wear_rate(
     ctrl: PIController, alpha: float, sigma_speed: float, *, params: DriveParams = PAPER
 ) -> float:
@@ -70,14 +72,12 @@ def noise_wear_rate(
 
     Parameters
     ----------
-    ctrl : PIController
-        The controller.
+    {ctrl}
     alpha : float
         Contact coefficient α [N·s/m].
     sigma_speed : float
         Standard deviation of the noise on the measured v2 per controller sample [m/s].
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------

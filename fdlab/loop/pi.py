@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from .._choices import ANTI_WINDUP, AntiWindup
+from .._docs import loop_doc as _doc
 from ..params import PAPER, DriveParams, check_positive
 
 __all__ = [
@@ -250,6 +251,7 @@ def slew(previous: float, target: float, rate_up: float, rate_down: float, dt: f
 
 
 # --- design on the linear model -------------------------------------------------------
+@_doc
 def plant(
     dbar: float = 0.0, current: float = 20.0, *, params: DriveParams = PAPER
 ) -> ct.StateSpace:
@@ -265,8 +267,7 @@ def plant(
         Normalised deterioration D̄ [–] of the operating point.
     current : float
         Operating current [A].
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -279,6 +280,7 @@ def plant(
     return sys["v2", "current"]
 
 
+@_doc
 def loop_transfer_function(
     ctrl: PIController, dbar: float = 0.0, *, discrete: bool = True, params: DriveParams = PAPER
 ) -> ct.LTI:
@@ -286,15 +288,11 @@ def loop_transfer_function(
 
     Parameters
     ----------
-    ctrl : PIController
-        The controller.
-    dbar : float
-        Normalised deterioration D̄ [–] of the plant.
+    {ctrl dbar}
     discrete : bool
         True (default): the sampled controller and the zero-order-hold plant at
         ``ctrl.dt`` (what runs); False: the continuous loop.
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -309,6 +307,7 @@ def loop_transfer_function(
     return ct.series(g, ctrl.transfer_function())
 
 
+@_doc
 def reference_transfer_function(
     ctrl: PIController, dbar: float = 0.0, *, params: DriveParams = PAPER
 ) -> ct.LTI:
@@ -320,12 +319,7 @@ def reference_transfer_function(
 
     Parameters
     ----------
-    ctrl : PIController
-        The controller.
-    dbar : float
-        Normalised deterioration D̄ [–] of the plant.
-    params : DriveParams
-        The drive (Table 3).
+    {ctrl dbar params}
 
     Returns
     -------
@@ -340,6 +334,7 @@ def reference_transfer_function(
     return ct.series(pre, closed)
 
 
+@_doc
 def loop_margins(
     ctrl: PIController,
     dbars: ArrayLike = (0.0, 0.3, 0.6, 0.9),
@@ -351,14 +346,12 @@ def loop_margins(
 
     Parameters
     ----------
-    ctrl : PIController
-        The controller.
+    {ctrl}
     dbars : array_like
         Normalised deteriorations D̄ [–] at which to evaluate.
     discrete : bool
         True (default): the sampled controller and the zero-order-hold plant (what runs).
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -390,6 +383,7 @@ def loop_margins(
     return out
 
 
+@_doc
 def design_pi(
     *,
     crossover: float = 2.0,
@@ -413,12 +407,10 @@ def design_pi(
     ----------
     crossover : float
         Loop crossover frequency [rad/s], > 0.
-    dt : float
-        Controller sample interval [s].
+    {dt}
     ti : float or None
         Integral time [s]; default: the inverse of the new drive's slow pole.
-    params : DriveParams
-        The drive (Table 3).
+    {params}
     **controller_options
         Further :class:`PIController` fields (``anti_windup``, ``setpoint_weight`` ...).
 
@@ -442,6 +434,7 @@ def design_pi(
     return PIController(kp=kp, ti=ti, dt=dt, **controller_options)
 
 
+@_doc
 def reference_step_info(
     ctrl: PIController, dbar: float = 0.0, *, t_end: float = 10.0, params: DriveParams = PAPER
 ) -> dict[str, float]:
@@ -449,14 +442,10 @@ def reference_step_info(
 
     Parameters
     ----------
-    ctrl : PIController
-        The controller.
-    dbar : float
-        Normalised deterioration D̄ [–] of the plant.
+    {ctrl dbar}
     t_end : float
         Length of the simulated step [s].
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------

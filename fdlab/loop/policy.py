@@ -47,6 +47,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import model
 from .._choices import OFF_PHASES, POLICY_KNOBS, POLICY_NAMES, OffPhase, PolicyName
+from .._docs import loop_doc as _doc
 from ..params import PAPER, DriveParams, check_positive
 from .pi import _check_rate
 
@@ -88,6 +89,7 @@ def nominal_speed(current: float = 20.0, *, params: DriveParams = PAPER) -> floa
     return float(params.r2 * w2)
 
 
+@_doc
 def coast_deceleration(speed: float, *, params: DriveParams = PAPER) -> float:
     """Return the wheel's deceleration with zero contact force, ``B2·v2/J2`` (eq. 5, Fc = 0).
 
@@ -95,8 +97,7 @@ def coast_deceleration(speed: float, *, params: DriveParams = PAPER) -> float:
     ----------
     speed : float
         Wheel speed v2 [m/s].
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -106,6 +107,7 @@ def coast_deceleration(speed: float, *, params: DriveParams = PAPER) -> float:
     return float(params.B2 * speed / params.J2)
 
 
+@_doc
 def steady_current(speed: ArrayLike, alpha: ArrayLike, *, params: DriveParams = PAPER) -> Array:
     """Return the current that holds the wheel at ``speed`` at contact coefficient α (eqs. 4–5).
 
@@ -118,8 +120,7 @@ def steady_current(speed: ArrayLike, alpha: ArrayLike, *, params: DriveParams = 
         Wheel speed v2 to hold [m/s].
     alpha : array_like
         Contact coefficient α [N·s/m].
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -220,13 +221,13 @@ class AdaptivePolicy:
                 raise ValueError(f"unknown AdaptivePolicy field {name!r}; valid names: {valid}")
         return replace(self, **values)  # type: ignore[arg-type]
 
+    @_doc
     def i_max(self, dbar: float) -> float:
         """Return the current limit ``I_max(D̄)`` [A]; non-increasing in D̄ and ≤ ``i_max0``.
 
         Parameters
         ----------
-        dbar : float
-            Normalised deterioration D̄ [–] (clipped to [0, 1]).
+        {dbar_clipped}
 
         Returns
         -------
@@ -237,6 +238,7 @@ class AdaptivePolicy:
         frac = max(x - self.knee, 0.0) / (1.0 - self.knee)
         return min(max(self.i_max0 * (1.0 - self.k_current * frac), self.i_floor), self.i_max0)
 
+    @_doc
     def speed_reference(self, v_nominal: float, dbar: float) -> float:
         """Return the derated speed reference ``v_ref(D̄)`` [m/s].
 
@@ -244,8 +246,7 @@ class AdaptivePolicy:
         ----------
         v_nominal : float
             Speed asked for by the usage [m/s].
-        dbar : float
-            Normalised deterioration D̄ [–] (clipped to [0, 1]).
+        {dbar_clipped}
 
         Returns
         -------
@@ -272,6 +273,7 @@ class AdaptivePolicy:
             return self.accel
         return self.accel * max(1.0 - min(max(float(dbar), 0.0), 1.0), 0.2)
 
+    @_doc
     def decel_limit(self, v_nominal: float, *, params: DriveParams = PAPER) -> float:
         """Return the stop slew limit [m/s²]: ``decel`` or the coast-down rate at ``v_nominal``.
 
@@ -279,8 +281,7 @@ class AdaptivePolicy:
         ----------
         v_nominal : float
             Speed the stop starts from [m/s] (for the coast-down rate).
-        params : DriveParams
-            The drive (Table 3).
+        {params}
 
         Returns
         -------

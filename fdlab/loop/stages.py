@@ -43,6 +43,7 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
 from .. import model
+from .._docs import loop_doc as _doc
 from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
 from ..params import PAPER, DriveParams, LinearWear
@@ -238,6 +239,7 @@ def _scalar_alpha(params: DriveParams) -> Callable[[float], float]:
     return lambda d: float(law.alpha(d))
 
 
+@_doc
 def sharp_stage(
     state: LoopState,
     ctrl: PIController,
@@ -278,8 +280,7 @@ def sharp_stage(
         ``(tol [m/s], hold [s])``: stop early once the reference is on target and
         ``|target − v2| < tol`` for ``hold`` (or the current is pinned at ``i_max`` with v2
         at rest for ``hold``).
-    d_fail : float
-        Deterioration at failure [–]; the stage stops there.
+    {d_fail}
     sensors : EncoderSpec, optional
         Noise on the measured wheel speed (as the controller sees it, see
         :func:`fdlab.loop.averaged_sensors`); ``None``: exact measurement.
@@ -290,8 +291,7 @@ def sharp_stage(
     zoh : fdlab.fleet.ZeroOrderHold, optional
         The zero-order-hold maps at ``ctrl.dt`` to reuse (a cache shared by the stages of
         a life); default a new one.
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -394,6 +394,7 @@ def sharp_stage(
     return StageResult(new, totals, fail_t, out)
 
 
+@_doc
 def re_engage(state: LoopState, ctrl: PIController, *, params: DriveParams = PAPER) -> LoopState:
     """Return the state a switched-off loop restarts from: the roller synchronised, bumpless.
 
@@ -412,10 +413,7 @@ def re_engage(state: LoopState, ctrl: PIController, *, params: DriveParams = PAP
     ----------
     state : LoopState
         The state at the end of the off phase.
-    ctrl : PIController
-        The controller.
-    params : DriveParams
-        The drive (Table 3).
+    {ctrl params}
 
     Returns
     -------
@@ -442,6 +440,7 @@ def _saturated_integral(
     return xi0 + ctrl.ki * e * t_sat  # no anti-windup: the integral ramps without bound
 
 
+@_doc
 def smooth_stage(
     state: LoopState,
     ctrl: PIController,
@@ -475,15 +474,13 @@ def smooth_stage(
     dbar_feedback : float or None
         The D̄ [–] the adaptation uses: None for the true D̄(t) (state feedback), a number
         for a frozen estimate over the whole stage.
-    d_fail : float
-        Deterioration at failure [–]; the stage stops there.
+    {d_fail}
     sigma_speed : float
         Noise on the measured speed [m/s]; its extra wear (:func:`fdlab.loop.noise_wear_rate`)
         is added while the loop is not saturated.
     rtol : float
         Relative tolerance of the LSODA integration [–].
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------

@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from .. import model
 from .._choices import POLICY_KNOBS, AntiWindup, Feedback, PolicyKnob
+from .._docs import loop_doc as _doc
 from ..inputs import Schedule
 from ..params import PAPER, DriveParams
 from .life import LifeResult, closed_loop_life, open_loop_life
@@ -47,6 +48,7 @@ Array = NDArray[np.float64]
 _HOUR, _KM, _KJ = 3600.0, 1e3, 1e3
 
 
+@_doc
 @dataclass(frozen=True)
 class WindupDemo:
     """The loop through a derating event, one record per anti-windup mode.
@@ -59,10 +61,7 @@ class WindupDemo:
         Cruise speed and reference [m/s].
     t_recovery : float
         Time the current limit returns to ``i_high`` [s].
-    i_low, i_high : float
-        Current limits during and around the event [A].
-    params : DriveParams
-        The drive (Table 3).
+    {event_currents params}
     """
 
     records: Mapping[AntiWindup, StageRecord]
@@ -72,23 +71,23 @@ class WindupDemo:
     i_high: float
     params: DriveParams = field(default=PAPER, repr=False)
 
+    @_doc
     def integral_peak(self, mode: AntiWindup) -> float:
         """Return the largest PI integral state of a mode [A].
 
         Parameters
         ----------
-        mode : {"back-calculation", "conditional", "none"}
-            The anti-windup mode, a key of ``records``.
+        {windup_mode}
         """
         return float(self.records[mode].integral.max())
 
+    @_doc
     def overshoot(self, mode: AntiWindup) -> float:
         """Return the speed overshoot after the limit returns, ``max(v2)/v_nominal − 1`` [–].
 
         Parameters
         ----------
-        mode : {"back-calculation", "conditional", "none"}
-            The anti-windup mode, a key of ``records``.
+        {windup_mode}
         """
         r = self.records[mode]
         after = r.t >= self.t_recovery
@@ -107,6 +106,7 @@ class WindupDemo:
         }
 
 
+@_doc
 def windup_demo(
     ctrl: PIController,
     *,
@@ -135,14 +135,12 @@ def windup_demo(
         Normalised deterioration D̄ [–] of the contact (frozen for the demo).
     current : float
         Open-loop current whose new-drive speed is the cruise speed [A].
-    i_low, i_high : float
-        Current limits during and around the event [A].
+    {event_currents}
     t_before, t_low, t_after : float
         Durations before, during and after the event [s].
     modes : tuple of str
         Anti-windup modes to run.
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -228,6 +226,7 @@ class ParetoFront:
         }
 
 
+@_doc
 def pareto(
     usage: Schedule,
     ctrl: PIController,
@@ -243,10 +242,7 @@ def pareto(
 
     Parameters
     ----------
-    usage : Schedule
-        An on/off current (see :func:`fdlab.loop.closed_loop_life`).
-    ctrl : PIController
-        The speed controller.
+    {usage speed_ctrl}
     knob : str
         The :class:`AdaptivePolicy` field to vary (``k_speed``, ``k_current``, ``knee``,
         ``i_max0``, ``i_floor``, ``accel``, ``decel``).
@@ -254,12 +250,10 @@ def pareto(
         Its values, in the knob's unit.
     base : AdaptivePolicy
         The policy the knob is set on.
-    feedback : {"true", "estimated"}
-        The D̄ the adaptation uses.
+    {feedback}
     rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
         Randomness of the measurement noise; every life gets the same noise.
-    params : DriveParams
-        The drive (Table 3).
+    {params}
 
     Returns
     -------
@@ -337,6 +331,7 @@ class RandomUsageStudy:
         }
 
 
+@_doc
 def random_usage_study(
     ctrl: PIController,
     policy: AdaptivePolicy = DEFAULT_POLICY,
@@ -356,18 +351,12 @@ def random_usage_study(
 
     Parameters
     ----------
-    ctrl : PIController
-        The speed controller.
-    policy : AdaptivePolicy
-        The adaptation.
+    {speed_ctrl policy}
     n_units : int
         Number of units, ≥ 1.
     rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
         Root of the units' randomness (normalised with :func:`numpy.random.default_rng`).
-    feedback : {"true", "estimated"}
-        The D̄ the adaptation uses.
-    params : DriveParams
-        The drive (Table 3).
+    {feedback params}
 
     Returns
     -------

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._docs import doc as _doc
 from .core import new_figure
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -254,6 +255,7 @@ def sigma_points_figure(cloud: SigmaPointCloud) -> Figure:
     return fig
 
 
+@_doc
 def consistency_band_figure(
     t: ArrayLike,
     nees: ArrayLike,
@@ -267,14 +269,12 @@ def consistency_band_figure(
 
     Parameters
     ----------
-    t : array_like, shape (n,)
-        Instants [s].
+    {instants}
     nees, nis : array_like, shape (runs, n)
         NEES of the 3-state estimate and NIS of the 2 encoder innovations, per run [–].
     burn_in : float
         Instants before it are shaded and not judged [s].
-    probability : float
-        Probability of the band [–].
+    {probability}
     title : str, optional
 
     Returns
@@ -365,6 +365,7 @@ def filter_tuning_figure(
     return fig
 
 
+@_doc
 def prognostic_metrics_figure(
     t: ArrayLike,
     rul: ArrayLike,
@@ -380,8 +381,7 @@ def prognostic_metrics_figure(
     ----------
     t, rul : array_like, shape (n,)
         Prediction times and predicted RULs [s].
-    eol : float
-        True end of life [s].
+    {eol}
     epsilon : float
         Half-width ε of the α-λ accuracy cone, as a fraction of the true RUL [–].
     thetas : tuple of float

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._docs import doc as _doc
 from .core import new_figure
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -50,6 +51,7 @@ def _band_axis(
     ax.legend(loc="upper right", fontsize=7)
 
 
+@_doc
 def consistency_figure(study: StartupStudy) -> Figure:
     """Per-instant ANEES and ANIS of a start-up study against their 95 % χ² bands.
 
@@ -58,8 +60,7 @@ def consistency_figure(study: StartupStudy) -> Figure:
 
     Parameters
     ----------
-    study : StartupStudy
-        The Monte Carlo study.
+    {study}
 
     Returns
     -------
@@ -75,13 +76,13 @@ def consistency_figure(study: StartupStudy) -> Figure:
     return fig
 
 
+@_doc
 def startup_figure(study: StartupStudy, run: int = 0, t_max: float | None = None) -> Figure:
     """α̂(t) ± 2σ of one run, the relative error of every run, and the ANEES band.
 
     Parameters
     ----------
-    study : StartupStudy
-        The Monte Carlo study.
+    {study}
     run : int
         The run whose estimate is drawn.
     t_max : float, optional
@@ -115,6 +116,7 @@ def startup_figure(study: StartupStudy, run: int = 0, t_max: float | None = None
     return fig
 
 
+@_doc
 def nees_figure(nees_runs: ArrayLike, t: ArrayLike, dof: int, title: str = "") -> Figure:
     """Per-instant average NEES (or NIS) over runs with its two-sided 95 % χ² band.
 
@@ -122,8 +124,7 @@ def nees_figure(nees_runs: ArrayLike, t: ArrayLike, dof: int, title: str = "") -
     ----------
     nees_runs : array_like, shape (runs, n) or (n,)
         NEES (NIS) of each run at each instant.
-    t : array_like, shape (n,)
-        Instants [s].
+    {instants}
     dof : int
         Degrees of freedom.
     title : str
