@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..params import PAPER, DriveParams
+from ..params import PAPER, DriveParams, LinearWear
 
 __all__ = ["random_params", "random_state", "random_current"]
 
@@ -16,7 +16,10 @@ __all__ = ["random_params", "random_state", "random_current"]
 def random_params(rng: np.random.Generator, spread: float = 0.3) -> DriveParams:
     """Table 3 with every field scaled by a factor in ``[1 − spread, 1 + spread]``."""
     names = ("B1", "B2", "J1", "J2", "r1", "r2", "Km", "c", "m", "b")
-    base = {"m": PAPER.wear.m, "b": PAPER.wear.b} | {
+    wear = PAPER.wear
+    if not isinstance(wear, LinearWear):  # pragma: no cover - the paper's law is linear
+        raise TypeError(f"the paper's wear law is linear (m, b), got {type(wear).__name__}")
+    base = {"m": wear.m, "b": wear.b} | {
         n: getattr(PAPER, n) for n in names if n not in ("m", "b")
     }
     return PAPER.with_values(

@@ -36,7 +36,7 @@ from . import closure, isolation, mountns, protocol, sandbox
 __all__ = ["Limits", "RunOutcome", "run_student", "HARNESS"]
 
 HARNESS = Path(__file__).resolve().with_name("harness.py")
-_SIGNAL_REASONS = {
+_SIGNAL_REASONS: dict[int, str] = {
     signal.SIGSEGV: "crashed (segmentation fault)",
     signal.SIGABRT: "crashed (aborted)",
     signal.SIGBUS: "crashed (bus error)",

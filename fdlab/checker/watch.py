@@ -7,11 +7,13 @@ exercise passes, the loop moves on to the next unsolved one; it ends when all pa
 
 from __future__ import annotations
 
+import importlib
 import os
 import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from .registry import Exercise
 
@@ -34,21 +36,22 @@ class FileWatcher:
         self.interval_s = interval_s
         self._last = _stamp(self.path)
         self._event = threading.Event()
-        self._observer = None
+        self._observer: Any = None
         if use_events:
-            try:
-                from watchdog.events import FileSystemEventHandler
-                from watchdog.observers import Observer
+            try:  # optional, untyped: imported by name so that it need not be installed
+                events = importlib.import_module("watchdog.events")
+                observers = importlib.import_module("watchdog.observers")
             except ImportError:
                 pass
             else:
                 watcher = self
+                base: Any = events.FileSystemEventHandler
 
-                class Handler(FileSystemEventHandler):  # type: ignore[misc]
-                    def on_any_event(self, event):
+                class Handler(base):
+                    def on_any_event(self, event: object) -> None:
                         watcher._event.set()
 
-                self._observer = Observer()
+                self._observer = observers.Observer()
                 self._observer.schedule(Handler(), str(self.path.parent), recursive=False)
                 self._observer.start()
 
