@@ -19,9 +19,7 @@ def random_params(rng: np.random.Generator, spread: float = 0.3) -> DriveParams:
     wear = PAPER.wear
     if not isinstance(wear, LinearWear):  # pragma: no cover - the paper's law is linear
         raise TypeError(f"the paper's wear law is linear (m, b), got {type(wear).__name__}")
-    base = {"m": wear.m, "b": wear.b} | {
-        n: getattr(PAPER, n) for n in names if n not in ("m", "b")
-    }
+    base = {"m": wear.m, "b": wear.b} | {n: getattr(PAPER, n) for n in names if n not in ("m", "b")}
     return PAPER.with_values(
         **{n: float(base[n] * rng.uniform(1 - spread, 1 + spread)) for n in names}
     )

@@ -247,7 +247,8 @@ def pareto(
         The :class:`AdaptivePolicy` field to vary (``k_speed``, ``k_current``, ``knee``,
         ``i_max0``, ``i_floor``, ``accel``, ``decel``).
     values : tuple of float
-        Its values, in the knob's unit.
+        Its values, in the knob's unit ([–] for ``k_speed``, ``k_current``, ``knee``; [A]
+        for ``i_max0``, ``i_floor``; [m/s²] for ``accel``, ``decel``).
     base : AdaptivePolicy
         The policy the knob is set on.
     {feedback}

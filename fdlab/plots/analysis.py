@@ -30,7 +30,21 @@ HOUR = 3600.0
 
 
 def energy_figure(balance: EnergyBalance, title: str | None = None) -> Figure:
-    """Where the electric energy of a start-up goes (Table 2 integrated) [J], as bars."""
+    """Where the electric energy of a start-up goes (Table 2 integrated) [J], as bars.
+
+    Parameters
+    ----------
+    balance : EnergyBalance
+        The energy flows of the start-up (:func:`fdlab.analysis.energy_balance`).
+    title : str, optional
+        Axes title; default: the balance's relative residual.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel: electric input, kinetic gain, the two viscous losses and the contact
+        energy, on a logarithmic energy axis [J].
+    """
     fig, ax = new_figure(figsize=(7.0, 3.0))
     names = ["∫Pmotor dt (in)", "ΔEkin", "∫PB1 dt", "∫PB2 dt", "Ec = ∫Pc dt"]
     values = [
@@ -62,7 +76,26 @@ def peak_loss_figure(
     alpha_star: float | None = None,
     alpha_matched: float | None = None,
 ) -> Figure:
-    """Peak contact loss of a start-up against the frozen α (Fig. 6 as a curve)."""
+    """Peak contact loss of a start-up against the frozen α (Fig. 6 as a curve).
+
+    Parameters
+    ----------
+    alphas : array_like, shape (n,)
+        Frozen contact coefficients α [N·s/m].
+    peaks : array_like, shape (n,)
+        Peak contact loss ``max Pc`` of the start-up at each α [W]
+        (:func:`fdlab.analysis.peak_loss_curve`).
+    alpha_star : float, optional
+        The optimum α [N·s/m], marked by a dashed line.
+    alpha_matched : float, optional
+        The matched-load estimate ``B1/r1²`` [N·s/m]
+        (:func:`fdlab.analysis.matched_load_alpha`), marked by a dotted line.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel, logarithmic α axis.
+    """
     fig, ax = new_figure(figsize=(7.0, 3.2))
     a = np.asarray(alphas, dtype=float)
     ax.semilogx(a, np.asarray(peaks, dtype=float), "o-", ms=3)
@@ -83,8 +116,27 @@ def restart_figure(
 ) -> Figure:
     """Zoom on one switch-off and restart of a duty cycle: speeds and D̄ [s around the stop].
 
-    ``cycle`` counts the switch-off instants of ``result.schedule`` from 1. The window runs
-    from ``before`` seconds before the switch-off to ``after`` seconds after the restart.
+    Parameters
+    ----------
+    result : SimulationResult
+        A simulation of a duty cycle (its ``schedule`` switches off and on).
+    cycle : int
+        Which switch-off, counting the switch-off instants of ``result.schedule`` from 1.
+    before : float
+        Start of the window before the switch-off [s].
+    after : float
+        End of the window after the restart [s].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Top: roller and wheel speeds [m/s]; bottom: D̄ [–]; time since the switch-off [s],
+        the off phase shaded.
+
+    Raises
+    ------
+    ValueError
+        ``cycle`` is not one of the result's switch-offs.
     """
     bps = result.schedule.breakpoints(float(result.t[0]), float(result.t[-1]))
     if bps.size < 2 * cycle:
@@ -112,7 +164,21 @@ def quasi_steady_figure(
     result: SimulationResult,
     quasi_steady: dict[str, tuple[ArrayLike, ArrayLike]],
 ) -> Figure:
-    """D̄(t) of a full simulation beside slow-manifold quadratures ``{label: (t [s], D)}``."""
+    """D̄(t) of a full simulation beside slow-manifold quadratures ``{label: (t [s], D)}``.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The full simulation (its D̄, threshold and drive).
+    quasi_steady : dict of str to (array_like, array_like)
+        Per label, the quadrature's instants [s] and deterioration D [–]
+        (e.g. :func:`fdlab.analysis.quasi_steady_trajectory`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel: D̄ [–] against time [h], the failure threshold dashed.
+    """
     fig, ax = new_figure(figsize=(7.0, 3.4))
     ax.plot(result.t / HOUR, result.dbar, color="k", lw=2.5, alpha=0.35, label="full simulation")
     for k, (label, (t, d)) in enumerate(quasi_steady.items()):

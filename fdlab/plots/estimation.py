@@ -123,7 +123,7 @@ def nees_figure(nees_runs: ArrayLike, t: ArrayLike, dof: int, title: str = "") -
     Parameters
     ----------
     nees_runs : array_like, shape (runs, n) or (n,)
-        NEES (NIS) of each run at each instant.
+        NEES (NIS) of each run at each instant [–].
     {instants}
     dof : int
         Degrees of freedom.

@@ -28,11 +28,12 @@ class Slider:
     Parameters
     ----------
     low, high : float
-        The range, in the unit of the argument it drives (``low < high``).
+        The range [the unit of the argument it drives] (``low < high``).
     step : float
-        The slider's increment (``0 < step <= high - low``).
+        The slider's increment [the argument's unit] (``0 < step <= high - low``).
     value : float
-        The starting value, in ``[low, high]``; the static fallback draws this one.
+        The starting value [the argument's unit], in ``[low, high]``; the static fallback
+        draws this one.
     label : str, optional
         What the slider shows; default: the argument's name.
     """
