@@ -10,6 +10,27 @@ from ._common import bounded_int, emit_json, finite_float, parse_set
 
 HELP = "simulate the drive under a step or square current, until failure or a time"
 
+# The drive log's numeric options, declared and parsed from this one table: option, default,
+# metavar and help. The option names the field of LogSampling (the first seven) or of
+# EncoderSpec (the last five) it sets.
+_LOG_TABLE = """
+burst-s        2     S      1-kHz burst after each switch [s]
+burst-rate     1000  HZ     burst rate [Hz]
+base-rate      1     HZ     rate between bursts [Hz]
+dropout        0     P      probability a row is lost
+gaps-per-hour  0     N      mean outages per hour
+gap-s          30    S      length of an outage [s]
+outliers       0     P      probability of a spike per row
+sigma-motor    0.5   RAD_S  ω1 noise σ [rad/s]
+sigma-wheel    0.05  RAD_S  ω2 noise σ [rad/s]
+quantum-motor  0     RAD_S  ω1 quantisation step
+quantum-wheel  0     RAD_S  ω2 quantisation step
+sigma-current  0     A      current-reading noise σ [A]
+"""
+_LOG_NUMBERS = tuple(tuple(row.split(maxsplit=3)) for row in _LOG_TABLE.strip().splitlines())
+_SAMPLING_FIELDS = tuple(name.replace("-", "_") for name, *_ in _LOG_NUMBERS[:7])
+_SENSOR_FIELDS = tuple(name.replace("-", "_") for name, *_ in _LOG_NUMBERS[7:])
+
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Declare the options of ``fdlab simulate``: current, parameters, stop, drive log."""
@@ -39,18 +60,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="with --square: on/off times drawn per cycle, Exp(TH) and Exp(TL)",
     )
     g.add_argument("--log-seed", default="0", metavar="S", help="seed of noise, spikes, losses")
-    g.add_argument("--burst-s", default="2", metavar="S", help="1-kHz burst after each switch [s]")
-    g.add_argument("--burst-rate", default="1000", metavar="HZ", help="burst rate [Hz]")
-    g.add_argument("--base-rate", default="1", metavar="HZ", help="rate between bursts [Hz]")
-    g.add_argument("--dropout", default="0", metavar="P", help="probability a row is lost")
-    g.add_argument("--gaps-per-hour", default="0", metavar="N", help="mean outages per hour")
-    g.add_argument("--gap-s", default="30", metavar="S", help="length of an outage [s]")
-    g.add_argument("--outliers", default="0", metavar="P", help="probability of a spike per row")
-    g.add_argument("--sigma-motor", default="0.5", metavar="RAD_S", help="ω1 noise σ [rad/s]")
-    g.add_argument("--sigma-wheel", default="0.05", metavar="RAD_S", help="ω2 noise σ [rad/s]")
-    g.add_argument("--quantum-motor", default="0", metavar="RAD_S", help="ω1 quantisation step")
-    g.add_argument("--quantum-wheel", default="0", metavar="RAD_S", help="ω2 quantisation step")
-    g.add_argument("--sigma-current", default="0", metavar="A", help="current-reading noise σ [A]")
+    for name, default, metavar, text in _LOG_NUMBERS:
+        g.add_argument(f"--{name}", default=default, metavar=metavar, help=text)
     only = g.add_mutually_exclusive_group()
     only.add_argument("--no-motor", action="store_true", help="log the wheel encoder only")
     only.add_argument("--no-wheel", action="store_true", help="log the motor encoder only")
@@ -141,40 +152,13 @@ def _write_log(args: argparse.Namespace, schedule, params, t_end, threshold) -> 
     from ..estimation.sensors import EncoderSpec
 
     num = {
-        name: finite_float(getattr(args, name.replace("-", "_")), f"--{name}")
-        for name in (
-            "burst-s",
-            "burst-rate",
-            "base-rate",
-            "dropout",
-            "gaps-per-hour",
-            "gap-s",
-            "outliers",
-            "sigma-motor",
-            "sigma-wheel",
-            "quantum-motor",
-            "quantum-wheel",
-            "sigma-current",
-        )
+        name.replace("-", "_"): finite_float(getattr(args, name.replace("-", "_")), f"--{name}")
+        for name, *_ in _LOG_NUMBERS
     }
     sampling = LogSampling(
-        burst_rate=num["burst-rate"],
-        burst_s=num["burst-s"],
-        base_rate=num["base-rate"],
-        dropout=num["dropout"],
-        gaps_per_hour=num["gaps-per-hour"],
-        gap_s=num["gap-s"],
-        outliers=num["outliers"],
-        motor=not args.no_motor,
-        wheel=not args.no_wheel,
+        **{k: num[k] for k in _SAMPLING_FIELDS}, motor=not args.no_motor, wheel=not args.no_wheel
     )
-    sensors = EncoderSpec(
-        sigma_motor=num["sigma-motor"],
-        sigma_wheel=num["sigma-wheel"],
-        quantum_motor=num["quantum-motor"],
-        quantum_wheel=num["quantum-wheel"],
-        sigma_current=num["sigma-current"],
-    )
+    sensors = EncoderSpec(**{k: num[k] for k in _SENSOR_FIELDS})
     seed = bounded_int(args.log_seed, "--log-seed", 0, 2**63 - 1)
     synth = synthesize_log(
         schedule,
