@@ -9,7 +9,14 @@ from typing import Any
 
 from .._errors import InputError
 
-__all__ = ["to_jsonable", "emit_json", "parse_set", "finite_float", "bounded_int"]
+__all__ = [
+    "to_jsonable",
+    "emit_json",
+    "parse_set",
+    "finite_float",
+    "positive_float",
+    "bounded_int",
+]
 
 
 def to_jsonable(obj: Any) -> Any:
@@ -39,6 +46,14 @@ def finite_float(text: str, name: str) -> float:
         raise InputError(f"{name} must be a number, got {text!r}") from None
     if not math.isfinite(value):
         raise InputError(f"{name} must be finite, got {text!r}")
+    return value
+
+
+def positive_float(text: str, name: str, unit: str = "") -> float:
+    """Parse a finite float > 0 or raise InputError naming ``name`` (and its ``unit``)."""
+    value = finite_float(text, name)
+    if value <= 0:
+        raise InputError(f"{name} must be > 0{' ' + unit if unit else ''}, got {text!r}")
     return value
 
 

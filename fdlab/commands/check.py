@@ -73,34 +73,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def _limits(args: argparse.Namespace, ex):
     from ..checker.runner import Limits
-    from ._common import finite_float
+    from ._common import bounded_int, positive_float
 
-    timeout = ex.timeout_s if args.timeout is None else finite_float(args.timeout, "--timeout")
-    if timeout <= 0:
-        raise ValueError(f"--timeout must be > 0 s, got {args.timeout!r}")
-    try:
-        memory = int(args.memory_mb)
-    except ValueError:
-        raise ValueError(f"--memory-mb must be an integer >= 256, got {args.memory_mb!r}") from None
-    if memory < 256:
-        raise ValueError(f"--memory-mb must be an integer >= 256, got {args.memory_mb!r}")
-    return Limits(timeout_s=timeout, memory_mb=memory)
+    timeout = (
+        ex.timeout_s if args.timeout is None else positive_float(args.timeout, "--timeout", "s")
+    )
+    return Limits(timeout_s=timeout, memory_mb=bounded_int(args.memory_mb, "--memory-mb", 256))
 
 
 def _seed(args: argparse.Namespace) -> int | None:
-    if args.seed is None:
-        return None
-    try:
-        seed = int(args.seed)
-    except ValueError:
-        raise ValueError(f"--seed must be a non-negative integer, got {args.seed!r}") from None
-    if seed < 0:
-        raise ValueError(f"--seed must be a non-negative integer, got {args.seed!r}")
-    return seed
+    from ._common import bounded_int
+
+    return None if args.seed is None else bounded_int(args.seed, "--seed", 0)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..checker import registry, workspace
+    from ._common import bounded_int
 
     names = ("all", "list", "hint", "reset", "watch", "self_test", "solution", "checkpoint")
     modes = [m for m in names if getattr(args, m)]
@@ -115,13 +104,7 @@ def run(args: argparse.Namespace) -> int:
         return _checkpoint(args)
     if args.file and (args.all or not args.exercise):
         raise ValueError("--file PATH needs one exercise: fdlab check EX --file PATH")
-    level = args.level
-    try:
-        level = int(level)
-    except ValueError:
-        raise ValueError(f"--level must be an integer >= 1, got {args.level!r}") from None
-    if level < 1:
-        raise ValueError(f"--level must be an integer >= 1, got {args.level!r}")
+    level = bounded_int(args.level, "--level", 1)
     root = workspace.resolve_root(args.root)
     ex = registry.get(args.exercise) if args.exercise else None
 

@@ -72,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
     from ..checker.grading import find_submissions, grade
     from ..checker.report import isolation_note
     from ..checker.runner import Limits
-    from ._common import bounded_int, emit_json, finite_float
+    from ._common import bounded_int, emit_json, positive_float
 
     jobs = bounded_int(args.jobs, "--jobs", 1, 4 * (os.cpu_count() or 1))
     out_csv = Path(args.out) if args.out else Path("grades.csv")
@@ -93,9 +93,7 @@ def run(args: argparse.Namespace) -> int:
         seed = new_seed() if recorded is None else recorded
     limits = None
     if args.timeout is not None:
-        t = finite_float(args.timeout, "--timeout")
-        if t <= 0:
-            raise ValueError(f"--timeout must be > 0 s, got {args.timeout!r}")
+        t = positive_float(args.timeout, "--timeout", "s")
         limits = {ex.name: Limits(timeout_s=t) for ex in registry.EXERCISES}
     root = Path(args.submissions)
     tasks, _skipped = find_submissions(root, (json_dir,))
