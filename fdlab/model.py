@@ -62,10 +62,16 @@ omega_motor, omega_wheel, deterioration : array_like
     Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
     (clipped to ``[0, Dmax]`` for α).
 """
+_ALPHA = """
+alpha : array_like
+    Contact coefficient α [N·s/m].
+"""
 # the drive's arguments, described once: ``{params}``, ``{speeds}`` (with params), ``{contact}``
 _doc = fill_doc(
     params=ENTRIES["params"],
     speeds=(PARAMETERS, _SPEEDS, ENTRIES["params"]),
+    speeds_alpha=(PARAMETERS, _SPEEDS, _ALPHA),
+    current_alpha=(PARAMETERS, "current : array_like\n    Motor current I [A].", _ALPHA),
     contact=(PARAMETERS, _STATE, ENTRIES["params"]),
 )
 
@@ -109,6 +115,8 @@ def torque_load(
 ) -> Array:
     """Load torque seen by the motor ``TL = Fc·r1`` [N·m] (eq. 2).
 
+    It brakes the roller: ``J1·ω̇1 = Km·I − TL − B1·ω1`` (eq. 4).
+
     {contact}
     """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r1
@@ -119,6 +127,8 @@ def torque_load_wheel(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Source torque seen by the wheel ``TL* = Fc·r2`` [N·m] (eq. 3).
+
+    It drives the wheel: ``J2·ω̇2 = TL* − B2·ω2`` (eq. 5).
 
     {contact}
     """
@@ -226,6 +236,21 @@ def kinetic_energy(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: Drive
     return 0.5 * params.J1 * w1 * w1 + 0.5 * params.J2 * w2 * w2
 
 
+def _operands(
+    omega_motor: ArrayLike,
+    omega_wheel: ArrayLike,
+    alpha: ArrayLike,
+    extra: ArrayLike,
+    p: DriveParams,
+) -> tuple[tuple[Array, Array, Array, Array, Array], tuple[int, ...]]:
+    """``((ω1, ω2, α, extra, Δv), broadcast shape)`` as float arrays, for the ``*_at_alpha``."""
+    w1, w2, a, x = (np.asarray(v, dtype=float) for v in (omega_motor, omega_wheel, alpha, extra))
+    return (w1, w2, a, x, p.r1 * w1 - p.r2 * w2), np.broadcast_shapes(
+        w1.shape, w2.shape, a.shape, x.shape
+    )
+
+
+@_doc
 def rhs_at_alpha(
     omega_motor: ArrayLike,
     omega_wheel: ArrayLike,
@@ -239,12 +264,7 @@ def rhs_at_alpha(
     α = α(D) clipped to the physical range, the filters (:mod:`fdlab.estimation.process`)
     supply the unclipped law or α as a state.
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    alpha : array_like
-        Contact coefficient α [N·s/m].
+    {speeds_alpha}
     current : array_like
         Motor current I [A].
     params : DriveParams
@@ -256,18 +276,15 @@ def rhs_at_alpha(
         ``(ω̇1 [rad/s²], ω̇2 [rad/s²], Ḋ [1/s])``.
     """
     p = params
-    w1 = np.asarray(omega_motor, dtype=float)
-    w2 = np.asarray(omega_wheel, dtype=float)
-    a = np.asarray(alpha, dtype=float)
-    i = np.asarray(current, dtype=float)
-    dv = p.r1 * w1 - p.r2 * w2
-    out = np.empty(np.broadcast_shapes(w1.shape, w2.shape, a.shape, i.shape) + (3,))
+    (w1, w2, a, i, dv), shape = _operands(omega_motor, omega_wheel, alpha, current, p)
+    out = np.empty(shape + (3,))
     out[..., 0] = (p.Km * i - p.r1 * a * dv - p.B1 * w1) / p.J1
     out[..., 1] = (p.r2 * a * dv - p.B2 * w2) / p.J2
     out[..., 2] = p.c * a * dv * dv
     return out
 
 
+@_doc
 def jacobian_at_alpha(
     omega_motor: ArrayLike,
     omega_wheel: ArrayLike,
@@ -280,12 +297,7 @@ def jacobian_at_alpha(
     ``x3`` is the third state: D with ``dalpha = dα/dD``, or α itself with ``dalpha = 1``.
     The current enters linearly (``∂f/∂I = (Km/J1, 0, 0)``, the B of eq. 32).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    alpha : array_like
-        Contact coefficient α [N·s/m].
+    {speeds_alpha}
     dalpha : array_like
         ``∂α/∂x3`` [N·s/m per unit of x3].
     params : DriveParams
@@ -297,12 +309,8 @@ def jacobian_at_alpha(
         Row i, column j: ``∂ẋ_i/∂x_j`` in the units of the states and of time [s].
     """
     p = params
-    w1 = np.asarray(omega_motor, dtype=float)
-    w2 = np.asarray(omega_wheel, dtype=float)
-    a = np.asarray(alpha, dtype=float)
-    da = np.asarray(dalpha, dtype=float)
-    dv = p.r1 * w1 - p.r2 * w2
-    jac = np.empty(np.broadcast_shapes(w1.shape, w2.shape, a.shape, da.shape) + (3, 3))
+    (w1, w2, a, da, dv), shape = _operands(omega_motor, omega_wheel, alpha, dalpha, p)
+    jac = np.empty(shape + (3, 3))
     jac[..., 0, 0] = -(p.B1 + a * p.r1**2) / p.J1
     jac[..., 0, 1] = a * p.r1 * p.r2 / p.J1
     jac[..., 0, 2] = -p.r1 * da * dv / p.J1
@@ -368,17 +376,13 @@ def jacobian(state: ArrayLike, params: DriveParams) -> Array:
     return jacobian_at_alpha(w1, w2, float(p.alpha(d)), dalpha, p)
 
 
+@_doc
 def steady_state(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> tuple[Array, Array]:
     """Quasi-steady speeds ``(ω1*, ω2*)`` [rad/s] at frozen α (ω̇1 = ω̇2 = 0 in eqs. 4–5).
 
     Closed form of the 2×2 linear system; vectorised over ``current`` and ``alpha``.
 
-    Parameters
-    ----------
-    current : array_like
-        Motor current I [A].
-    alpha : array_like
-        Contact coefficient α [N·s/m].
+    {current_alpha}
     params : DriveParams
         Table 3 (the wear law is not used: α is given).
 
@@ -404,18 +408,14 @@ def steady_state(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> t
     return w1, w2
 
 
+@_doc
 def quasi_steady_wear_rate(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> Array:
     """Wear rate on the slow manifold ``Ḋ* = c·α·Δv*(α)²`` [1/s] (eq. 14 at :func:`steady_state`).
 
     In the smooth stage the mechanics settle in < 1 s while α changes over hours, so Ḋ
     depends on I and α alone; this is the rate that the reduced model integrates.
 
-    Parameters
-    ----------
-    current : array_like
-        Motor current I [A].
-    alpha : array_like
-        Contact coefficient α [N·s/m].
+    {current_alpha}
     params : DriveParams
         Table 3 and c (the wear law is not used: α is given).
 
