@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -16,6 +17,7 @@ __all__ = [
     "finite_float",
     "positive_float",
     "bounded_int",
+    "add_seed_and_timeout",
 ]
 
 
@@ -85,3 +87,19 @@ def parse_set(items: list[str] | None) -> dict[str, float]:
             )
         out[name] = finite_float(value, name)
     return out
+
+
+def add_seed_and_timeout(p: argparse.ArgumentParser, *, seed_help: str, per: str) -> None:
+    """Declare the ``--seed N`` and ``--timeout S`` of the commands that run checks.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    seed_help : str
+        What the seed of the test inputs is, and its default.
+    per : str
+        What one timeout limits ("exercise", "check").
+    """
+    p.add_argument("--seed", metavar="N", help=seed_help)
+    p.add_argument("--timeout", metavar="S", help=f"wall-clock limit per {per} [s]")

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import argparse
 
+from ._common import add_seed_and_timeout
+
 HELP = (
     "check your exercise solutions (next unsolved, one, --all, --list, --hint, --watch, "
     "--solution, --checkpoint)"
@@ -66,8 +68,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--root", metavar="DIR", help="exercises folder (default: $FDLAB_EXERCISES or ./exercises)"
     )
-    p.add_argument("--seed", metavar="N", help="seed of the random test inputs (default: fresh)")
-    p.add_argument("--timeout", metavar="S", help="wall-clock limit per exercise [s]")
+    add_seed_and_timeout(
+        p, seed_help="seed of the random test inputs (default: fresh)", per="exercise"
+    )
     p.add_argument("--memory-mb", metavar="MB", default="1536", help="memory limit [MB]")
 
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import argparse
 
+from ._common import add_seed_and_timeout
+
 HELP = "grade a folder of submissions: SUBMISSIONS_DIR/<student>/<exercise>/<file>"
 
 
@@ -31,13 +33,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="LMS gradebook: one row per student, one column per exercise and a total "
         "(default: <out>-gradebook.csv)",
     )
-    p.add_argument(
-        "--seed",
-        metavar="N",
-        help="seed of the test inputs, the same for everyone "
+    add_seed_and_timeout(
+        p,
+        seed_help="seed of the test inputs, the same for everyone "
         "(default: the one in the CSV with --resume, else fresh; recorded in the reports)",
+        per="check",
     )
-    p.add_argument("--timeout", metavar="S", help="wall-clock limit per check [s]")
     p.add_argument(
         "--resume",
         action="store_true",
