@@ -91,6 +91,7 @@ def test_the_closure_follows_every_import_and_refuses_what_is_not_a_module():
         "fdlab.inputs",
         "fdlab.params",
         "fdlab._choices",
+        "fdlab._docs",
         "fdlab._errors",
     }
     assert closure.fdlab_imports("fdlab.inputs") == {"fdlab.params", "fdlab._choices"}
