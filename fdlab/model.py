@@ -21,6 +21,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._docs import ENTRIES, PARAMETERS, fill_doc
 from .params import DriveParams, LinearWear
 
 __all__ = [
@@ -52,20 +53,39 @@ STATE_NAMES = ("omega_motor", "omega_wheel", "deterioration")
 
 Array = NDArray[np.float64]
 
+_SPEEDS = """
+omega_motor, omega_wheel : array_like
+    Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
+"""
+_STATE = """
+omega_motor, omega_wheel, deterioration : array_like
+    Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
+    (clipped to ``[0, Dmax]`` for α).
+"""
+_ALPHA = """
+alpha : array_like
+    Contact coefficient α [N·s/m].
+"""
+# the drive's arguments, described once: ``{params}``, ``{speeds}`` (with params), ``{contact}``
+_doc = fill_doc(
+    params=ENTRIES["params"],
+    speeds=(PARAMETERS, _SPEEDS, ENTRIES["params"]),
+    speeds_alpha=(PARAMETERS, _SPEEDS, _ALPHA),
+    current_alpha=(PARAMETERS, "current : array_like\n    Motor current I [A].", _ALPHA),
+    contact=(PARAMETERS, _STATE, ENTRIES["params"]),
+)
 
+
+@_doc
 def slip_speed(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
     """Slip speed ``Δv = v1 − v2 = r1·ω1 − r2·ω2`` [m/s] (eq. 1).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {speeds}
     """
     return params.r1 * np.asarray(omega_motor) - params.r2 * np.asarray(omega_wheel)
 
 
+@_doc
 def contact_alpha(deterioration: ArrayLike, params: DriveParams) -> Array:
     """Contact coefficient ``α(D)`` [N·s/m] (eq. 15), D clipped to ``[0, Dmax]``.
 
@@ -73,60 +93,49 @@ def contact_alpha(deterioration: ArrayLike, params: DriveParams) -> Array:
     ----------
     deterioration : array_like
         Deterioration D [–] (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     """
     return np.asarray(params.alpha(deterioration), dtype=float)
 
 
+@_doc
 def contact_force(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Contact force ``Fc = α·Δv`` [N] (eq. 1).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     return contact_alpha(deterioration, params) * slip_speed(omega_motor, omega_wheel, params)
 
 
+@_doc
 def torque_load(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Load torque seen by the motor ``TL = Fc·r1`` [N·m] (eq. 2).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    It brakes the roller: ``J1·ω̇1 = Km·I − TL − B1·ω1`` (eq. 4).
+
+    {contact}
     """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r1
 
 
+@_doc
 def torque_load_wheel(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Source torque seen by the wheel ``TL* = Fc·r2`` [N·m] (eq. 3).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    It drives the wheel: ``J2·ω̇2 = TL* − B2·ω2`` (eq. 5).
+
+    {contact}
     """
     return contact_force(omega_motor, omega_wheel, deterioration, params) * params.r2
 
 
+@_doc
 def power_motor(current: ArrayLike, omega_motor: ArrayLike, params: DriveParams) -> Array:
     """Electric power converted by the motor ``Pmotor = Km·I·ω1`` [W] (Table 2).
 
@@ -136,46 +145,36 @@ def power_motor(current: ArrayLike, omega_motor: ArrayLike, params: DriveParams)
         Motor current I [A].
     omega_motor : array_like
         Roller (motor) speed ω1 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     """
     return params.Km * np.asarray(current) * np.asarray(omega_motor)
 
 
+@_doc
 def power_load(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Power transferred to the load ``PL = TL·ω1`` [W] (Table 2, eq. 6).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     return torque_load(omega_motor, omega_wheel, deterioration, params) * np.asarray(omega_motor)
 
 
+@_doc
 def power_load_wheel(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Power received by the wheel through the contact ``PL* = TL*·ω2`` [W] (Table 2, eq. 7).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     return torque_load_wheel(omega_motor, omega_wheel, deterioration, params) * np.asarray(
         omega_wheel
     )
 
 
+@_doc
 def power_damping_motor(omega_motor: ArrayLike, params: DriveParams) -> Array:
     """Motor viscous loss ``PB1 = B1·ω1²`` [W] (Table 2).
 
@@ -183,12 +182,12 @@ def power_damping_motor(omega_motor: ArrayLike, params: DriveParams) -> Array:
     ----------
     omega_motor : array_like
         Roller (motor) speed ω1 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     """
     return params.B1 * np.asarray(omega_motor) ** 2
 
 
+@_doc
 def power_damping_wheel(omega_wheel: ArrayLike, params: DriveParams) -> Array:
     """Wheel viscous loss ``PB2 = B2·ω2²`` [W] (Table 2).
 
@@ -196,38 +195,28 @@ def power_damping_wheel(omega_wheel: ArrayLike, params: DriveParams) -> Array:
     ----------
     omega_wheel : array_like
         Wheel speed ω2 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     """
     return params.B2 * np.asarray(omega_wheel) ** 2
 
 
+@_doc
 def power_contact(
     omega_motor: ArrayLike, omega_wheel: ArrayLike, deterioration: ArrayLike, params: DriveParams
 ) -> Array:
     """Power dissipated in the contact ``Pc = PL − PL* = α·Δv²`` [W] (eqs. 8–9).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel, deterioration : array_like
-        Roller (motor) speed ω1 [rad/s], wheel speed ω2 [rad/s] and deterioration D [–]
-        (clipped to ``[0, Dmax]`` for α).
-    params : DriveParams
-        Table 3 and the wear law.
+    {contact}
     """
     dv = slip_speed(omega_motor, omega_wheel, params)
     return contact_alpha(deterioration, params) * dv * dv
 
 
+@_doc
 def efficiency(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
     """Transmission efficiency ``η = PL*/PL = v2/v1`` [–] (eqs. 10–11); NaN where v1 = 0.
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {speeds}
     """
     v1 = params.r1 * np.asarray(omega_motor, dtype=float)
     v2 = params.r2 * np.asarray(omega_wheel, dtype=float)
@@ -236,21 +225,32 @@ def efficiency(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DrivePara
     return out
 
 
+@_doc
 def kinetic_energy(omega_motor: ArrayLike, omega_wheel: ArrayLike, params: DriveParams) -> Array:
     """Kinetic energy of roller and wheel ``½J1ω1² + ½J2ω2²`` [J].
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    params : DriveParams
-        Table 3 and the wear law.
+    {speeds}
     """
     w1 = np.asarray(omega_motor)
     w2 = np.asarray(omega_wheel)
     return 0.5 * params.J1 * w1 * w1 + 0.5 * params.J2 * w2 * w2
 
 
+def _operands(
+    omega_motor: ArrayLike,
+    omega_wheel: ArrayLike,
+    alpha: ArrayLike,
+    extra: ArrayLike,
+    p: DriveParams,
+) -> tuple[tuple[Array, Array, Array, Array, Array], tuple[int, ...]]:
+    """``((ω1, ω2, α, extra, Δv), broadcast shape)`` as float arrays, for the ``*_at_alpha``."""
+    w1, w2, a, x = (np.asarray(v, dtype=float) for v in (omega_motor, omega_wheel, alpha, extra))
+    return (w1, w2, a, x, p.r1 * w1 - p.r2 * w2), np.broadcast_shapes(
+        w1.shape, w2.shape, a.shape, x.shape
+    )
+
+
+@_doc
 def rhs_at_alpha(
     omega_motor: ArrayLike,
     omega_wheel: ArrayLike,
@@ -264,12 +264,7 @@ def rhs_at_alpha(
     α = α(D) clipped to the physical range, the filters (:mod:`fdlab.estimation.process`)
     supply the unclipped law or α as a state.
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    alpha : array_like
-        Contact coefficient α [N·s/m].
+    {speeds_alpha}
     current : array_like
         Motor current I [A].
     params : DriveParams
@@ -281,18 +276,15 @@ def rhs_at_alpha(
         ``(ω̇1 [rad/s²], ω̇2 [rad/s²], Ḋ [1/s])``.
     """
     p = params
-    w1 = np.asarray(omega_motor, dtype=float)
-    w2 = np.asarray(omega_wheel, dtype=float)
-    a = np.asarray(alpha, dtype=float)
-    i = np.asarray(current, dtype=float)
-    dv = p.r1 * w1 - p.r2 * w2
-    out = np.empty(np.broadcast_shapes(w1.shape, w2.shape, a.shape, i.shape) + (3,))
+    (w1, w2, a, i, dv), shape = _operands(omega_motor, omega_wheel, alpha, current, p)
+    out = np.empty(shape + (3,))
     out[..., 0] = (p.Km * i - p.r1 * a * dv - p.B1 * w1) / p.J1
     out[..., 1] = (p.r2 * a * dv - p.B2 * w2) / p.J2
     out[..., 2] = p.c * a * dv * dv
     return out
 
 
+@_doc
 def jacobian_at_alpha(
     omega_motor: ArrayLike,
     omega_wheel: ArrayLike,
@@ -305,12 +297,7 @@ def jacobian_at_alpha(
     ``x3`` is the third state: D with ``dalpha = dα/dD``, or α itself with ``dalpha = 1``.
     The current enters linearly (``∂f/∂I = (Km/J1, 0, 0)``, the B of eq. 32).
 
-    Parameters
-    ----------
-    omega_motor, omega_wheel : array_like
-        Roller (motor) speed ω1 and wheel speed ω2 [rad/s].
-    alpha : array_like
-        Contact coefficient α [N·s/m].
+    {speeds_alpha}
     dalpha : array_like
         ``∂α/∂x3`` [N·s/m per unit of x3].
     params : DriveParams
@@ -322,12 +309,8 @@ def jacobian_at_alpha(
         Row i, column j: ``∂ẋ_i/∂x_j`` in the units of the states and of time [s].
     """
     p = params
-    w1 = np.asarray(omega_motor, dtype=float)
-    w2 = np.asarray(omega_wheel, dtype=float)
-    a = np.asarray(alpha, dtype=float)
-    da = np.asarray(dalpha, dtype=float)
-    dv = p.r1 * w1 - p.r2 * w2
-    jac = np.empty(np.broadcast_shapes(w1.shape, w2.shape, a.shape, da.shape) + (3, 3))
+    (w1, w2, a, da, dv), shape = _operands(omega_motor, omega_wheel, alpha, dalpha, p)
+    jac = np.empty(shape + (3, 3))
     jac[..., 0, 0] = -(p.B1 + a * p.r1**2) / p.J1
     jac[..., 0, 1] = a * p.r1 * p.r2 / p.J1
     jac[..., 0, 2] = -p.r1 * da * dv / p.J1
@@ -340,6 +323,7 @@ def jacobian_at_alpha(
     return jac
 
 
+@_doc
 def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
     """Time derivative of ``(ω1, ω2, D)`` (eqs. 4, 5, 14; the state form 32–33).
 
@@ -349,8 +333,7 @@ def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
         ω1 [rad/s], ω2 [rad/s], D [–].
     current : array_like
         Motor current I [A], scalar or shape (n,).
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
 
     Returns
     -------
@@ -368,6 +351,7 @@ def rhs(state: ArrayLike, current: ArrayLike, params: DriveParams) -> Array:
     return np.moveaxis(out, -1, 0)
 
 
+@_doc
 def jacobian(state: ArrayLike, params: DriveParams) -> Array:
     """Analytic Jacobian ``∂f/∂x`` of :func:`rhs` at one state, shape (3, 3).
 
@@ -378,8 +362,7 @@ def jacobian(state: ArrayLike, params: DriveParams) -> Array:
     ----------
     state : array_like, shape (3,)
         ω1 [rad/s], ω2 [rad/s], D [–].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
 
     Returns
     -------
@@ -393,17 +376,13 @@ def jacobian(state: ArrayLike, params: DriveParams) -> Array:
     return jacobian_at_alpha(w1, w2, float(p.alpha(d)), dalpha, p)
 
 
+@_doc
 def steady_state(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> tuple[Array, Array]:
     """Quasi-steady speeds ``(ω1*, ω2*)`` [rad/s] at frozen α (ω̇1 = ω̇2 = 0 in eqs. 4–5).
 
     Closed form of the 2×2 linear system; vectorised over ``current`` and ``alpha``.
 
-    Parameters
-    ----------
-    current : array_like
-        Motor current I [A].
-    alpha : array_like
-        Contact coefficient α [N·s/m].
+    {current_alpha}
     params : DriveParams
         Table 3 (the wear law is not used: α is given).
 
@@ -429,18 +408,14 @@ def steady_state(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> t
     return w1, w2
 
 
+@_doc
 def quasi_steady_wear_rate(current: ArrayLike, alpha: ArrayLike, params: DriveParams) -> Array:
     """Wear rate on the slow manifold ``Ḋ* = c·α·Δv*(α)²`` [1/s] (eq. 14 at :func:`steady_state`).
 
     In the smooth stage the mechanics settle in < 1 s while α changes over hours, so Ḋ
     depends on I and α alone; this is the rate that the reduced model integrates.
 
-    Parameters
-    ----------
-    current : array_like
-        Motor current I [A].
-    alpha : array_like
-        Contact coefficient α [N·s/m].
+    {current_alpha}
     params : DriveParams
         Table 3 and c (the wear law is not used: α is given).
 
@@ -455,6 +430,7 @@ def quasi_steady_wear_rate(current: ArrayLike, alpha: ArrayLike, params: DrivePa
     return params.c * a * dv * dv
 
 
+@_doc
 def signals(
     t: ArrayLike, states: ArrayLike, current: ArrayLike, params: DriveParams
 ) -> dict[str, Array]:
@@ -468,8 +444,7 @@ def signals(
         Columns ω1 [rad/s], ω2 [rad/s], D [–].
     current : array_like, shape (n,)
         I [A].
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
 
     Returns
     -------
@@ -506,6 +481,7 @@ def signals(
     }
 
 
+@_doc
 def make_rhs(
     params: DriveParams, i_start: float, slope: float, t_start: float
 ) -> tuple[Callable[[float, Array], list[float]], Callable[[float, Array], Array]]:
@@ -516,8 +492,7 @@ def make_rhs(
 
     Parameters
     ----------
-    params : DriveParams
-        Table 3 and the wear law.
+    {params}
     i_start : float
         Current at the start of the piece [A].
     slope : float

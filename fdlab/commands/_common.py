@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -9,7 +10,15 @@ from typing import Any
 
 from .._errors import InputError
 
-__all__ = ["to_jsonable", "emit_json", "parse_set", "finite_float", "bounded_int"]
+__all__ = [
+    "to_jsonable",
+    "emit_json",
+    "parse_set",
+    "finite_float",
+    "positive_float",
+    "bounded_int",
+    "add_seed_and_timeout",
+]
 
 
 def to_jsonable(obj: Any) -> Any:
@@ -42,6 +51,14 @@ def finite_float(text: str, name: str) -> float:
     return value
 
 
+def positive_float(text: str, name: str, unit: str = "") -> float:
+    """Parse a finite float > 0 or raise InputError naming ``name`` (and its ``unit``)."""
+    value = finite_float(text, name)
+    if value <= 0:
+        raise InputError(f"{name} must be > 0{' ' + unit if unit else ''}, got {text!r}")
+    return value
+
+
 def bounded_int(text: str, name: str, lo: int, hi: int | None = None) -> int:
     """Parse an integer in ``[lo, hi]`` (``hi=None``: no upper bound) or raise InputError."""
     allowed = f"[{lo}, {hi}]" if hi is not None else f">= {lo}"
@@ -70,3 +87,19 @@ def parse_set(items: list[str] | None) -> dict[str, float]:
             )
         out[name] = finite_float(value, name)
     return out
+
+
+def add_seed_and_timeout(p: argparse.ArgumentParser, *, seed_help: str, per: str) -> None:
+    """Declare the ``--seed N`` and ``--timeout S`` of the commands that run checks.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    seed_help : str
+        What the seed of the test inputs is, and its default.
+    per : str
+        What one timeout limits ("exercise", "check").
+    """
+    p.add_argument("--seed", metavar="N", help=seed_help)
+    p.add_argument("--timeout", metavar="S", help=f"wall-clock limit per {per} [s]")

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import argparse
 
+from ._common import add_seed_and_timeout
+
 HELP = "grade a folder of submissions: SUBMISSIONS_DIR/<student>/<exercise>/<file>"
 
 
@@ -31,13 +33,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="LMS gradebook: one row per student, one column per exercise and a total "
         "(default: <out>-gradebook.csv)",
     )
-    p.add_argument(
-        "--seed",
-        metavar="N",
-        help="seed of the test inputs, the same for everyone "
+    add_seed_and_timeout(
+        p,
+        seed_help="seed of the test inputs, the same for everyone "
         "(default: the one in the CSV with --resume, else fresh; recorded in the reports)",
+        per="check",
     )
-    p.add_argument("--timeout", metavar="S", help="wall-clock limit per check [s]")
     p.add_argument(
         "--resume",
         action="store_true",
@@ -72,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     from ..checker.grading import find_submissions, grade
     from ..checker.report import isolation_note
     from ..checker.runner import Limits
-    from ._common import bounded_int, emit_json, finite_float
+    from ._common import bounded_int, emit_json, positive_float
 
     jobs = bounded_int(args.jobs, "--jobs", 1, 4 * (os.cpu_count() or 1))
     out_csv = Path(args.out) if args.out else Path("grades.csv")
@@ -93,9 +94,7 @@ def run(args: argparse.Namespace) -> int:
         seed = new_seed() if recorded is None else recorded
     limits = None
     if args.timeout is not None:
-        t = finite_float(args.timeout, "--timeout")
-        if t <= 0:
-            raise ValueError(f"--timeout must be > 0 s, got {args.timeout!r}")
+        t = positive_float(args.timeout, "--timeout", "s")
         limits = {ex.name: Limits(timeout_s=t) for ex in registry.EXERCISES}
     root = Path(args.submissions)
     tasks, _skipped = find_submissions(root, (json_dir,))
