@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._choices import INTERPOLATIONS, USAGES, Interpolation, UsageKind
+from ._cycles import GivenCycles, cycle_shape
 from .params import InputError, check_positive
 
 __all__ = [
@@ -352,12 +353,6 @@ def from_arrays(
 
 
 # --- usage: on/off duty cycles as cycle sources ---------------------------------------
-def _cycle_shape(k0: int, k1: int, units: int | None) -> tuple[int, ...]:
-    if not 0 <= k0 <= k1:
-        raise InputError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
-    return (k1 - k0,) if units is None else (int(units), k1 - k0)
-
-
 @runtime_checkable
 class CycleSource(Protocol):
     """An on/off usage: ``amplitude`` while on; cycle k is on for th_k, then off for tl_k.
@@ -396,7 +391,7 @@ class CycleSource(Protocol):
 
 
 @dataclass(frozen=True)
-class DutyCycle:
+class DutyCycle(GivenCycles):
     """A fixed on/off current: on ``t_high`` at ``amplitude``, then off ``t_low``, repeated.
 
     A :class:`Schedule` (the simulator runs it like :func:`square`, which it wraps) and a
@@ -433,26 +428,15 @@ class DutyCycle:
         """``t_high + t_low`` [s]."""
         return self.t_high + self.t_low
 
-    def cycles(
-        self,
-        k0: int,
-        k1: int,
-        rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
-        units: int | None = None,
-    ) -> tuple[Array, Array]:
-        """``(th, tl)`` [s] of cycles ``k0 .. k1-1``: all equal (``rng`` is not used).
+    def durations(self, k0: int, k1: int) -> tuple[Array, Array]:
+        """``(th, tl)`` [s] of cycles ``k0 .. k1-1``: all equal (read through ``cycles``).
 
         Parameters
         ----------
         k0, k1 : int
             First and one-past-last cycle index, ``0 <= k0 <= k1``.
-        rng : numpy.random.Generator, optional
-            Not used (the :class:`CycleSource` signature).
-        units : int, optional
-            Number of rows (units).
         """
-        shape = _cycle_shape(k0, k1, units)
-        return np.full(shape, self.t_high), np.full(shape, self.t_low)
+        return np.full(k1 - k0, self.t_high), np.full(k1 - k0, self.t_low)
 
     def current(self, t: ArrayLike) -> NDArray[np.float64] | float:
         """Motor current I(t) [A].
@@ -537,7 +521,7 @@ class ExponentialSquare:
         units : int, optional
             Number of rows (units), each its own draw.
         """
-        shape = _cycle_shape(k0, k1, units)
+        shape = cycle_shape(k0, k1, units)
         if rng is None:
             raise InputError("rng is required to draw cycles of a random usage")
         return rng.exponential(self.mean_high, shape), rng.exponential(self.mean_low, shape)

@@ -89,7 +89,7 @@ def test_bad_input():
         run_study(paper_study("internal"), 0, 1)
     with pytest.raises(ValueError, match="model"):
         run_study(paper_study("internal"), 2, 1, model="magic")
-    with pytest.raises(ValueError, match="seed"):
+    with pytest.raises(ValueError, match="rng"):
         run_study(paper_study("internal"), 2, -1)
     with pytest.raises(ValueError, match="J2"):
         run_study(

@@ -89,5 +89,5 @@ def test_bad_input():
         Study("fixed", distributions={"m": 0.01})
     with pytest.raises(ValueError, match="mean_high"):
         RandomSquare(mean_high=-1.0)
-    with pytest.raises(ValueError, match="seed"):
+    with pytest.raises(ValueError, match="rng"):
         random_square(-3)

@@ -26,7 +26,7 @@ def lives_on_cluster(runs: int, seed: int) -> fd.reliability.MonteCarloResult:
     with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
         with Client(cluster) as client:
             return fd.reliability.run_study(
-                study, runs=runs, seed=seed, model="full", executor=client.get_executor()
+                study, runs=runs, rng=seed, model="full", executor=client.get_executor()
             )
 
 

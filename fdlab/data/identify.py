@@ -48,13 +48,16 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
+from .._cycles import GivenCycles
 from ..estimation.filters import FILTERS, DriveEstimator, FilterConfig
 from ..fleet.lives import full_lives
+from ..inputs import Schedule
 from ..params import PAPER, DriveParams, check_positive
 from . import segments
 from .schema import DriveLog, fail
@@ -111,6 +114,11 @@ class AlphaTrack:
     rows: int
     noise: tuple[float, float]
     gated: int
+
+
+def _nominal_mc(p: DriveParams) -> float:
+    """Slope m·c of ``p``'s wear law at D = 0 [N·s/m per J] (exactly m·c for eq. 15)."""
+    return -float(p.wear.dalpha_dD(0.0)) * p.c
 
 
 def _tau_wheel(alpha: float, p: DriveParams) -> float:
@@ -181,7 +189,7 @@ def alpha_track(
     if kind not in FILTERS:
         raise ValueError(f"filter must be one of {FILTERS}, got {kind!r}")
     max_window = check_positive("max_window", max_window)
-    mc = params.wear.m * params.c if mc is None else check_positive("mc", mc)
+    mc = _nominal_mc(params) if mc is None else check_positive("mc", mc)
     ph = segments.phases(log)
     sig = segments.noise_sigma(log)
     R = np.diag([s * s if math.isfinite(s) else _UNOBSERVED for s in sig])
@@ -234,7 +242,7 @@ def _single(ph: segments.Phases, k0: int) -> segments.Phases:
 
 
 @dataclass(frozen=True)
-class _LoggedCycles:
+class _LoggedCycles(GivenCycles):
     """The log's on/off durations as a :class:`fdlab.inputs.CycleSource`.
 
     For :func:`fdlab.fleet.full_lives`; the on phase after the last logged one never ends.
@@ -249,13 +257,7 @@ class _LoggedCycles:
         """``inf`` [s]: the last on phase never ends."""
         return math.inf
 
-    def cycles(
-        self,
-        k0: int,
-        k1: int,
-        rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
-        units: int | None = None,
-    ) -> tuple[Array, Array]:
+    def durations(self, k0: int, k1: int) -> tuple[Array, Array]:
         """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1`` (as logged)."""
         th = np.full(k1 - k0, math.inf)
         tl = np.ones(k1 - k0)
@@ -263,10 +265,7 @@ class _LoggedCycles:
         lo, hi = min(k0, n), min(k1, n)
         th[: hi - lo] = self.t_high[lo:hi]
         tl[: hi - lo] = self.t_low[lo:hi]
-        tl = np.maximum(tl, 1e-9)
-        if units is not None:
-            th, tl = (np.broadcast_to(x, (int(units), x.size)).copy() for x in (th, tl))
-        return th, tl
+        return th, np.maximum(tl, 1e-9)
 
 
 def model_alpha(
@@ -288,7 +287,9 @@ def model_alpha(
     if np.any(b <= 0) or np.any(mc <= 0):
         raise ValueError("b and m*c must be > 0")
     ph = log_phases
-    src = _LoggedCycles(ph.amplitude, tuple(ph.t_high), tuple(ph.t_low))
+    # full_lives reads every usage as a CycleSource (fdlab.inputs.as_cycle_source returns
+    # one as is); its annotation names only the schedules it also accepts
+    src = cast(Schedule, _LoggedCycles(ph.amplitude, tuple(ph.t_high), tuple(ph.t_low)))
     units = [
         params.with_values(b=float(bi), m=float(mi), c=1.0) for bi, mi in zip(b, mc, strict=True)
     ]
@@ -488,24 +489,19 @@ def fit_log(
     ph = segments.phases(log)
     t0, t_end = float(log.t[0]), float(log.t[-1])
     n_on = int(ph.starts.size)
-    mc_nominal = params.wear.m * params.c
-    steps = [
-        (max(1, math.ceil(n_on / 5)), mc_nominal),
-        (max(1, math.ceil(n_on / max_windows)), None),
-    ]
-    theta = None
-    bar = _progress(progress, len(steps))
-    for every, mc in steps:
-        mc_used = float(theta[1]) if mc is None else mc
+    mc_used = _nominal_mc(params)
+    guess: tuple[float, float] | None = None
+    bar = _progress(progress, 2)
+    for every in (max(1, math.ceil(n_on / 5)), max(1, math.ceil(n_on / max_windows))):
         tr = alpha_track(
             log, params=params, mc=mc_used, kind=kind, max_window=max_window, every=every
         )
         alive = tr.alpha > 0.02 * tr.alpha[0]  # beyond D̄ ≈ 0.98 the unit has failed
         tr = _subset(tr, alive)
-        guess = (
-            (float(tr.alpha[0]), mc_used) if theta is None else (float(theta[0]), float(theta[1]))
-        )
-        theta, cov, a_fit, g_alpha, chi2 = _fit_track(tr, ph, t0, t_end, params, guess, eps)
+        start = (float(tr.alpha[0]), mc_used) if guess is None else guess
+        theta, cov, a_fit, g_alpha, chi2 = _fit_track(tr, ph, t0, t_end, params, start, eps)
+        guess = (float(theta[0]), float(theta[1]))
+        mc_used = guess[1]  # the second pass's filter drifts with the first pass's slope
         bar.update(1)
     bar.close()
     b, mc = float(theta[0]), float(theta[1])

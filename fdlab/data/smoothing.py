@@ -46,6 +46,7 @@ from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter, rts_s
 from numpy.typing import NDArray
 from scipy.ndimage import median_filter
 
+from .._choices import Filter
 from ..estimation import process
 from ..estimation.filters import FILTERS, DriveEstimator, FilterConfig
 from ..params import PAPER, DriveParams
@@ -260,7 +261,7 @@ Q_BURST = 0.05
 start-up (0.1–0.5 N·s/m in a fraction of a second for m·c = 0.01–0.05) without a law."""
 
 
-def _config(kind: str) -> FilterConfig:
+def _config(kind: Filter) -> FilterConfig:
     # a plain random walk for α (no nominal-law drift: the law is what the history shows)
     return FilterConfig(kind, "unknown", q_third=Q_BURST, drift_gain=0.0)
 
@@ -339,6 +340,7 @@ class _BatchUKF(UnscentedKalmanFilter):
     """
 
     cfg: FilterConfig
+    P: Array  # the state covariance (an attribute of filterpy's untyped filter)
     _dt_last: float = 1e-3
 
     @property

@@ -11,8 +11,9 @@ from concurrent.futures import Executor
 import numpy as np
 
 from .. import inputs
+from .._random import RNGLike
 from ..inputs import FIG10
-from ..params import PAPER
+from ..params import PAPER, LinearWear
 from ..reliability.montecarlo import MonteCarloResult, run_study
 from ..reliability.sampling import paper_study
 from ..reliability.stats import summary
@@ -29,6 +30,9 @@ __all__ = [
 
 FIGURES = {"internal": "fig12", "external": "fig13"}
 
+_LAW = LinearWear()
+"""The paper's wear law (that of :data:`fdlab.params.PAPER`): b = 10, m = 0.01."""
+
 
 def reference_run() -> dict:
     """Return the fixed-parameter life drawn on top of the fans (≈ 96.5 h).
@@ -42,7 +46,7 @@ def reference_run() -> dict:
 def paper_fan_study(
     mode: str,
     runs: int,
-    seed: int,
+    rng: RNGLike,
     model: str = "full",
     progress: bool = False,
     executor: Executor | None = None,
@@ -52,13 +56,34 @@ def paper_fan_study(
 
     Fig. 12 (``mode="internal"``: Fig. 10's square input, m ~ N(0.01, 0.001²),
     b ~ N(10, 1²)) or Fig. 13 (``"external"``: th ~ Exp(10000 s), tl ~ Exp(10 s) per
-    cycle, b = 10, m = 0.01); ``"both"`` combines them. The result carries the
-    fixed-parameter run as ``result.reference``.
+    cycle, b = 10, m = 0.01); ``"both"`` combines them.
+
+    Parameters
+    ----------
+    mode : {"internal", "external", "both"}
+        Which randomness of Section 2.4.
+    runs : int
+        Number of lives, ≥ 1.
+    rng : int, numpy.random.SeedSequence, numpy.random.Generator or None
+        Root seed of the study (see :func:`fdlab.reliability.run_study`).
+    model : {"full", "reduced", "ivp"}
+        The model integrated (see :mod:`fdlab.reliability.montecarlo`).
+    progress : bool
+        Show a progress bar.
+    executor : concurrent.futures.Executor, optional
+        Where to run the chunks (default a local process pool).
+    jobs : int, optional
+        Workers of the local pool.
+
+    Returns
+    -------
+    MonteCarloResult
+        The lives, carrying the fixed-parameter run as ``result.reference``.
     """
     if mode not in ("internal", "external", "both"):
         raise ValueError(f"mode must be 'internal', 'external' or 'both', got {mode!r}")
     res = run_study(
-        paper_study(mode), runs, seed, model=model, executor=executor, jobs=jobs, progress=progress
+        paper_study(mode), runs, rng, model=model, executor=executor, jobs=jobs, progress=progress
     )
     return res.with_reference(reference_run())
 
@@ -73,7 +98,7 @@ def delta_method_estimate(
     ``std ≈ sqrt((∂T/∂m·σm)² + (∂T/∂b·σb)²)``, ``mean ≈ T0 + ½(∂²T/∂m²·σm² + ∂²T/∂b²·σb²)``.
     """
     sched = schedule or FIG10
-    m0, b0 = PAPER.wear.m, PAPER.wear.b
+    m0, b0 = _LAW.m, _LAW.b
 
     def life_h(m: float, b: float) -> float:
         ft = simulate(sched, PAPER.with_values(m=m, b=b)).failure_time
@@ -144,7 +169,7 @@ def renewal_estimate(
         mean_s += c0 / g
         var_s += var_c / g
         # advance α by one deterministic cycle: jump, then 10000 s of smooth wear
-        alpha = alpha - PAPER.wear.m * a10
+        alpha = alpha - _LAW.m * a10
         if alpha <= a_fail:
             break
         alpha_next = float(reduced.alpha_after(alpha, th0, current, PAPER))

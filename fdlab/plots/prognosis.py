@@ -57,9 +57,10 @@ def wear_law_figure(study: RULStudy) -> Figure:
         return fig
     w = np.array(study.wear_law)
     t_h = study.t / 3600.0
+    law = study.unit.wear  # b = α(0), m = −dα/dD at D = 0 (eq. 15 for the linear law)
     for ax, col, name, true in (
-        (ax_b, 0, "b [N·s/m]", study.unit.wear.b),
-        (ax_m, 1, "m [–]", study.unit.wear.m),
+        (ax_b, 0, "b [N·s/m]", law.alpha0),
+        (ax_m, 1, "m [–]", -float(law.dalpha_dD(0.0))),
     ):
         ax.fill_between(
             t_h,

@@ -1,7 +1,9 @@
 """Monte Carlo runner: N lives to failure (or a horizon) through any Executor.
 
-Seeding. Run ``i`` of a study with seed ``S`` uses ``SeedSequence(S).spawn(N)[i]``
-(built directly as ``SeedSequence(S, spawn_key=(i,))``), so a run is a pure function of
+Seeding. One ``rng`` argument (an int, a ``numpy.random.SeedSequence``, a ``Generator``
+or None, as :func:`numpy.random.default_rng` takes) gives the root seed sequence; run
+``i`` uses its ``i``-th child: for an int ``S``, ``SeedSequence(S).spawn(N)[i]`` (built
+directly as ``SeedSequence(S, spawn_key=(i,))``), so a run is a pure function of
 ``(study, S, i)``: the results are identical for any number of workers, any executor
 and any finishing order.
 
@@ -26,6 +28,7 @@ import time
 from collections.abc import Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._choices import MODELS
+from .._random import RNGLike, child, seed_sequence
 from ..params import DRIVE_FIELDS, SETTABLE_FIELDS
 from ..simulation import DEFAULT_MAX_TIME, check_threshold
 from .sampling import Study
@@ -53,9 +57,23 @@ Array = NDArray[np.float64]
 _DEFAULT_CHUNK = {"full": 100, "ivp": 4, "reduced": 2500}
 
 
-def run_seed(seed: int, run: int) -> np.random.SeedSequence:
-    """Seed of run ``run`` of a study seeded ``seed``: ``SeedSequence(seed).spawn(N)[run]``."""
-    return np.random.SeedSequence(int(seed), spawn_key=(int(run),))
+def run_seed(rng: RNGLike, run: int) -> np.random.SeedSequence:
+    """Seed of run ``run`` of a study seeded ``rng``: ``SeedSequence(rng).spawn(N)[run]``.
+
+    Parameters
+    ----------
+    rng : int, numpy.random.SeedSequence or numpy.random.Generator
+        The study's seed (``meta["seed"]`` of its result for an int); a generator gives
+        a fresh child of its sequence, so pass the root sequence to replay a run.
+    run : int
+        Index of the run, ≥ 0.
+
+    Returns
+    -------
+    numpy.random.SeedSequence
+        What :meth:`fdlab.reliability.Study.draw` gets for that run.
+    """
+    return child(seed_sequence(rng), run)
 
 
 @dataclass(frozen=True, eq=False)
@@ -132,7 +150,7 @@ class MonteCarloResult:
             "dbar": self.dbar,
             "meta": np.array(json.dumps(self.meta)),
             "errors": np.array(json.dumps(list(self.errors))),
-            "seeds": np.array([[self.meta.get("seed", 0), i] for i in range(self.runs)]),
+            "seeds": _seed_rows(self.meta, self.runs),
         }
         for name, values in self.params.items():
             arrays[f"param_{name}"] = values
@@ -143,6 +161,14 @@ class MonteCarloResult:
             arrays["ref_failure_time"] = np.array(np.nan if ft is None else ft)
         np.savez_compressed(path, **arrays)
         return path
+
+
+def _seed_rows(meta: dict[str, Any], runs: int) -> NDArray[Any]:
+    """Seed of every run, ``[seed, *spawn_key, run]`` rows (JSON text if not 64-bit ints)."""
+    rows = [[meta.get("seed", 0), *meta.get("spawn_key", []), i] for i in range(runs)]
+    if all(isinstance(v, int) and 0 <= v < 2**63 for row in rows for v in row):
+        return np.array(rows, dtype=np.int64)
+    return np.array(json.dumps(rows))
 
 
 def load(path: str | os.PathLike[str]) -> MonteCarloResult:
@@ -197,14 +223,9 @@ def _integrate(
     db = np.full((n, grid.size), np.nan)
     fast = [i for i in range(n) if model == "full" and lockstep.supported(params[i], schedules[i])]
     if fast:
-        f, d = lockstep.full_lives(
-            [params[i] for i in fast],
-            [schedules[i] for i in fast],
-            threshold=threshold,
-            horizon=horizon,
-            grid=grid,
-            **({} if eps is None else {"eps": eps}),
-        )
+        lives = partial(lockstep.full_lives, threshold=threshold, horizon=horizon, grid=grid)
+        units_p, units_s = [params[i] for i in fast], [schedules[i] for i in fast]
+        f, d = lives(units_p, units_s) if eps is None else lives(units_p, units_s, eps=eps)
         ft[fast], db[fast] = f, d
     for i in sorted(set(range(n)) - set(fast)):
         ft[i], db[i] = _one_ivp(params[i], schedules[i], threshold, horizon, grid)
@@ -214,7 +235,7 @@ def _integrate(
 def _run_chunk(
     study: Study,
     model: str,
-    seed: int,
+    root: np.random.SeedSequence,
     runs: Sequence[int],
     threshold: float,
     horizon: float,
@@ -222,33 +243,29 @@ def _run_chunk(
     eps: float | None = None,
 ) -> dict[str, Any]:
     """Draw and integrate the runs ``runs``; every failure is caught and described."""
-    names = list(study.all_distributions())
     n = len(runs)
-    out = {
-        "runs": list(runs),
-        "failure_time": np.full(n, np.nan),
-        "dbar": np.full((n, grid.size), np.nan),
-        "params": {k: np.full(n, np.nan) for k in names},
-        "errors": {},
-    }
+    failure_time = np.full(n, np.nan)
+    dbar = np.full((n, grid.size), np.nan)
+    drawn = {k: np.full(n, np.nan) for k in study.all_distributions()}
+    errors: dict[int, str] = {}
     units, where = [], []
     for j, i in enumerate(runs):
         try:
-            p, s, values = study.draw(run_seed(seed, i))
+            p, s, values = study.draw(child(root, i))
         except Exception as exc:  # noqa: BLE001 - recorded, never dropped
-            out["errors"][j] = f"sampling: {type(exc).__name__}: {exc}"
+            errors[j] = f"sampling: {type(exc).__name__}: {exc}"
             continue
         for k, v in values.items():
-            out["params"][k][j] = v
+            drawn[k][j] = v
         units.append((p, s))
         where.append(j)
 
     def store(js: list[int], ft: Array, db: Array) -> None:
         for jj, f, d in zip(js, ft, db, strict=True):
             if not (np.isnan(f) or np.isfinite(f)) or not np.all(np.isfinite(d[~np.isnan(d)])):
-                out["errors"][jj] = "non-finite result"
+                errors[jj] = "non-finite result"
                 continue
-            out["failure_time"][jj], out["dbar"][jj] = f, d
+            failure_time[jj], dbar[jj] = f, d
 
     try:
         ft, db = _integrate(model, units, threshold, horizon, grid, eps)
@@ -259,8 +276,14 @@ def _run_chunk(
                 ft, db = _integrate(model, [u], threshold, horizon, grid, eps)
                 store([j], ft, db)
             except Exception as exc:  # noqa: BLE001
-                out["errors"][j] = f"{model} model: {type(exc).__name__}: {exc}"
-    return out
+                errors[j] = f"{model} model: {type(exc).__name__}: {exc}"
+    return {
+        "runs": list(runs),
+        "failure_time": failure_time,
+        "dbar": dbar,
+        "params": drawn,
+        "errors": errors,
+    }
 
 
 # --- the runner -----------------------------------------------------------------------
@@ -273,7 +296,7 @@ def _check_runs(runs: int) -> int:
 def run_study(
     study: Study,
     runs: int,
-    seed: int,
+    rng: RNGLike,
     *,
     model: str = "full",
     executor: Executor | None = None,
@@ -293,8 +316,11 @@ def run_study(
         What varies from unit to unit.
     runs : int
         Number of lives, ≥ 1.
-    seed : int
-        Root seed, ≥ 0; run i uses :func:`run_seed` ``(seed, i)``.
+    rng : int, numpy.random.SeedSequence, numpy.random.Generator or None
+        Root seed (an int ≥ 0 for a study you can replay); run i uses its i-th child,
+        :func:`run_seed` ``(rng, i)``. A generator gives a fresh child of its sequence,
+        None fresh entropy; ``meta["seed"]`` (and ``meta["spawn_key"]`` when not empty)
+        record the root either way.
     model : {"full", "reduced", "ivp"}
         See the module docstring.
     executor : concurrent.futures.Executor, optional
@@ -323,8 +349,7 @@ def run_study(
     from tqdm.auto import tqdm
 
     runs = _check_runs(runs)
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be an int >= 0, got {seed!r}")
+    root = seed_sequence(rng)
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
     varied = sorted(set(study.all_distributions()) & set(DRIVE_FIELDS))
@@ -347,7 +372,6 @@ def run_study(
     if jobs is not None and jobs < 1:
         raise ValueError(f"jobs must be >= 1, got {jobs!r}")
     chunks = [list(range(a, min(a + size, runs))) for a in range(0, runs, size)]
-    args = (study, model, int(seed))
     tail = (threshold, horizon, grid, eps)
     n_workers = 1 if executor is None and (jobs == 1 or len(chunks) == 1) else None
     wall0 = time.perf_counter()
@@ -356,15 +380,19 @@ def run_study(
     try:
         if n_workers == 1:
             for c in chunks:
-                parts.append(_run_chunk(*args, c, *tail))
+                parts.append(_run_chunk(study, model, root, c, *tail))
                 bar.update(len(c))
         else:
             own = executor is None
             workers = jobs or os.cpu_count() or 1
-            ex = ProcessPoolExecutor(max_workers=min(workers, len(chunks))) if own else executor
+            pool: Executor = (
+                ProcessPoolExecutor(max_workers=min(workers, len(chunks)))
+                if executor is None
+                else executor
+            )
             n_workers = workers if own else None
             try:
-                futures = {ex.submit(_run_chunk, *args, c, *tail): c for c in chunks}
+                futures = {pool.submit(_run_chunk, study, model, root, c, *tail): c for c in chunks}
                 for fut in as_completed(futures):
                     c = futures[fut]
                     try:
@@ -375,14 +403,14 @@ def run_study(
                     bar.update(len(c))
             finally:
                 if own:
-                    ex.shutdown(wait=True)
+                    pool.shutdown(wait=True)
     finally:
         bar.close()
     return _assemble(
         parts,
         study,
         model,
-        int(seed),
+        root,
         runs,
         threshold,
         horizon,
@@ -393,6 +421,14 @@ def run_study(
             "chunk_size": size,
         },
     )
+
+
+def _json_seed(root: np.random.SeedSequence) -> int | list[int]:
+    """Return the entropy of the root sequence, JSON-ready (an int seed stays that int)."""
+    ent = root.entropy
+    if isinstance(ent, (int, np.integer)):
+        return int(ent)
+    return [int(e) for e in ent or ()]
 
 
 def _dead_chunk(study: Study, runs: list[int], grid: Array, reason: str) -> dict[str, Any]:
@@ -406,7 +442,8 @@ def _dead_chunk(study: Study, runs: list[int], grid: Array, reason: str) -> dict
     }
 
 
-def _assemble(parts, study, model, seed, runs, threshold, horizon, grid, extra):
+def _assemble(parts, study, model, root, runs, threshold, horizon, grid, extra):
+    seed, key = _json_seed(root), [int(k) for k in root.spawn_key]
     ft = np.full(runs, np.nan)
     db = np.full((runs, grid.size), np.nan)
     names = [k for k in SETTABLE_FIELDS if k in study.all_distributions()]
@@ -420,7 +457,7 @@ def _assemble(parts, study, model, seed, runs, threshold, horizon, grid, extra):
             params[k][idx] = part["params"][k]
         for j, reason in part["errors"].items():
             i = int(idx[int(j)])
-            errors.append({"run": i, "seed": seed, "spawn_key": [i], "reason": reason})
+            errors.append({"run": i, "seed": seed, "spawn_key": [*key, i], "reason": reason})
             ft[i] = np.nan
             db[i] = np.nan
     status[np.isfinite(ft)] = "failed"
@@ -431,6 +468,7 @@ def _assemble(parts, study, model, seed, runs, threshold, horizon, grid, extra):
         "mode": study.mode,
         "model": model,
         "seed": seed,
+        **({"spawn_key": key} if key else {}),
         "runs": runs,
         "threshold": threshold,
         "horizon_s": float(horizon),

@@ -15,9 +15,16 @@ i.e. the distribution is truncated to (0, ∞) (at most 1000 attempts, then ``Va
 ``"fail"`` raises ``ValueError`` for that unit, which the Monte Carlo runner records as a
 failed run (seed and reason) without stopping the study.
 
-Reproducibility. :meth:`Study.draw` takes one ``numpy.random.SeedSequence`` per unit; it
-spawns two children, one for the parameters and one for the usage schedule, so a unit
-is a pure function of its seed.
+Reproducibility. :meth:`Study.draw` takes one ``rng`` per unit (an int, a
+``numpy.random.SeedSequence``, a ``Generator``; the Monte Carlo runner passes run ``i``
+the ``i``-th child of its root sequence); it derives two children of that sequence, one
+for the parameters and one for the usage schedule, so a unit is a pure function of its
+seed.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016 (Section 2.4, Figs. 12 and 13).
 """
 
 from __future__ import annotations
@@ -32,6 +39,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import inputs
 from .._choices import MODES, NONPOSITIVE_POLICIES
+from .._cycles import GivenCycles
+from .._random import RNGLike, child, seed_sequence
 from ..inputs import Schedule
 from ..params import PAPER, SETTABLE_FIELDS, DriveParams, check_positive
 
@@ -50,16 +59,8 @@ _MAX_REDRAWS = 1000
 Array = NDArray[np.float64]
 
 
-def _as_seedseq(seed: int | np.random.SeedSequence) -> np.random.SeedSequence:
-    if isinstance(seed, np.random.SeedSequence):
-        return seed
-    if isinstance(seed, (int, np.integer)) and seed >= 0:
-        return np.random.SeedSequence(int(seed))
-    raise ValueError(f"seed must be an int >= 0 or a numpy SeedSequence, got {seed!r}")
-
-
 @dataclass(frozen=True, eq=False)
-class RandomSquare:
+class RandomSquare(GivenCycles):
     """Square current with th, tl drawn afresh for every cycle (external randomness).
 
     One seeded realisation of :class:`fdlab.inputs.ExponentialSquare`: a
@@ -75,16 +76,25 @@ class RandomSquare:
         Current while on [A] (paper: 20).
     mean_high, mean_low : float
         Means of the exponential on and off durations [s] (paper: 10000 and 10).
-    entropy, spawn_key :
-        The seed (see :func:`random_square`, which takes an int or a SeedSequence).
+    entropy : int or tuple of int
+        Entropy of the seed sequence (see :func:`random_square`, which takes any ``rng``).
+    spawn_key : tuple of int
+        Spawn key of the seed sequence.
     block : int
         Cycles per lazily drawn block.
+
+    Examples
+    --------
+    >>> s = random_square(11)
+    >>> th, tl = s.cycles(0, 3)
+    >>> th.shape, bool(s.current(0.0) == 20.0), s.cycles(0, 3, units=2)[0].shape
+    ((3,), True, (2, 3))
     """
 
     amplitude: float = 20.0
     mean_high: float = 10000.0
     mean_low: float = 10.0
-    entropy: int = 0
+    entropy: int | tuple[int, ...] = 0
     spawn_key: tuple[int, ...] = ()
     block: int = 64
     _blocks: list[tuple[Array, Array, Array]] = field(default_factory=list, repr=False)
@@ -105,8 +115,8 @@ class RandomSquare:
         self.__dict__.update(state)
 
     def _draw_block(self, j: int) -> tuple[Array, Array]:
-        ss = np.random.SeedSequence(self.entropy, spawn_key=tuple(self.spawn_key) + (j,))
-        rng = np.random.default_rng(ss)
+        root = np.random.SeedSequence(self.entropy, spawn_key=tuple(self.spawn_key))
+        rng = np.random.default_rng(child(root, j))
         # a zero duration has probability ~2^-53; keep durations strictly positive
         th = np.maximum(rng.exponential(self.mean_high, self.block), 1e-6)
         tl = np.maximum(rng.exponential(self.mean_low, self.block), 1e-6)
@@ -139,26 +149,20 @@ class RandomSquare:
         """Mean on + off duration of a cycle [s]."""
         return self.mean_high + self.mean_low
 
-    def cycles(
-        self,
-        k0: int,
-        k1: int,
-        rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
-        units: int | None = None,
-    ) -> tuple[Array, Array]:
+    def durations(self, k0: int, k1: int) -> tuple[Array, Array]:
         """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1``.
 
-        The :class:`fdlab.inputs.CycleSource` signature. The cycles come from this
-        realisation's own seed (``rng`` is not used); with ``units`` the same cycles are
-        repeated on ``units`` rows.
+        What :meth:`cycles` (the :class:`fdlab.inputs.CycleSource` signature) returns:
+        the cycles of this realisation's own seed, whatever its ``rng``.
+
+        Parameters
+        ----------
+        k0, k1 : int
+            First and one-past-last cycle index, ``0 <= k0 <= k1``.
         """
-        if not 0 <= k0 <= k1:
-            raise ValueError(f"need 0 <= k0 <= k1, got {k0!r}, {k1!r}")
         self._ensure(k1)
-        th = np.concatenate([b[1] for b in self._blocks])[k0:k1].copy()
-        tl = np.concatenate([b[2] for b in self._blocks])[k0:k1].copy()
-        if units is not None:
-            th, tl = (np.broadcast_to(x, (int(units), x.size)).copy() for x in (th, tl))
+        th = np.concatenate([b[1] for b in self._blocks])[k0:k1]
+        tl = np.concatenate([b[2] for b in self._blocks])[k0:k1]
         return th, tl
 
     def _arrays(self) -> tuple[Array, Array]:
@@ -167,7 +171,13 @@ class RandomSquare:
         return starts, th
 
     def current(self, t: ArrayLike) -> Array | float:
-        """Return the current at time(s) ``t`` [A]."""
+        """Return the current at time(s) ``t`` [A].
+
+        Parameters
+        ----------
+        t : array_like
+            Time [s].
+        """
         t_arr = np.asarray(t, dtype=float)
         self._ensure_time(float(np.max(t_arr, initial=0.0)))
         starts, th = self._arrays()
@@ -177,7 +187,13 @@ class RandomSquare:
         return float(out) if out.ndim == 0 else out
 
     def breakpoints(self, t_start: float, t_stop: float) -> Array:
-        """Switch times in ``(t_start, t_stop)`` [s]."""
+        """Switch times in ``(t_start, t_stop)`` [s].
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The window [s]; ``t_stop`` finite.
+        """
         if not math.isfinite(t_stop):
             raise ValueError("RandomSquare.breakpoints needs a finite t_stop")
         self._ensure_time(t_stop)
@@ -186,7 +202,13 @@ class RandomSquare:
         return np.unique(bp[(bp > t_start) & (bp < t_stop)])
 
     def piece(self, t_start: float, t_stop: float) -> tuple[float, float]:
-        """Return the current [A] and slope [A/s] on a piece between two breakpoints."""
+        """Return the current [A] and slope [A/s] on a piece between two breakpoints.
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The piece [s].
+        """
         # evaluate inside the piece: immune to round-off at the breakpoint itself
         t_mid = 0.5 * (t_start + t_stop) if math.isfinite(t_stop) else t_start
         return float(self.current(t_mid)), 0.0
@@ -198,15 +220,37 @@ class RandomSquare:
 
 
 def random_square(
-    seed: int | np.random.SeedSequence,
+    rng: RNGLike,
     amplitude: float = 20.0,
     mean_high: float = 10000.0,
     mean_low: float = 10.0,
     block: int = 64,
 ) -> RandomSquare:
-    """Build a :class:`RandomSquare` from an int seed or a ``SeedSequence``."""
-    ss = _as_seedseq(seed)
-    return RandomSquare(amplitude, mean_high, mean_low, int(ss.entropy), tuple(ss.spawn_key), block)
+    """Build a seeded :class:`RandomSquare`: ``th ~ Exp(mean_high)``, ``tl ~ Exp(mean_low)``.
+
+    Parameters
+    ----------
+    rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
+        The seed: an int or a seed sequence gives the same cycles every time; a generator,
+        a fresh child of its sequence (see :func:`numpy.random.default_rng`).
+    amplitude : float
+        Current while on [A] (paper: 20).
+    mean_high, mean_low : float
+        Means of the exponential on and off durations [s] (paper: 10000 and 10).
+    block : int
+        Cycles per lazily drawn block.
+
+    Returns
+    -------
+    RandomSquare
+        The realisation (a schedule and a cycle source).
+    """
+    ss = seed_sequence(rng)
+    entropy = ss.entropy
+    if entropy is None:  # pragma: no cover - a SeedSequence draws its entropy when built
+        raise ValueError("rng: a seed sequence without entropy")
+    ent = int(entropy) if isinstance(entropy, (int, np.integer)) else tuple(map(int, entropy))
+    return RandomSquare(amplitude, mean_high, mean_low, ent, tuple(ss.spawn_key), block)
 
 
 def internal_distributions(
@@ -314,16 +358,31 @@ class Study:
             values[name] = v
         return values
 
-    def draw(self, seed: int | np.random.SeedSequence) -> tuple[DriveParams, Schedule, dict]:
-        """One unit: ``(params, schedule, drawn values)``, a pure function of ``seed``.
+    def draw(self, rng: RNGLike) -> tuple[DriveParams, Schedule, dict[str, float]]:
+        """One unit: ``(params, schedule, drawn values)``, a pure function of its seed.
+
+        Parameters
+        ----------
+        rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
+            The unit's seed (the runner passes :func:`fdlab.reliability.run_seed`); its
+            sequence's children 0 and 1 seed the parameters and the usage.
+
+        Returns
+        -------
+        params : DriveParams
+            The unit's parameters.
+        schedule : Schedule
+            Its usage (a :class:`RandomSquare` when the usage is random).
+        values : dict
+            The drawn value of every random parameter.
 
         Raises
         ------
         ValueError
             If a draw is rejected by the ``"fail"`` policy or builds invalid parameters.
         """
-        ss = _as_seedseq(seed)
-        ss_params, ss_usage = _children(ss)  # not ss.spawn(): that mutates ss
+        ss = seed_sequence(rng)
+        ss_params, ss_usage = child(ss, 0), child(ss, 1)  # not ss.spawn(): that mutates ss
         values = self.draw_values(np.random.default_rng(ss_params))
         params = self.params.with_values(**values) if values else self.params
         if self.random_usage:
@@ -333,13 +392,6 @@ class Study:
         else:
             schedule = self.fixed_schedule()
         return params, schedule, values
-
-
-def _children(ss: np.random.SeedSequence) -> list[np.random.SeedSequence]:
-    """Return the first two children of ``ss`` regardless of how many were spawned before."""
-    return [
-        np.random.SeedSequence(ss.entropy, spawn_key=tuple(ss.spawn_key) + (i,)) for i in range(2)
-    ]
 
 
 def paper_study(mode: str) -> Study:
