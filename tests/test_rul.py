@@ -105,11 +105,14 @@ def test_metrics_on_synthetic_predictions():
     t = np.linspace(0, 90, 10)
     perfect = eol - t
     al = alpha_lambda(t, perfect, eol)
-    assert al["pass"] == [True, True, True] and al["lambdas"] == [0.25, 0.5, 0.75]
+    assert al.passed == (True, True, True) and al.lambdas == (0.25, 0.5, 0.75)
+    as_json = al.to_dict()
+    assert as_json["pass"] == [True, True, True] and as_json["lambdas"] == [0.25, 0.5, 0.75]
+    assert as_json["rul_true_h"] == pytest.approx(al.rul_true / 3600.0)
     assert prognostic_horizon(t, perfect, eol) == pytest.approx(100.0)
     assert np.allclose(relative_accuracy(t, perfect, eol), 1.0)
     biased = 1.3 * perfect
-    assert alpha_lambda(t, biased, eol)["pass"] == [False, False, False]
+    assert alpha_lambda(t, biased, eol).passed == (False, False, False)
     # wrong by 10 until t = 50, exact afterwards: the horizon starts at t = 50
     late = np.where(t < 50, perfect + 10.0, perfect)
     assert prognostic_horizon(t, late, eol) == pytest.approx(eol - 50.0)

@@ -169,22 +169,31 @@ def alpha_track(
     Parameters
     ----------
     log : DriveLog
+        A log from new under an on/off current, with a burst of rows after every
+        switch-on.
     params : DriveParams
         Drive fields (Table 3) of the filter's model.
     mc : float, optional
         Slope m·c of the local law [N·s/m per J]; default ``params``' m·c.
     kind : {"ekf", "ukf"}
+        The filter.
     max_window : float
         Longest window [s]; the window is ``3·τ2(α_prior)`` (τ2 the wheel's time
         constant at the prior α) clipped to ``[MIN_WINDOW, max_window]``.
     prior_rel_sigma : float
-        Prior standard deviation of α relative to its mean (the previous window's α̂,
+        Prior standard deviation of α relative to its mean [–] (the previous window's α̂,
         ``params.alpha0`` for the first).
     every : int
         Use every ``every``-th switch-on only (a quick first pass).
-    raw_s, block : float, int
-        Rows of the first ``raw_s`` seconds are used one by one, later ones averaged in
-        blocks of ``block`` rows.
+    raw_s : float
+        Rows of the first ``raw_s`` seconds [s] of a window are used one by one.
+    block : int
+        Later rows are averaged in blocks of ``block`` rows.
+
+    Returns
+    -------
+    AlphaTrack
+        α̂ and its standard deviation at the end of every window used.
     """
     if kind not in FILTERS:
         raise ValueError(f"filter must be one of {FILTERS}, got {kind!r}")
@@ -280,7 +289,29 @@ def model_alpha(
     """α [N·s/m] of units ``(b, m·c)`` (vectorised) at ``times`` along the logged current.
 
     The unit starts new and at rest at ``t0`` (the log's first row) and follows the
-    log's on/off phases; ``params`` gives the drive fields. Returns shape (len(b), len(times)).
+    log's on/off phases (the exact frozen-α integrator, eqs. 4, 5, 12–15).
+
+    Parameters
+    ----------
+    log_phases : fdlab.data.segments.Phases
+        The log's on/off phases (:func:`fdlab.data.segments.phases`).
+    t0 : float
+        Time of the log's first row [s].
+    times : array_like (T,)
+        Instants [s], ≥ ``t0``.
+    b : array_like (U,)
+        α(0) of each unit [N·s/m], > 0.
+    mc : array_like (U,)
+        m·c of each unit [N·s/m per J], > 0.
+    params : DriveParams
+        The drive fields (Table 3).
+    eps : float
+        Step control of the integration: relative change of α per step [–].
+
+    Returns
+    -------
+    ndarray (U, T)
+        α [N·s/m] of every unit at every instant.
     """
     b = np.atleast_1d(np.asarray(b, dtype=float))
     mc = np.atleast_1d(np.asarray(mc, dtype=float))
@@ -319,7 +350,7 @@ class WearLawFit:
         The product m·c (α lost per joule of contact energy) [N·s/m per J] and its
         standard deviation.
     cov : ndarray (2, 2)
-        Covariance of (b, m·c).
+        Covariance of (b, m·c) [(N·s/m)², N·s/m · N·s/m per J, (N·s/m per J)²].
     alpha_now, alpha_now_sigma : float
         α at the log's last row [N·s/m].
     dbar_now, dbar_now_sigma : float
@@ -329,13 +360,23 @@ class WearLawFit:
     track : AlphaTrack
         The filter's α̂ per start-up window.
     alpha_fit : ndarray (k,)
-        The fitted law's α at the track's instants.
+        The fitted law's α at the track's instants [N·s/m].
     chi2 : float
-        Sum of squared whitened residuals; ``dof`` its degrees of freedom.
+        Sum of squared whitened residuals [–].
+    dof : int
+        Its degrees of freedom (start-ups − 2, at least 1).
+    amplitude : float
+        The log's on current [A].
+    params : DriveParams
+        The drive fields the fit used.
+    grad_now : ndarray (2,)
+        ∂α_now/∂(b, m·c) [–, N·s/m per (N·s/m per J)], for the delta method.
     method : str
         How the uncertainty was obtained.
     filter_kind : str
+        The filter of step 1, ``"ekf"`` or ``"ukf"``.
     wall_s : float
+        Time the fit took [s].
     """
 
     b: float
@@ -477,13 +518,14 @@ def fit_log(
     max_windows : int
         Most start-up windows filtered in the final pass (evenly spread over the log).
     eps : float
-        Step control of the model integration (relative change of α per step).
+        Step control of the model integration (relative change of α per step) [–].
     progress : bool
         Show a tqdm bar on stderr.
 
     Returns
     -------
     WearLawFit
+        b, m·c, α and D̄ now, with their uncertainty.
     """
     wall0 = time.perf_counter()
     ph = segments.phases(log)

@@ -53,7 +53,23 @@ def parquet_available() -> bool:
 
 
 def log_format(path: str | os.PathLike[str]) -> str:
-    """``"parquet"`` for ``.parquet``/``.pq`` names or Parquet content, else ``"csv"``."""
+    """``"parquet"`` for ``.parquet``/``.pq`` names or Parquet content, else ``"csv"``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The log file (its content is read only when the name does not tell).
+
+    Returns
+    -------
+    str
+        ``"parquet"`` or ``"csv"``.
+
+    Examples
+    --------
+    >>> log_format("unit7.parquet"), log_format("does-not-exist.csv")
+    ('parquet', 'csv')
+    """
     p = Path(path)
     if p.suffix.lower() in (".parquet", ".pq"):
         return "parquet"

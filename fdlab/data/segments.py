@@ -13,6 +13,11 @@ On/off phases, start-up windows, and the sensors' noise level.
   second difference (for white noise of standard deviation σ the second difference has
   standard deviation √6·σ; the median ignores the few rows where the motion itself
   curves, and outliers), floored at the quantisation ``q/√12`` the readings reveal.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016 (eq. 24, the start-up's slip).
 """
 
 from __future__ import annotations

@@ -9,6 +9,11 @@ a 1-kHz burst after it, a slow base rate in between.
 
 Same ``rng``, same log (noise first, then outliers, then lost rows, all from one
 generator).
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016 (the model of eqs. 4, 5, 14, 15).
 """
 
 from __future__ import annotations

@@ -96,6 +96,21 @@ def delta_method_estimate(
     Seven deterministic lives ``T(m, b)`` (:func:`fdlab.simulate`) give the
     gradient and the diagonal curvature at (0.01, 10); for independent normal m, b:
     ``std ≈ sqrt((∂T/∂m·σm)² + (∂T/∂b·σb)²)``, ``mean ≈ T0 + ½(∂²T/∂m²·σm² + ∂²T/∂b²·σb²)``.
+
+    Parameters
+    ----------
+    sigma_m : float
+        Standard deviation of m [N·s/m per unit of D] (paper: 0.001).
+    sigma_b : float
+        Standard deviation of b [N·s/m] (paper: 1).
+    schedule : Schedule, optional
+        The usage (default Fig. 10's square, :data:`fdlab.inputs.FIG10`).
+
+    Returns
+    -------
+    dict
+        ``fixed_h`` (the life at m = 0.01, b = 10), ``dT_m_h``, ``dT_b_h`` (the life's
+        change for +1σ), ``mean`` and ``std`` [h].
     """
     sched = schedule or FIG10
     m0, b0 = _LAW.m, _LAW.b
@@ -133,6 +148,18 @@ def renewal_estimate(
     on average ``C0/g_k`` with ``g_k = E[W]`` (Jensen: ``a`` is concave in tl, so random
     rests wear *less* on average and lives get longer), and the renewal CLT gives the
     variance ``Σ_k Var(C − (C0/g_k)·W)/g_k`` with ``C = th + tl``, th and tl exponential.
+
+    Parameters
+    ----------
+    mean_high, mean_low : float
+        Means of the exponential on and off durations [s] (paper: 10000 and 10).
+    current : float
+        Current while on [A] (paper: 20).
+
+    Returns
+    -------
+    dict
+        ``mean`` and ``std`` of the failure time [h].
     """
     from scipy.integrate import trapezoid  # (numpy.trapezoid needs numpy >= 2)
 

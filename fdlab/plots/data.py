@@ -19,7 +19,18 @@ __all__ = ["fit_figure", "history_figure", "rul_histogram"]
 
 
 def fit_figure(fit: WearLawFit) -> Figure:
-    """α̂ per start-up (±1.645σ) against the fitted law, and the whitened residuals."""
+    """α̂ per start-up (±1.645σ) against the fitted law, and the whitened residuals.
+
+    Parameters
+    ----------
+    fit : WearLawFit
+        The identified wear law (:func:`fdlab.data.fit_log`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels: α̂ and the fit, the residuals.
+    """
     tr = fit.track
     fig, (ax, ax_r) = new_figure(
         2, 1, sharex=True, figsize=(7.0, 5.6), gridspec_kw={"height_ratios": [3, 1]}
@@ -55,7 +66,18 @@ def fit_figure(fit: WearLawFit) -> Figure:
 
 
 def history_figure(hist: SmoothedHistory) -> Figure:
-    """Draw the filtered and smoothed α̂ with 90 % bands, and D̄ with its band."""
+    """Draw the filtered and smoothed α̂ with 90 % bands, and D̄ with its band.
+
+    Parameters
+    ----------
+    hist : SmoothedHistory
+        The smoothed log (:func:`fdlab.data.smooth_log`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels: α̂, D̄.
+    """
     fig, (ax_a, ax_d) = new_figure(2, 1, sharex=True, figsize=(7.0, 5.6))
     t_h = hist.t / 3600.0
     w = 1.645 * hist.alpha_sigma
@@ -82,7 +104,18 @@ def history_figure(hist: SmoothedHistory) -> Figure:
 
 
 def rul_histogram(rul: LogRUL) -> Figure:
-    """Histogram of the RUL samples with the median and the 90 % interval."""
+    """Histogram of the RUL samples with the median and the 90 % interval.
+
+    Parameters
+    ----------
+    rul : LogRUL
+        The RUL of a logged unit (:func:`fdlab.data.log_rul`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The histogram.
+    """
     from ..data.prognosis import usage_fields
 
     fig, ax = new_figure(1, 1, figsize=(7.0, 3.2))

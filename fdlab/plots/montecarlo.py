@@ -21,6 +21,20 @@ def fan_figure(result: MonteCarloResult, title: str | None = None, max_lines: in
     """Draw D̄(t) of every run (thin grey), the 5–95 % band and the fixed-parameter run.
 
     As in Figs. 12 and 13.
+
+    Parameters
+    ----------
+    result : MonteCarloResult
+        The lives (with ``reference``, the fixed-parameter run drawn on top, if any).
+    title : str, optional
+        Title of the axes.
+    max_lines : int
+        Most runs drawn as lines (the band uses them all).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The fan plot.
     """
     fig, ax = new_figure(1, 1, figsize=(7.0, 3.4))
     t_h = result.grid / 3600.0
@@ -50,7 +64,20 @@ def fan_figure(result: MonteCarloResult, title: str | None = None, max_lines: in
 
 
 def reliability_figure(rel: Reliability, normal: tuple[float, float] | None = None) -> Figure:
-    """Empirical R(t) with its confidence band; optionally the fitted normal's 1 − Φ."""
+    """Empirical R(t) with its confidence band; optionally the fitted normal's 1 − Φ.
+
+    Parameters
+    ----------
+    rel : Reliability
+        R(t) and its band (:func:`fdlab.reliability.reliability`).
+    normal : (float, float), optional
+        Mean and standard deviation of a fitted normal law [h].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The curve.
+    """
     fig, ax = new_figure(1, 1, figsize=(6.0, 3.2))
     ax.step(rel.t_h, rel.r, where="post", color="C0", label="empirical R(t)")
     ax.fill_between(
@@ -79,7 +106,20 @@ def reliability_figure(rel: Reliability, normal: tuple[float, float] | None = No
 
 
 def histogram_figure(times_h: np.ndarray, bins: int = 25) -> Figure:
-    """Histogram of failure times [h] with the fitted normal density."""
+    """Histogram of failure times [h] with the fitted normal density.
+
+    Parameters
+    ----------
+    times_h : ndarray
+        Failure times [h].
+    bins : int
+        Number of bins.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The histogram.
+    """
     from scipy import stats
 
     fig, ax = new_figure(1, 1, figsize=(6.0, 3.0))

@@ -16,8 +16,25 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["rul_figure", "wear_law_figure"]
 
 
-def rul_figure(study: RULStudy, alpha: float = 0.2, lambdas=(0.25, 0.5, 0.75)) -> Figure:
-    """Predicted RUL (median, 90 % interval) vs time, true RUL, ±α cone, λ instants."""
+def rul_figure(
+    study: RULStudy, alpha: float = 0.2, lambdas: tuple[float, ...] = (0.25, 0.5, 0.75)
+) -> Figure:
+    """Predicted RUL (median, 90 % interval) vs time, true RUL, ±α cone, λ instants.
+
+    Parameters
+    ----------
+    study : RULStudy
+        The predictions along a life (:func:`fdlab.reliability.run_rul`).
+    alpha : float
+        Half-width of the α-λ cone relative to the true RUL [–].
+    lambdas : tuple of float
+        Fractions of the prediction window marked [–].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The RUL plot.
+    """
     fig, ax = new_figure(1, 1, figsize=(7.0, 4.0))
     t_h = study.t / 3600.0
     eol_h = study.eol / 3600.0
@@ -48,7 +65,19 @@ def rul_figure(study: RULStudy, alpha: float = 0.2, lambdas=(0.25, 0.5, 0.75)) -
 
 
 def wear_law_figure(study: RULStudy) -> Figure:
-    """Draw the learned wear law (b̂, m̂ ± 2σ) after each start-up against the unit's true values."""
+    """Draw the learned wear law (b̂, m̂ ± 2σ) after each start-up against the unit's true values.
+
+    Parameters
+    ----------
+    study : RULStudy
+        The predictions along a life; its ``wear_law`` is the estimator's history
+        (empty when the law was known: the figure says so).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels: b, m.
+    """
     fig, (ax_b, ax_m) = new_figure(2, 1, sharex=True, figsize=(7.0, 4.5))
     if not study.wear_law:
         ax_b.text(
@@ -57,7 +86,7 @@ def wear_law_figure(study: RULStudy) -> Figure:
         return fig
     w = np.array(study.wear_law)
     t_h = study.t / 3600.0
-    law = study.unit.wear  # b = α(0), m = −dα/dD at D = 0 (eq. 15 for the linear law)
+    law = study.unit.wear  # b = α(0), m = −dα/dD at D = 0: those of a linear law
     for ax, col, name, true in (
         (ax_b, 0, "b [N·s/m]", law.alpha0),
         (ax_m, 1, "m [–]", -float(law.dalpha_dD(0.0))),

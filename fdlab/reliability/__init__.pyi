@@ -2,6 +2,7 @@
 
 from . import metrics, montecarlo, rul, sampling, stats, study
 from .metrics import (
+    AlphaLambda,
     alpha_lambda,
     interval_coverage,
     prognostic_horizon,
@@ -50,6 +51,7 @@ from .study import (
 )
 
 __all__ = [
+    "AlphaLambda",
     "alpha_lambda",
     "interval_coverage",
     "prognostic_horizon",

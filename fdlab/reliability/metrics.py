@@ -12,10 +12,18 @@ Times in seconds, except the ``*_h`` keys of :func:`alpha_lambda` (hours).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["alpha_lambda", "interval_coverage", "prognostic_horizon", "relative_accuracy"]
+__all__ = [
+    "AlphaLambda",
+    "alpha_lambda",
+    "interval_coverage",
+    "prognostic_horizon",
+    "relative_accuracy",
+]
 
 Array = NDArray[np.float64]
 
@@ -56,48 +64,130 @@ def interval_coverage(
     return out
 
 
+@dataclass(frozen=True)
+class AlphaLambda:
+    """α-λ accuracy of a sequence of RUL predictions (:func:`alpha_lambda`).
+
+    Seconds inside; :meth:`to_dict` gives hours in its ``_h`` keys.
+
+    Attributes
+    ----------
+    alpha : float
+        Half-width of the cone relative to the true RUL [–].
+    lambdas : tuple of float
+        Fractions of the prediction window ``[t_P, EOL]`` [–].
+    t_lambda : ndarray (L,)
+        The instants ``t_λ = t_P + λ(EOL − t_P)`` [s].
+    rul_true, rul_pred : ndarray (L,)
+        True and predicted RUL of the prediction used at each ``t_λ`` [s].
+    passed : tuple of bool
+        Whether each of them is within ``±α·RUL*``.
+    relative_accuracy : ndarray (L,)
+        ``RA = 1 − |RUL* − RUL|/RUL*`` of each [–].
+    """
+
+    alpha: float
+    lambdas: tuple[float, ...]
+    t_lambda: Array
+    rul_true: Array
+    rul_pred: Array
+    passed: tuple[bool, ...]
+    relative_accuracy: Array
+
+    def to_dict(self) -> dict[str, object]:
+        """Return the verdicts JSON-ready, hours in the ``_h`` keys.
+
+        Keys ``alpha``, ``lambdas``, ``t_lambda_h``, ``rul_true_h``, ``rul_pred_h``,
+        ``pass`` (list of bools) and ``relative_accuracy``.
+        """
+        return {
+            "alpha": self.alpha,
+            "lambdas": list(self.lambdas),
+            "t_lambda_h": (self.t_lambda / 3600.0).tolist(),
+            "rul_true_h": (self.rul_true / 3600.0).tolist(),
+            "rul_pred_h": (self.rul_pred / 3600.0).tolist(),
+            "pass": list(self.passed),
+            "relative_accuracy": self.relative_accuracy.tolist(),
+        }
+
+
 def alpha_lambda(
     t: ArrayLike,
     rul: ArrayLike,
     eol: float,
     alpha: float = 0.2,
     lambdas: tuple[float, ...] = (0.25, 0.5, 0.75),
-) -> dict[str, object]:
+) -> AlphaLambda:
     """Judge α-λ accuracy: at ``t_λ = t_P + λ(EOL − t_P)``, is the RUL within ``±α·RUL*``.
 
     The prediction used at ``t_λ`` is the last one made at or before ``t_λ``; it is
     compared with the true RUL at its own time. ``t_P`` is the first prediction time.
-    Returns ``alpha``, ``lambdas``, ``t_lambda_h``, ``rul_true_h``, ``rul_pred_h``,
-    ``pass`` (list of bools) and ``relative_accuracy``.
+
+    Parameters
+    ----------
+    t : array_like (K,)
+        Prediction times [s], increasing.
+    rul : array_like (K,)
+        Predicted RUL at each of them [s].
+    eol : float
+        True end of life [s].
+    alpha : float
+        Half-width of the cone relative to the true RUL [–].
+    lambdas : tuple of float
+        Fractions of the prediction window ``[t_P, EOL]`` [–].
+
+    Returns
+    -------
+    AlphaLambda
+        The verdict at every λ (``.to_dict()`` for JSON, in hours).
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 90.0, 10)
+    >>> alpha_lambda(t, 1.1 * (100.0 - t), 100.0).passed
+    (True, True, True)
     """
     t = np.asarray(t, dtype=float)
     r = np.asarray(rul, dtype=float)
     t_p = float(t[0])
-    out: dict[str, list] = {
-        "t_lambda_h": [],
-        "rul_true_h": [],
-        "rul_pred_h": [],
-        "pass": [],
-        "relative_accuracy": [],
-    }
-    for lam in lambdas:
-        t_l = t_p + lam * (eol - t_p)
-        k = _lambda_index(t, eol, lam)
-        truth = eol - t[k]
-        ok = abs(r[k] - truth) <= alpha * truth
-        out["t_lambda_h"].append(t_l / 3600.0)
-        out["rul_true_h"].append(truth / 3600.0)
-        out["rul_pred_h"].append(r[k] / 3600.0)
-        out["pass"].append(bool(ok))
-        out["relative_accuracy"].append(float(1.0 - abs(truth - r[k]) / truth))
-    res: dict[str, object] = {"alpha": alpha, "lambdas": list(lambdas), **out}
-    return res
+    k = np.array([_lambda_index(t, eol, lam) for lam in lambdas], dtype=int)
+    truth = eol - t[k]
+    pred = r[k]
+    return AlphaLambda(
+        alpha=alpha,
+        lambdas=tuple(lambdas),
+        t_lambda=np.array([t_p + lam * (eol - t_p) for lam in lambdas], dtype=float),
+        rul_true=truth,
+        rul_pred=pred,
+        passed=tuple(bool(ok) for ok in np.abs(pred - truth) <= alpha * truth),
+        relative_accuracy=1.0 - np.abs(truth - pred) / truth,
+    )
 
 
 def prognostic_horizon(t: ArrayLike, rul: ArrayLike, eol: float, alpha: float = 0.05) -> float:
     """``EOL − t_i`` [s] for the first prediction t_i after which all stay within ±α·EOL.
 
-    0 if even the last prediction is outside the bound.
+    Parameters
+    ----------
+    t : array_like (K,)
+        Prediction times [s], increasing.
+    rul : array_like (K,)
+        Predicted RUL at each of them [s].
+    eol : float
+        True end of life [s].
+    alpha : float
+        Half-width of the band relative to EOL [–] (5 % by default).
+
+    Returns
+    -------
+    float
+        The prognostic horizon [s]; 0 if even the last prediction is outside the band.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 90.0, 10)
+    >>> float(prognostic_horizon(t, 100.0 - t, 100.0))
+    100.0
     """
     t = np.asarray(t, dtype=float)
     r = np.asarray(rul, dtype=float)
@@ -111,7 +201,22 @@ def prognostic_horizon(t: ArrayLike, rul: ArrayLike, eol: float, alpha: float = 
 
 
 def relative_accuracy(t: ArrayLike, rul: ArrayLike, eol: float) -> Array:
-    """``RA = 1 − |RUL* − RUL|/RUL*`` at every prediction (RUL* = EOL − t)."""
+    """``RA = 1 − |RUL* − RUL|/RUL*`` at every prediction (RUL* = EOL − t).
+
+    Parameters
+    ----------
+    t : array_like (K,)
+        Prediction times [s], before ``eol``.
+    rul : array_like (K,)
+        Predicted RUL at each of them [s].
+    eol : float
+        True end of life [s].
+
+    Returns
+    -------
+    ndarray (K,)
+        The relative accuracy of each prediction [–] (1 when exact).
+    """
     t = np.asarray(t, dtype=float)
     truth = eol - t
     return 1.0 - np.abs(truth - np.asarray(rul, dtype=float)) / truth

@@ -84,12 +84,15 @@ class MonteCarloResult:
     ----------
     failure_time : ndarray (n,)
         First time D̄ ≥ threshold [s]; NaN if censored at the horizon or in error.
-    status : ndarray (n,) of str
+    status : array of str (n,)
         ``"failed"`` (reached the threshold), ``"censored"`` or ``"error"``.
-    params : dict name → ndarray (n,)
-        Drawn value of every random parameter (NaN for runs in error).
+    params : dict of name to array (n,)
+        Drawn value of every random parameter, in its own unit (Table 3) [–]; NaN for
+        runs in error.
     grid : ndarray (G,)
-        Common time grid [s]; ``dbar`` (n, G) is D̄ there (NaN after the run ended).
+        Common time grid [s].
+    dbar : ndarray (n, G)
+        D̄ on the grid [–] (NaN after the run ended).
     errors : tuple of dict
         ``{"run", "seed", "spawn_key", "reason"}`` for every run in error.
     meta : dict
@@ -125,7 +128,14 @@ class MonteCarloResult:
         return ft / 3600.0
 
     def with_reference(self, reference: dict[str, Any]) -> MonteCarloResult:
-        """Return the same result carrying the fixed-parameter run ``reference``."""
+        """Return the same result carrying the fixed-parameter run ``reference``.
+
+        Parameters
+        ----------
+        reference : dict
+            ``t`` [s], ``dbar`` [–] and ``failure_time`` [s] (None if it did not fail)
+            of the run (see :func:`fdlab.paper.reference_run`).
+        """
         return MonteCarloResult(
             self.failure_time,
             self.status,
@@ -138,7 +148,18 @@ class MonteCarloResult:
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write one ``.npz`` file (arrays + JSON metadata); returns its path."""
+        """Write one ``.npz`` file (arrays + JSON metadata); returns its path.
+
+        Parameters
+        ----------
+        path : str or path-like
+            Where to write (the suffix becomes ``.npz``; parent folders are created).
+
+        Returns
+        -------
+        pathlib.Path
+            The file written.
+        """
         path = Path(path)
         if path.suffix != ".npz":
             path = path.with_suffix(".npz")
@@ -172,7 +193,18 @@ def _seed_rows(meta: dict[str, Any], runs: int) -> NDArray[Any]:
 
 
 def load(path: str | os.PathLike[str]) -> MonteCarloResult:
-    """Read a result written by :meth:`MonteCarloResult.save`."""
+    """Read a result written by :meth:`MonteCarloResult.save`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The ``.npz`` file.
+
+    Returns
+    -------
+    MonteCarloResult
+        The result, reference run included if it was saved.
+    """
     with np.load(Path(path), allow_pickle=False) as z:
         params = {k[6:]: z[k] for k in z.files if k.startswith("param_")}
         reference = None
@@ -324,8 +356,10 @@ def run_study(
     model : {"full", "reduced", "ivp"}
         See the module docstring.
     executor : concurrent.futures.Executor, optional
-        Where to run the chunks (left open). Default: a local process pool with ``jobs``
-        workers (``os.cpu_count()`` unless given); ``jobs=1`` runs in this process.
+        Where to run the chunks (left open). Default: a local process pool.
+    jobs : int, optional
+        Workers of the local pool (``os.cpu_count()`` unless given); ``jobs=1`` runs in
+        this process.
     chunk_size : int, optional
         Runs per task (default 100 full, 4 ivp, 2500 reduced). Results do not depend on it
         (a unit's arithmetic is elementwise, whichever units share its chunk). The full
@@ -334,7 +368,7 @@ def run_study(
     progress : bool
         Show a tqdm progress bar (per completed chunk).
     threshold : float
-        Failure at D̄ ≥ threshold.
+        Failure at D̄ ≥ threshold [–], in (0, 1).
     horizon : float
         Censoring time [s] (default 10,000 h).
     grid : array, optional
@@ -343,6 +377,11 @@ def run_study(
         Step control of the full model's fleet integrator: bound on the relative change
         of α within a step [–] (default that of :func:`fdlab.fleet.full_lives`); smaller
         is more accurate and slower. Ignored by the other models.
+
+    Returns
+    -------
+    MonteCarloResult
+        Every run, failed, censored or in error, with the study's metadata.
     """
     from concurrent.futures import as_completed
 

@@ -256,7 +256,20 @@ def random_square(
 def internal_distributions(
     m_mean: float = 0.01, m_std: float = 0.001, b_mean: float = 10.0, b_std: float = 1.0
 ) -> dict[str, Any]:
-    """Return the internal randomness of Sec. 2.4: ``m ~ N(0.01, 0.001²)``, ``b ~ N(10, 1²)``."""
+    """Return the internal randomness of Sec. 2.4: ``m ~ N(0.01, 0.001²)``, ``b ~ N(10, 1²)``.
+
+    Parameters
+    ----------
+    m_mean, m_std : float
+        Mean and standard deviation of the wear slope m [N·s/m per unit of D].
+    b_mean, b_std : float
+        Mean and standard deviation of α(0) = b [N·s/m].
+
+    Returns
+    -------
+    dict
+        ``{"m": frozen normal, "b": frozen normal}`` (``scipy.stats.norm``).
+    """
     from scipy import stats
 
     return {"m": stats.norm(m_mean, m_std), "b": stats.norm(b_mean, b_std)}
@@ -339,7 +352,18 @@ class Study:
         return self.schedule if self.schedule is not None else inputs.FIG10
 
     def draw_values(self, rng: np.random.Generator) -> dict[str, float]:
-        """Draw every random parameter once, applying the non-positive policy."""
+        """Draw every random parameter once, applying the non-positive policy.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The stream the draws (and redraws) come from.
+
+        Returns
+        -------
+        dict
+            Name → drawn value, in ``SETTABLE_FIELDS`` order.
+        """
         values: dict[str, float] = {}
         for name, dist in self.all_distributions().items():
             for _ in range(_MAX_REDRAWS):
@@ -397,8 +421,21 @@ class Study:
 def paper_study(mode: str) -> Study:
     """Return the study of Fig. 12, Fig. 13 or both.
 
-    ``"internal"``: Fig. 10's square, m, b random (Fig. 12); ``"external"``: random th,
-    tl, b = 10, m = 0.01 (Fig. 13); ``"both"``.
+    Parameters
+    ----------
+    mode : {"internal", "external", "both"}
+        ``"internal"``: Fig. 10's square, m, b random (Fig. 12); ``"external"``: random
+        th, tl, b = 10, m = 0.01 (Fig. 13); ``"both"``.
+
+    Returns
+    -------
+    Study
+        The paper's study.
+
+    Examples
+    --------
+    >>> sorted(paper_study("internal").all_distributions())
+    ['b', 'm']
     """
     if mode not in ("internal", "external", "both"):
         raise ValueError(f"mode must be 'internal', 'external' or 'both', got {mode!r}")

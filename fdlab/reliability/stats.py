@@ -24,7 +24,24 @@ Array = NDArray[np.float64]
 
 
 def failure_times_h(result_or_times: object) -> Array:
-    """Failure times [h] of a :class:`~fdlab.reliability.MonteCarloResult` or an array [h]."""
+    """Failure times [h] of a :class:`~fdlab.reliability.MonteCarloResult` or an array [h].
+
+    Parameters
+    ----------
+    result_or_times : MonteCarloResult or array_like
+        A Monte Carlo result (its failed runs) or failure times [h]; non-finite times
+        (censored runs) are dropped.
+
+    Returns
+    -------
+    ndarray
+        The finite failure times [h].
+
+    Raises
+    ------
+    ValueError
+        If none is finite.
+    """
     if hasattr(result_or_times, "failure_time_h"):
         x = np.asarray(result_or_times.failure_time_h, dtype=float)
     else:
@@ -41,6 +58,21 @@ def summary(result_or_times: object) -> dict[str, float | int]:
     ``std`` is the sample standard deviation (ddof = 1); ``runs`` counts the lives that
     reached failure (runs in error or censored at the horizon are not in the statistics;
     see ``MonteCarloResult.status``).
+
+    Parameters
+    ----------
+    result_or_times : MonteCarloResult or array_like
+        A Monte Carlo result or failure times [h] (see :func:`failure_times_h`).
+
+    Returns
+    -------
+    dict
+        The statistics [h], and ``runs``.
+
+    Examples
+    --------
+    >>> summary([90.0, 100.0, 110.0])["mean"]
+    100.0
     """
     x = failure_times_h(result_or_times)
     p5, p50, p95 = np.percentile(x, [5, 50, 95])
@@ -63,7 +95,11 @@ class Reliability:
     t_h : ndarray
         Evaluation times [h].
     r, low, high : ndarray
-        R(t) and its band (Dvoretzky–Kiefer–Wolfowitz, level ``confidence``).
+        R(t) and its band (Dvoretzky–Kiefer–Wolfowitz, level ``confidence``) [–].
+    confidence : float
+        Level of the band [–], in (0, 1).
+    n : int
+        Number of failure times.
     """
 
     t_h: Array
@@ -77,7 +113,22 @@ class Reliability:
 def reliability(
     result_or_times: object, t_h: ArrayLike | None = None, confidence: float = 0.95
 ) -> Reliability:
-    """Empirical R(t) from ``scipy.stats.ecdf`` with a DKW band ``±sqrt(ln(2/(1−γ))/(2n))``."""
+    """Empirical R(t) from ``scipy.stats.ecdf`` with a DKW band ``±sqrt(ln(2/(1−γ))/(2n))``.
+
+    Parameters
+    ----------
+    result_or_times : MonteCarloResult or array_like
+        A Monte Carlo result or failure times [h] (see :func:`failure_times_h`).
+    t_h : array_like, optional
+        Evaluation times [h] (default 400 points from 0 to 1.1 × the longest life).
+    confidence : float
+        Level γ of the simultaneous band [–], in (0, 1).
+
+    Returns
+    -------
+    Reliability
+        R(t) and its band.
+    """
     from scipy import stats
 
     if not (0.0 < confidence < 1.0):
@@ -100,6 +151,23 @@ class NormalityReport:
     scipy's tables, so it saturates at 0.15 and 0.01) and D'Agostino–Pearson (skewness and
     kurtosis). ``normal_at_5pct`` is True when none of them rejects at the 5 % level.
     With thousands of lives the tests detect even a small skewness: read ``skewness``.
+
+    Attributes
+    ----------
+    mean_h, std_h : float
+        Maximum-likelihood mean and standard deviation of the normal fit [h].
+    n : int
+        Number of failure times.
+    skewness, excess_kurtosis : float
+        Sample skewness and excess kurtosis [–] (0 for a normal law).
+    shapiro_w, shapiro_p : float
+        Shapiro–Wilk statistic and p-value [–] (NaN above 5000 times).
+    anderson_stat, anderson_p : float
+        Anderson–Darling statistic and p-value [–].
+    dagostino_p : float
+        D'Agostino–Pearson p-value [–].
+    normal_at_5pct : bool
+        No test rejects normality at the 5 % level.
     """
 
     mean_h: float
@@ -120,7 +188,18 @@ class NormalityReport:
 
 
 def normality(result_or_times: object) -> NormalityReport:
-    """Fit N(μ, σ²) (``scipy.stats.norm.fit``) and test it."""
+    """Fit N(μ, σ²) (``scipy.stats.norm.fit``) and test it.
+
+    Parameters
+    ----------
+    result_or_times : MonteCarloResult or array_like
+        A Monte Carlo result or failure times [h], at least 20.
+
+    Returns
+    -------
+    NormalityReport
+        The fit and the tests.
+    """
     from scipy import stats
 
     x = failure_times_h(result_or_times)

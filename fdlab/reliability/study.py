@@ -98,7 +98,7 @@ class RULStudy:
             "life_h": self.eol / 3600.0,
             "prognostic_horizon_h": prognostic_horizon(self.t, self.rul, self.eol) / 3600.0,
             "prognostic_horizon_alpha": 0.05,
-            "alpha_lambda": al,
+            "alpha_lambda": al.to_dict(),
             "relative_accuracy_mean": float(np.mean(ra)),
             "interval_coverage_90": [float(c) for c in per_lambda],
             "interval_coverage_90_all": float(np.mean(covered)),
