@@ -43,6 +43,8 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
 from .. import model
+from .._random import RNGLike
+from .._random import seed_sequence as _seed_sequence  # noqa: F401 - read by loop.studies, .comparison
 from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
 from ..params import PAPER, DriveParams, LinearWear
@@ -61,34 +63,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-RNGLike = int | np.random.Generator | np.random.SeedSequence | None
-"""What every ``rng`` argument accepts (normalised with :func:`numpy.random.default_rng`)."""
-
-
-def _seed_sequence(rng: RNGLike) -> np.random.SeedSequence:
-    """Return the :class:`numpy.random.SeedSequence` behind an ``rng`` argument.
-
-    An int or None gives the seed sequence :func:`numpy.random.default_rng` would use (so
-    ``SeedSequence(S).spawn(N)`` children are reproducible, serial or parallel); a
-    generator gives a fresh child of its own sequence.
-
-    Parameters
-    ----------
-    rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
-        The randomness argument.
-
-    Returns
-    -------
-    numpy.random.SeedSequence
-        The seed sequence to spawn from.
-    """
-    if isinstance(rng, np.random.SeedSequence):
-        return rng
-    gen = rng.spawn(1)[0] if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
-    ss = gen.bit_generator.seed_seq
-    if not isinstance(ss, np.random.SeedSequence):  # pragma: no cover - numpy's default
-        raise ValueError(f"rng must be seeded by a SeedSequence, got {type(ss).__name__}")
-    return ss
 
 
 @dataclass(frozen=True)
