@@ -184,3 +184,17 @@ def test_fan_figure_draws_every_run_and_the_reference():
     assert res.reference["failure_time"] / 3600 == pytest.approx(96.5, rel=1e-3)
     fig = fan_figure(res)
     assert len(fig.axes[0].lines) >= 4 + 1
+
+
+def test_root_seed_of_any_rng_is_recorded_and_replays(tmp_path):
+    st = Study("fixed", distributions={"J2": stats.norm(-1.0, 0.1)}, nonpositive="fail")
+    root = np.random.SeedSequence(2).spawn(2)[1]  # a root with a spawn key
+    res = run_study(st, 3, root, jobs=1)  # every draw fails: nothing is integrated
+    assert res.meta["seed"] == 2 and res.meta["spawn_key"] == [1] and len(res.errors) == 3
+    e = res.errors[2]
+    assert e["spawn_key"] == [1, e["run"]]
+    with pytest.raises(ValueError, match="J2"):
+        st.draw(np.random.SeedSequence(e["seed"], spawn_key=tuple(e["spawn_key"])))
+    # fresh entropy (128 bits) is recorded too, and the result still saves and loads
+    fresh = run_study(st, 2, None, jobs=1)
+    assert fresh.meta["seed"] >= 0 and load(fresh.save(tmp_path / "fresh")).meta == fresh.meta

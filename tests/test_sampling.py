@@ -91,3 +91,38 @@ def test_bad_input():
         RandomSquare(mean_high=-1.0)
     with pytest.raises(ValueError, match="rng"):
         random_square(-3)
+
+
+def test_one_rng_argument_int_seedsequence_or_generator():
+    # an int and its SeedSequence are the same seed; run i is child i of the root
+    np.testing.assert_array_equal(
+        random_square(7).cycles(0, 50)[0],
+        random_square(np.random.SeedSequence(7)).cycles(0, 50)[0],
+    )
+    child = np.random.SeedSequence(4).spawn(3)[2]
+    assert run_seed(4, 2).spawn_key == child.spawn_key == (2,)
+    st = paper_study("both")
+    p1, s1, v1 = st.draw(run_seed(4, 2))
+    p2, s2, v2 = st.draw(child)
+    assert v1 == v2 and p1 == p2
+    np.testing.assert_array_equal(s1.cycles(0, 20)[0], s2.cycles(0, 20)[0])
+    # a generator is a stream: each use a fresh child, reproducible from the generator's seed
+    a, b = np.random.default_rng(9), np.random.default_rng(9)
+    first, second = random_square(a), random_square(a)
+    assert not np.array_equal(first.cycles(0, 5)[0], second.cycles(0, 5)[0])
+    np.testing.assert_array_equal(random_square(b).cycles(0, 5)[0], first.cycles(0, 5)[0])
+    for bad in (True, -1, 1.5, "7"):
+        with pytest.raises(ValueError, match="rng"):
+            random_square(bad)
+
+
+def test_given_cycles_share_the_index_check_and_the_rows():
+    for src in (inputs.FIG10, random_square(2)):
+        th, tl = src.cycles(3, 7)
+        th2, tl2 = src.cycles(3, 7, rng=np.random.default_rng(0), units=3)
+        assert th2.shape == tl2.shape == (3, 4)
+        np.testing.assert_array_equal(th2, np.broadcast_to(th, (3, 4)))
+        th2[0, 0] = -1.0  # the rows are copies, not views of a cache
+        assert src.cycles(3, 4)[0][0] == th[0]
+        with pytest.raises(ValueError, match="k0 <= k1"):
+            src.cycles(5, 4)

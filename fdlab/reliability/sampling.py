@@ -115,8 +115,8 @@ class RandomSquare(GivenCycles):
         self.__dict__.update(state)
 
     def _draw_block(self, j: int) -> tuple[Array, Array]:
-        root = np.random.SeedSequence(self.entropy, spawn_key=tuple(self.spawn_key))
-        rng = np.random.default_rng(child(root, j))
+        ss = np.random.SeedSequence(self.entropy, spawn_key=tuple(self.spawn_key) + (j,))
+        rng = np.random.default_rng(ss)
         # a zero duration has probability ~2^-53; keep durations strictly positive
         th = np.maximum(rng.exponential(self.mean_high, self.block), 1e-6)
         tl = np.maximum(rng.exponential(self.mean_low, self.block), 1e-6)
@@ -351,19 +351,20 @@ class Study:
         """Return the deterministic schedule (:data:`fdlab.inputs.FIG10` unless given)."""
         return self.schedule if self.schedule is not None else inputs.FIG10
 
-    def draw_values(self, rng: np.random.Generator) -> dict[str, float]:
+    def draw_values(self, rng: RNGLike) -> dict[str, float]:
         """Draw every random parameter once, applying the non-positive policy.
 
         Parameters
         ----------
-        rng : numpy.random.Generator
-            The stream the draws (and redraws) come from.
+        rng : int, numpy.random.Generator, numpy.random.SeedSequence or None
+            The stream the draws (and redraws) come from (a generator is used as is).
 
         Returns
         -------
         dict
             Name → drawn value, in ``SETTABLE_FIELDS`` order.
         """
+        rng = np.random.default_rng(rng)
         values: dict[str, float] = {}
         for name, dist in self.all_distributions().items():
             for _ in range(_MAX_REDRAWS):
