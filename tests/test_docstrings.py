@@ -95,11 +95,6 @@ KNOWN: dict[str, set[str]] = {
     },
     "fdlab.plots.estimation": {"nees_figure"},
     "fdlab.plots.explorer": {"Slider"},
-    "fdlab.data.prognosis": {"LogRUL", "log_rul", "usage_fields"},
-    "fdlab.data.schema": {"DriveLog", "check_columns", "fail", "from_columns"},
-    "fdlab.data.segments": {"Phases", "noise_sigma", "phases", "startup_windows"},
-    "fdlab.data.smoothing": {"SmoothedHistory", "plan_measurements", "smooth_log"},
-    "fdlab.data.synth": {"LogSampling", "sample_instants", "synthesize_log"},
 }
 
 NUMERIC = re.compile(r"\b(float|array_like|array-like|ndarray)\b", re.IGNORECASE)

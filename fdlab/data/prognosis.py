@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import inputs, model
+from .._random import RNGLike
 from ..fleet.lives import full_lives
 from ..fleet.reduced import sharp_stage_table
 from ..inputs import CycleSource, DutyCycle, ExponentialSquare
@@ -63,6 +64,24 @@ def usage_fields(usage: CycleSource) -> tuple[str, float, float]:
     A :class:`~fdlab.inputs.DutyCycle` is ``"square"`` (``"step"`` if its on time is
     infinite), an :class:`~fdlab.inputs.ExponentialSquare` is ``"stochastic"`` with the
     means of its durations; other cycle sources are rejected (ValueError).
+
+    Parameters
+    ----------
+    usage : CycleSource
+        The future usage (:func:`fdlab.inputs.usage`).
+
+    Returns
+    -------
+    kind : {"square", "step", "stochastic"}
+        Its name.
+    t_high, t_low : float
+        Its on and off durations, or their means [s].
+
+    Examples
+    --------
+    >>> from fdlab.inputs import FIG10
+    >>> usage_fields(FIG10)
+    ('square', 10000.0, 10.0)
     """
     if isinstance(usage, ExponentialSquare):
         return "stochastic", usage.mean_high, usage.mean_low
@@ -90,9 +109,13 @@ class LogRUL:
     usage : CycleSource
         The future usage assumed (:func:`fdlab.inputs.usage`).
     model : {"full", "reduced"}
+        Model of the remaining life.
     ends_on : bool
         The log ended with the current on.
+    fit : WearLawFit
+        The identified wear law the samples come from.
     wall_s : float
+        Time the prediction took [s].
     """
 
     t_end: float
@@ -158,7 +181,7 @@ def log_rul(
     ends_on: bool,
     model: str = "full",
     samples: int = 1000,
-    rng: int | np.random.Generator | np.random.SeedSequence | None = None,
+    rng: RNGLike = None,
     threshold: float = 0.99,
 ) -> LogRUL:
     """RUL distribution of the unit ``fit`` describes, under ``usage`` from the log's end.
@@ -166,6 +189,7 @@ def log_rul(
     Parameters
     ----------
     fit : WearLawFit
+        The identified wear law (:func:`fdlab.data.fit_log`), with its covariance.
     usage : CycleSource
         Future current (:func:`fdlab.inputs.usage`): a :class:`~fdlab.inputs.DutyCycle`
         (a step if its on time is infinite) or an :class:`~fdlab.inputs.ExponentialSquare`.
@@ -178,11 +202,12 @@ def log_rul(
     rng : int, Generator, SeedSequence or None
         Seed of the parameter samples and of a stochastic usage.
     threshold : float
-        Failure at D̄ = threshold.
+        Failure at D̄ = threshold [–], in (0, 1).
 
     Returns
     -------
     LogRUL
+        The RUL samples and their quantiles [s].
     """
     wall0 = time.perf_counter()
     if int(samples) < 10:

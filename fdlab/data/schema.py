@@ -83,14 +83,42 @@ def fail(
 ) -> LogError:
     """Build the :class:`LogError` ``"row R (line L), column C: message"``.
 
-    ``row`` counts data rows from 1; ``line_offset`` (lines before the first data row in
-    the file) adds the file's line number.
+    Parameters
+    ----------
+    message : str
+        What is wrong (and what is allowed).
+    row : int, optional
+        Data row, counted from 1.
+    column : str, optional
+        Column name.
+    line_offset : int, optional
+        Lines before the first data row in the file: adds the file's line number.
+
+    Returns
+    -------
+    LogError
+        The error, to raise.
+
+    Examples
+    --------
+    >>> str(fail("must be finite", row=3, column="t", line_offset=1))
+    'row 3 (line 4), column t: must be finite'
     """
     return LogError(_where(row, column, line_offset) + message)
 
 
 def check_columns(names: list[str] | tuple[str, ...]) -> tuple[str, ...]:
     """Validate a header: known names, no duplicate, time, current and one speed at least.
+
+    Parameters
+    ----------
+    names : list or tuple of str
+        The header's column names.
+
+    Returns
+    -------
+    tuple of str
+        The names, stripped.
 
     Raises
     ------
@@ -247,7 +275,13 @@ class DriveLog:
         return out
 
     def window(self, t_start: float, t_stop: float) -> DriveLog:
-        """Return the rows with ``t_start <= t <= t_stop`` as a new log."""
+        """Return the rows with ``t_start <= t <= t_stop`` as a new log.
+
+        Parameters
+        ----------
+        t_start, t_stop : float
+            The window [s], both ends included.
+        """
         keep = (self.t >= t_start) & (self.t <= t_stop)
         return DriveLog(
             self.t[keep],
@@ -261,7 +295,22 @@ class DriveLog:
 def from_columns(
     columns: Mapping[str, Array], source: str = "<memory>", line_offset: int | None = None
 ) -> DriveLog:
-    """Build a :class:`DriveLog` from a column-name → values mapping (header validated first)."""
+    """Build a :class:`DriveLog` from a column-name → values mapping (header validated first).
+
+    Parameters
+    ----------
+    columns : mapping of str to ndarray
+        Column name → values, in the column's unit (:data:`COLUMNS`) [s, A, rad/s].
+    source : str
+        Where the log came from, for messages.
+    line_offset : int, optional
+        Lines before the first data row in the file (for line numbers in messages).
+
+    Returns
+    -------
+    DriveLog
+        The validated log.
+    """
     check_columns(tuple(columns))
     return DriveLog(
         t=columns[TIME],

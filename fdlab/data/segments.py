@@ -50,11 +50,11 @@ class Phases:
     amplitude : float
         Mean current over the on rows [A] (0 if never on).
     on : ndarray of bool (n,)
-        Row k is on (its held current is the on level).
+        Row k is on (its held current is the on level) [–].
     starts : ndarray of int
-        Rows where an on phase starts (switch-on rows, the first row if it is on).
+        Rows where an on phase starts (switch-on rows, the first row if it is on) [–].
     stops : ndarray of int
-        Rows where an off phase starts after an on phase.
+        Rows where an off phase starts after an on phase [–].
     t_high, t_low : ndarray
         Durations of the on phases and of the off phase after each [s] (the last phase
         ends at the last row).
@@ -73,6 +73,19 @@ class Phases:
 
 def phases(log: DriveLog, tolerance: float = LEVEL_TOLERANCE) -> Phases:
     """Classify the rows of ``log`` on/off and measure the phases.
+
+    Parameters
+    ----------
+    log : DriveLog
+        The log.
+    tolerance : float
+        Largest deviation of a row's current from 0 (off) or from the on level (on),
+        relative to the on level [–].
+
+    Returns
+    -------
+    Phases
+        The on/off structure.
 
     Raises
     ------
@@ -125,6 +138,20 @@ def startup_windows(log: DriveLog, ph: Phases, length: Array | float) -> list[In
     A window is the switch-on row and the consecutive rows after it that are closer
     than :data:`HIGH_RATE_DT`, are still on, and lie within ``length`` [s] (one value, or
     one per switch-on). Windows with fewer than 10 rows are left out.
+
+    Parameters
+    ----------
+    log : DriveLog
+        The log.
+    ph : Phases
+        Its on/off phases (:func:`phases`).
+    length : float or ndarray
+        Longest window [s]: one value, or one per switch-on.
+
+    Returns
+    -------
+    list of ndarray of int
+        The rows of each window kept.
     """
     t = log.t
     lengths = np.broadcast_to(np.asarray(length, dtype=float), ph.starts.shape)
@@ -151,6 +178,16 @@ def noise_sigma(log: DriveLog) -> tuple[float, float]:
     Second differences over runs of three equally spaced high-rate rows; a median of
     absolute values (so outliers and the few curved rows do not count), floored at the
     quantisation step the readings reveal.
+
+    Parameters
+    ----------
+    log : DriveLog
+        The log, with at least 30 such runs of rows.
+
+    Returns
+    -------
+    (float, float)
+        ``σ(ω1), σ(ω2)`` [rad/s].
     """
     t = log.t
     dt = np.diff(t)

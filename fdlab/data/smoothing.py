@@ -111,7 +111,26 @@ def plan_measurements(
     burst_s: float = 2.0,
     coarse_s: float = 1000.0,
 ) -> MeasurementPlan:
-    """Group the rows of ``log`` into the measurements the filter uses (module docstring)."""
+    """Group the rows of ``log`` into the measurements the filter uses (module docstring).
+
+    Parameters
+    ----------
+    log : DriveLog
+        The log.
+    raw_s : float
+        After a switch, rows of the first ``raw_s`` seconds are used one by one [s].
+    block : int
+        Later rows of the burst are averaged in blocks of ``block`` rows.
+    burst_s : float
+        Length of the high-rate burst after a switch [s].
+    coarse_s : float
+        In the smooth stage, one block mean per ``coarse_s`` seconds [s].
+
+    Returns
+    -------
+    MeasurementPlan
+        The measurements: times, mean speeds, row counts, currents.
+    """
     t = log.t
     n = t.size
     cur = log.current
@@ -177,14 +196,24 @@ class SmoothedHistory:
 
     Attributes
     ----------
-    t : (k,) [s]
-    alpha, alpha_sigma : (k,) smoothed α̂ [N·s/m] and its standard deviation
-    alpha_filtered, alpha_filtered_sigma : (k,) the forward filter's
+    t : ndarray (k,)
+        Instants of the measurements [s].
+    alpha, alpha_sigma : ndarray (k,)
+        Smoothed α̂ and its standard deviation [N·s/m].
+    alpha_filtered, alpha_filtered_sigma : ndarray (k,)
+        The forward filter's α̂ and standard deviation [N·s/m].
     b : float
         α(0) used for D̄ (eq. 26) [N·s/m].
     filter_kind : str
+        ``"ekf"`` or ``"ukf"``.
     rows, updates : int
+        Rows of the log used, and filter updates.
+    gated : int
+        Measurements the filter's NIS gate rejected (EKF).
     wall_s : float
+        Time the smoothing took [s].
+    speeds : ndarray (k, 2)
+        Smoothed motor and wheel speeds at ``t`` [rad/s].
     """
 
     t: Array
@@ -227,7 +256,18 @@ class SmoothedHistory:
         }
 
     def write_csv(self, path: str | Path) -> Path:
-        """Write :meth:`table` as CSV."""
+        """Write :meth:`table` as CSV.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The file to write.
+
+        Returns
+        -------
+        pathlib.Path
+            The file written.
+        """
         p = Path(path)
         cols = self.table()
         with open(p, "w", encoding="utf-8", newline="\n") as fh:
@@ -411,7 +451,7 @@ def smooth_log(
         The drive fields of the filter's model (its b is only the prior mean of α).
     kind : {"ekf", "ukf"}
     b : float, optional
-        α(0) for D̄ (eq. 26), e.g. from :func:`fdlab.data.identify.fit_log`; default the
+        α(0) for D̄ (eq. 26) [N·s/m], e.g. from :func:`fdlab.data.identify.fit_log`; default the
         smoothed α at the first row (the log starts new).
     coarse_s : float
         Smooth-stage block length [s].

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from .._random import RNGLike
 from ..estimation.sensors import DEFAULT_SENSORS, EncoderSpec, corrupt
 from ..inputs import Schedule
 from ..params import PAPER, DriveParams, check_positive
@@ -62,16 +63,17 @@ class LogSampling:
     base_rate : float
         Sample rate between bursts [Hz]; > 0. Default 1 Hz.
     dropout : float
-        Probability that a row is lost, in [0, 1). The row at a switch is never lost (the
+        Probability that a row is lost [–], in [0, 1). The row at a switch is never lost (the
         logger is triggered by it). Default 0.
     gaps_per_hour : float
-        Mean number of longer outages per hour of log (Poisson); ≥ 0. Default 0.
+        Mean number of longer outages per hour of log (Poisson) [1/h]; ≥ 0. Default 0.
     gap_s : float
         Length of each outage [s]; > 0.
     outliers : float
-        Probability that a row carries a spike on one speed reading, in [0, 1). Default 0.
+        Probability that a row carries a spike on one speed reading [–], in [0, 1).
+        Default 0.
     outlier_sigmas : float
-        Size of a spike in standard deviations of that sensor's noise (random sign).
+        Size of a spike in standard deviations of that sensor's noise [–] (random sign).
     motor, wheel : bool
         Which encoders the log holds (at least one).
     """
@@ -109,6 +111,22 @@ def sample_instants(
 
     A row at t = 0 and at every breakpoint of ``schedule``, a burst at ``burst_rate`` for
     ``burst_s`` after it, then ``base_rate`` until the next switch.
+
+    Parameters
+    ----------
+    schedule : Schedule
+        The current; its breakpoints are the switches.
+    t_end : float
+        End of the log [s], > 0.
+    sampling : LogSampling
+        The logger's rates.
+
+    Returns
+    -------
+    t : ndarray
+        The sample instants [s], increasing.
+    switch : ndarray of bool
+        Which of them are at a switch (or t = 0).
     """
     t_end = check_positive("t_end", t_end)
     edges = np.concatenate(([0.0], schedule.breakpoints(0.0, t_end), [t_end]))
@@ -184,7 +202,7 @@ def synthesize_log(
     sampling: LogSampling = DEFAULT_SAMPLING,
     sensors: EncoderSpec = DEFAULT_SENSORS,
     params: DriveParams = PAPER,
-    rng: int | np.random.Generator | np.random.SeedSequence | None = None,
+    rng: RNGLike = None,
     threshold: float = 0.99,
 ) -> SyntheticLog:
     """Simulate a unit from new and log it as a real logger would.
@@ -205,7 +223,7 @@ def synthesize_log(
     rng : int, Generator, SeedSequence or None
         Seed of the sensor noise, the outliers and the lost rows.
     threshold : float
-        Failure at D̄ ≥ threshold (ends the log when ``t_end`` is None).
+        Failure at D̄ ≥ threshold [–] (ends the log when ``t_end`` is None).
 
     Returns
     -------
