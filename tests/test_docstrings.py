@@ -84,36 +84,8 @@ KNOWN: dict[str, set[str]] = {
     "fdlab.estimation.process": {"jacobian", "propagate", "transition", "transition_jacobian"},
     "fdlab.estimation.startup": {"StartupStudy"},
     "fdlab.estimation.track": {"TrackResult", "assemble_track", "truth_in_formulation"},
-    "fdlab.reliability.metrics": {"alpha_lambda", "prognostic_horizon", "relative_accuracy"},
-    "fdlab.reliability.montecarlo": {"MonteCarloResult", "load", "run_seed", "run_study"},
     "fdlab.reliability.rul": {"WearLawEstimator", "contact_energy", "predict_rul", "rul_samples"},
-    "fdlab.reliability.sampling": {
-        "RandomSquare",
-        "Study",
-        "internal_distributions",
-        "paper_study",
-        "random_square",
-    },
-    "fdlab.reliability.stats": {
-        "NormalityReport",
-        "Reliability",
-        "failure_times_h",
-        "normality",
-        "reliability",
-        "summary",
-    },
     "fdlab.reliability.study": {"RULStudy", "run_rul", "unit_for"},
-    "fdlab.paper.montecarlo": {"delta_method_estimate", "paper_fan_study", "renewal_estimate"},
-    "fdlab.plots.data": {"fit_figure", "history_figure", "rul_histogram"},
-    "fdlab.plots.montecarlo": {"fan_figure", "histogram_figure", "reliability_figure"},
-    "fdlab.plots.prognosis": {"rul_figure", "wear_law_figure"},
-    "fdlab.data.identify": {"WearLawFit", "alpha_track", "fit_log", "model_alpha"},
-    "fdlab.data.io": {"log_format"},
-    "fdlab.data.prognosis": {"LogRUL", "log_rul", "usage_fields"},
-    "fdlab.data.schema": {"DriveLog", "check_columns", "fail", "from_columns"},
-    "fdlab.data.segments": {"Phases", "noise_sigma", "phases", "startup_windows"},
-    "fdlab.data.smoothing": {"SmoothedHistory", "plan_measurements", "smooth_log"},
-    "fdlab.data.synth": {"LogSampling", "sample_instants", "synthesize_log"},
 }
 
 NUMERIC = re.compile(r"\b(float|array_like|array-like|ndarray)\b", re.IGNORECASE)
@@ -273,8 +245,6 @@ UNCITED = {
     "fdlab.fleet.reduced",
     "fdlab.estimation.sensors",
     "fdlab.reliability.rul",
-    "fdlab.data.segments",
-    "fdlab.data.synth",
 }
 
 

@@ -48,13 +48,16 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
+from .._cycles import GivenCycles
 from ..estimation.filters import FILTERS, DriveEstimator, FilterConfig
 from ..fleet.lives import full_lives
+from ..inputs import Schedule
 from ..params import PAPER, DriveParams, check_positive
 from . import segments
 from .schema import DriveLog, fail
@@ -113,6 +116,11 @@ class AlphaTrack:
     gated: int
 
 
+def _nominal_mc(p: DriveParams) -> float:
+    """Slope m·c of ``p``'s wear law at D = 0 [N·s/m per J] (exactly m·c for eq. 15)."""
+    return -float(p.wear.dalpha_dD(0.0)) * p.c
+
+
 def _tau_wheel(alpha: float, p: DriveParams) -> float:
     """Wheel time constant ``J2/(r2²·α + B2)`` [s] (the slow mode of a start-up)."""
     return p.J2 / (p.r2**2 * max(alpha, 1e-3) + p.B2)
@@ -161,27 +169,36 @@ def alpha_track(
     Parameters
     ----------
     log : DriveLog
+        A log from new under an on/off current, with a burst of rows after every
+        switch-on.
     params : DriveParams
         Drive fields (Table 3) of the filter's model.
     mc : float, optional
         Slope m·c of the local law [N·s/m per J]; default ``params``' m·c.
     kind : {"ekf", "ukf"}
+        The filter.
     max_window : float
         Longest window [s]; the window is ``3·τ2(α_prior)`` (τ2 the wheel's time
         constant at the prior α) clipped to ``[MIN_WINDOW, max_window]``.
     prior_rel_sigma : float
-        Prior standard deviation of α relative to its mean (the previous window's α̂,
+        Prior standard deviation of α relative to its mean [–] (the previous window's α̂,
         ``params.alpha0`` for the first).
     every : int
         Use every ``every``-th switch-on only (a quick first pass).
-    raw_s, block : float, int
-        Rows of the first ``raw_s`` seconds are used one by one, later ones averaged in
-        blocks of ``block`` rows.
+    raw_s : float
+        Rows of the first ``raw_s`` seconds [s] of a window are used one by one.
+    block : int
+        Later rows are averaged in blocks of ``block`` rows.
+
+    Returns
+    -------
+    AlphaTrack
+        α̂ and its standard deviation at the end of every window used.
     """
     if kind not in FILTERS:
         raise ValueError(f"filter must be one of {FILTERS}, got {kind!r}")
     max_window = check_positive("max_window", max_window)
-    mc = params.wear.m * params.c if mc is None else check_positive("mc", mc)
+    mc = _nominal_mc(params) if mc is None else check_positive("mc", mc)
     ph = segments.phases(log)
     sig = segments.noise_sigma(log)
     R = np.diag([s * s if math.isfinite(s) else _UNOBSERVED for s in sig])
@@ -234,7 +251,7 @@ def _single(ph: segments.Phases, k0: int) -> segments.Phases:
 
 
 @dataclass(frozen=True)
-class _LoggedCycles:
+class _LoggedCycles(GivenCycles):
     """The log's on/off durations as a :class:`fdlab.inputs.CycleSource`.
 
     For :func:`fdlab.fleet.full_lives`; the on phase after the last logged one never ends.
@@ -249,13 +266,7 @@ class _LoggedCycles:
         """``inf`` [s]: the last on phase never ends."""
         return math.inf
 
-    def cycles(
-        self,
-        k0: int,
-        k1: int,
-        rng: np.random.Generator | None = None,  # noqa: ARG002 - the CycleSource signature
-        units: int | None = None,
-    ) -> tuple[Array, Array]:
+    def durations(self, k0: int, k1: int) -> tuple[Array, Array]:
         """On and off durations ``(th, tl)`` [s] of cycles ``k0 .. k1-1`` (as logged)."""
         th = np.full(k1 - k0, math.inf)
         tl = np.ones(k1 - k0)
@@ -263,10 +274,7 @@ class _LoggedCycles:
         lo, hi = min(k0, n), min(k1, n)
         th[: hi - lo] = self.t_high[lo:hi]
         tl[: hi - lo] = self.t_low[lo:hi]
-        tl = np.maximum(tl, 1e-9)
-        if units is not None:
-            th, tl = (np.broadcast_to(x, (int(units), x.size)).copy() for x in (th, tl))
-        return th, tl
+        return th, np.maximum(tl, 1e-9)
 
 
 def model_alpha(
@@ -281,14 +289,38 @@ def model_alpha(
     """α [N·s/m] of units ``(b, m·c)`` (vectorised) at ``times`` along the logged current.
 
     The unit starts new and at rest at ``t0`` (the log's first row) and follows the
-    log's on/off phases; ``params`` gives the drive fields. Returns shape (len(b), len(times)).
+    log's on/off phases (the exact frozen-α integrator, eqs. 4, 5, 12–15).
+
+    Parameters
+    ----------
+    log_phases : fdlab.data.segments.Phases
+        The log's on/off phases (:func:`fdlab.data.segments.phases`).
+    t0 : float
+        Time of the log's first row [s].
+    times : array_like (T,)
+        Instants [s], ≥ ``t0``.
+    b : array_like (U,)
+        α(0) of each unit [N·s/m], > 0.
+    mc : array_like (U,)
+        m·c of each unit [N·s/m per J], > 0.
+    params : DriveParams
+        The drive fields (Table 3).
+    eps : float
+        Step control of the integration: relative change of α per step [–].
+
+    Returns
+    -------
+    ndarray (U, T)
+        α [N·s/m] of every unit at every instant.
     """
     b = np.atleast_1d(np.asarray(b, dtype=float))
     mc = np.atleast_1d(np.asarray(mc, dtype=float))
     if np.any(b <= 0) or np.any(mc <= 0):
         raise ValueError("b and m*c must be > 0")
     ph = log_phases
-    src = _LoggedCycles(ph.amplitude, tuple(ph.t_high), tuple(ph.t_low))
+    # full_lives reads every usage as a CycleSource (fdlab.inputs.as_cycle_source returns
+    # one as is); its annotation names only the schedules it also accepts
+    src = cast(Schedule, _LoggedCycles(ph.amplitude, tuple(ph.t_high), tuple(ph.t_low)))
     units = [
         params.with_values(b=float(bi), m=float(mi), c=1.0) for bi, mi in zip(b, mc, strict=True)
     ]
@@ -318,7 +350,7 @@ class WearLawFit:
         The product m·c (α lost per joule of contact energy) [N·s/m per J] and its
         standard deviation.
     cov : ndarray (2, 2)
-        Covariance of (b, m·c).
+        Covariance of (b, m·c) [(N·s/m)², N·s/m · N·s/m per J, (N·s/m per J)²].
     alpha_now, alpha_now_sigma : float
         α at the log's last row [N·s/m].
     dbar_now, dbar_now_sigma : float
@@ -328,13 +360,23 @@ class WearLawFit:
     track : AlphaTrack
         The filter's α̂ per start-up window.
     alpha_fit : ndarray (k,)
-        The fitted law's α at the track's instants.
+        The fitted law's α at the track's instants [N·s/m].
     chi2 : float
-        Sum of squared whitened residuals; ``dof`` its degrees of freedom.
+        Sum of squared whitened residuals [–].
+    dof : int
+        Its degrees of freedom (start-ups − 2, at least 1).
+    amplitude : float
+        The log's on current [A].
+    params : DriveParams
+        The drive fields the fit used.
+    grad_now : ndarray (2,)
+        ∂α_now/∂(b, m·c) [–, N·s/m per (N·s/m per J)], for the delta method.
     method : str
         How the uncertainty was obtained.
     filter_kind : str
+        The filter of step 1, ``"ekf"`` or ``"ukf"``.
     wall_s : float
+        Time the fit took [s].
     """
 
     b: float
@@ -476,36 +518,32 @@ def fit_log(
     max_windows : int
         Most start-up windows filtered in the final pass (evenly spread over the log).
     eps : float
-        Step control of the model integration (relative change of α per step).
+        Step control of the model integration (relative change of α per step) [–].
     progress : bool
         Show a tqdm bar on stderr.
 
     Returns
     -------
     WearLawFit
+        b, m·c, α and D̄ now, with their uncertainty.
     """
     wall0 = time.perf_counter()
     ph = segments.phases(log)
     t0, t_end = float(log.t[0]), float(log.t[-1])
     n_on = int(ph.starts.size)
-    mc_nominal = params.wear.m * params.c
-    steps = [
-        (max(1, math.ceil(n_on / 5)), mc_nominal),
-        (max(1, math.ceil(n_on / max_windows)), None),
-    ]
-    theta = None
-    bar = _progress(progress, len(steps))
-    for every, mc in steps:
-        mc_used = float(theta[1]) if mc is None else mc
+    mc_used = _nominal_mc(params)
+    guess: tuple[float, float] | None = None
+    bar = _progress(progress, 2)
+    for every in (max(1, math.ceil(n_on / 5)), max(1, math.ceil(n_on / max_windows))):
         tr = alpha_track(
             log, params=params, mc=mc_used, kind=kind, max_window=max_window, every=every
         )
         alive = tr.alpha > 0.02 * tr.alpha[0]  # beyond D̄ ≈ 0.98 the unit has failed
         tr = _subset(tr, alive)
-        guess = (
-            (float(tr.alpha[0]), mc_used) if theta is None else (float(theta[0]), float(theta[1]))
-        )
-        theta, cov, a_fit, g_alpha, chi2 = _fit_track(tr, ph, t0, t_end, params, guess, eps)
+        start = (float(tr.alpha[0]), mc_used) if guess is None else guess
+        theta, cov, a_fit, g_alpha, chi2 = _fit_track(tr, ph, t0, t_end, params, start, eps)
+        guess = (float(theta[0]), float(theta[1]))
+        mc_used = guess[1]  # the second pass's filter drifts with the first pass's slope
         bar.update(1)
     bar.close()
     b, mc = float(theta[0]), float(theta[1])

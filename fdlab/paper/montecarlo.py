@@ -11,8 +11,9 @@ from concurrent.futures import Executor
 import numpy as np
 
 from .. import inputs
+from .._random import RNGLike
 from ..inputs import FIG10
-from ..params import PAPER
+from ..params import PAPER, LinearWear
 from ..reliability.montecarlo import MonteCarloResult, run_study
 from ..reliability.sampling import paper_study
 from ..reliability.stats import summary
@@ -29,6 +30,9 @@ __all__ = [
 
 FIGURES = {"internal": "fig12", "external": "fig13"}
 
+_LAW = LinearWear()
+"""The paper's wear law (that of :data:`fdlab.params.PAPER`): b = 10, m = 0.01."""
+
 
 def reference_run() -> dict:
     """Return the fixed-parameter life drawn on top of the fans (≈ 96.5 h).
@@ -42,7 +46,7 @@ def reference_run() -> dict:
 def paper_fan_study(
     mode: str,
     runs: int,
-    seed: int,
+    rng: RNGLike,
     model: str = "full",
     progress: bool = False,
     executor: Executor | None = None,
@@ -52,13 +56,34 @@ def paper_fan_study(
 
     Fig. 12 (``mode="internal"``: Fig. 10's square input, m ~ N(0.01, 0.001²),
     b ~ N(10, 1²)) or Fig. 13 (``"external"``: th ~ Exp(10000 s), tl ~ Exp(10 s) per
-    cycle, b = 10, m = 0.01); ``"both"`` combines them. The result carries the
-    fixed-parameter run as ``result.reference``.
+    cycle, b = 10, m = 0.01); ``"both"`` combines them.
+
+    Parameters
+    ----------
+    mode : {"internal", "external", "both"}
+        Which randomness of Section 2.4.
+    runs : int
+        Number of lives, ≥ 1.
+    rng : int, numpy.random.SeedSequence, numpy.random.Generator or None
+        Root seed of the study (see :func:`fdlab.reliability.run_study`).
+    model : {"full", "reduced", "ivp"}
+        The model integrated (see :mod:`fdlab.reliability.montecarlo`).
+    progress : bool
+        Show a progress bar.
+    executor : concurrent.futures.Executor, optional
+        Where to run the chunks (default a local process pool).
+    jobs : int, optional
+        Workers of the local pool.
+
+    Returns
+    -------
+    MonteCarloResult
+        The lives, carrying the fixed-parameter run as ``result.reference``.
     """
     if mode not in ("internal", "external", "both"):
         raise ValueError(f"mode must be 'internal', 'external' or 'both', got {mode!r}")
     res = run_study(
-        paper_study(mode), runs, seed, model=model, executor=executor, jobs=jobs, progress=progress
+        paper_study(mode), runs, rng, model=model, executor=executor, jobs=jobs, progress=progress
     )
     return res.with_reference(reference_run())
 
@@ -71,9 +96,24 @@ def delta_method_estimate(
     Seven deterministic lives ``T(m, b)`` (:func:`fdlab.simulate`) give the
     gradient and the diagonal curvature at (0.01, 10); for independent normal m, b:
     ``std ≈ sqrt((∂T/∂m·σm)² + (∂T/∂b·σb)²)``, ``mean ≈ T0 + ½(∂²T/∂m²·σm² + ∂²T/∂b²·σb²)``.
+
+    Parameters
+    ----------
+    sigma_m : float
+        Standard deviation of m [N·s/m per unit of D] (paper: 0.001).
+    sigma_b : float
+        Standard deviation of b [N·s/m] (paper: 1).
+    schedule : Schedule, optional
+        The usage (default Fig. 10's square, :data:`fdlab.inputs.FIG10`).
+
+    Returns
+    -------
+    dict
+        ``fixed_h`` (the life at m = 0.01, b = 10), ``dT_m_h``, ``dT_b_h`` (the life's
+        change for +1σ), ``mean`` and ``std`` [h].
     """
     sched = schedule or FIG10
-    m0, b0 = PAPER.wear.m, PAPER.wear.b
+    m0, b0 = _LAW.m, _LAW.b
 
     def life_h(m: float, b: float) -> float:
         ft = simulate(sched, PAPER.with_values(m=m, b=b)).failure_time
@@ -108,6 +148,18 @@ def renewal_estimate(
     on average ``C0/g_k`` with ``g_k = E[W]`` (Jensen: ``a`` is concave in tl, so random
     rests wear *less* on average and lives get longer), and the renewal CLT gives the
     variance ``Σ_k Var(C − (C0/g_k)·W)/g_k`` with ``C = th + tl``, th and tl exponential.
+
+    Parameters
+    ----------
+    mean_high, mean_low : float
+        Means of the exponential on and off durations [s] (paper: 10000 and 10).
+    current : float
+        Current while on [A] (paper: 20).
+
+    Returns
+    -------
+    dict
+        ``mean`` and ``std`` of the failure time [h].
     """
     from scipy.integrate import trapezoid  # (numpy.trapezoid needs numpy >= 2)
 
@@ -144,7 +196,7 @@ def renewal_estimate(
         mean_s += c0 / g
         var_s += var_c / g
         # advance α by one deterministic cycle: jump, then 10000 s of smooth wear
-        alpha = alpha - PAPER.wear.m * a10
+        alpha = alpha - _LAW.m * a10
         if alpha <= a_fail:
             break
         alpha_next = float(reduced.alpha_after(alpha, th0, current, PAPER))

@@ -9,6 +9,7 @@ from . import (
     study as study,
 )
 from .metrics import (
+    AlphaLambda as AlphaLambda,
     alpha_lambda as alpha_lambda,
     interval_coverage as interval_coverage,
     prognostic_horizon as prognostic_horizon,
