@@ -43,12 +43,9 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
 from .. import model
-<<<<<<< HEAD
 from .._docs import loop_doc as _doc
-=======
 from .._random import RNGLike
 from .._random import seed_sequence as _seed_sequence  # noqa: F401 - read by loop.studies, .comparison
->>>>>>> s3-rel
 from ..estimation.sensors import EncoderSpec
 from ..fleet.propagator import ZeroOrderHold
 from ..params import PAPER, DriveParams, LinearWear
