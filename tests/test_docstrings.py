@@ -57,16 +57,6 @@ MODULES = _public_modules()
 # them). Everything of the core, fdlab.linear, fdlab.paper.claims/report, the core plots
 # and the command line complies.
 KNOWN: dict[str, set[str]] = {
-    "fdlab.fleet.lives": {"full_lives", "supported"},
-    "fdlab.fleet.propagator": {"FrozenAlphaPropagator", "ZeroOrderHold"},
-    "fdlab.fleet.reduced": {
-        "SharpStageTable",
-        "alpha_after",
-        "phi",
-        "reduced_lives",
-        "sharp_stage_table",
-        "smooth_time",
-    },
     "fdlab.estimation.consistency": {
         "Consistency",
         "check_consistency",
@@ -278,8 +268,6 @@ def _writes_equations(module_name: str) -> bool:
 
 # Modules that write the paper's equations but do not cite it yet (shrinks like KNOWN).
 UNCITED = {
-    "fdlab.fleet.lives",
-    "fdlab.fleet.reduced",
     "fdlab.estimation.sensors",
     "fdlab.reliability.rul",
     "fdlab.data.segments",

@@ -1,6 +1,12 @@
 """Type stub of ``fdlab.fleet`` (read by lazy_loader at run time)."""
 
-from . import lives, propagator, reduced
+from . import batch, lives, propagator, reduced
+from .batch import (
+    UnitDraws,
+    FleetResult,
+    reduced_fleet,
+    cycle_lives,
+)
 from .lives import (
     supported,
     full_lives,
@@ -20,6 +26,10 @@ from .reduced import (
 )
 
 __all__ = [
+    "UnitDraws",
+    "FleetResult",
+    "reduced_fleet",
+    "cycle_lives",
     "supported",
     "full_lives",
     "phi_integral",
@@ -31,6 +41,7 @@ __all__ = [
     "SharpStageTable",
     "sharp_stage_table",
     "reduced_lives",
+    "batch",
     "lives",
     "propagator",
     "reduced",

@@ -30,26 +30,22 @@ friction drive system", ESREL 2016.
 
 from __future__ import annotations
 
-import math
 import os
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..inputs import CycleSource, as_cycle_source
+from ..inputs import CycleSource, Schedule, as_cycle_source
 from ..params import DRIVE_FIELDS, DriveParams, LinearWear
 from ..simulation import DEFAULT_MAX_TIME, check_threshold
 from .reduced import ALPHA_GRID, REST_GRID, SharpStageTable, _coeffs, _table, phi
 
-if TYPE_CHECKING:
-    from ..reliability.sampling import Study
-
-__all__ = ["FleetResult", "reduced_fleet", "cycle_lives"]
+__all__ = ["UnitDraws", "FleetResult", "reduced_fleet", "cycle_lives"]
 
 Array = NDArray[np.float64]
 DEFAULT_CHUNK = 50_000
@@ -62,6 +58,67 @@ _BLOCK = 64
 CycleBlocks = Callable[[int, NDArray[np.intp]], tuple[Array, Array]]
 """``blocks(j, units) -> (th, tl)``: on and off durations [s] of cycles ``64j .. 64j+63``
 of the given units, each of shape ``(len(units), 64)``."""
+
+
+class UnitDraws(Protocol):
+    """What :func:`reduced_fleet` reads of a study: :class:`fdlab.reliability.Study` is one.
+
+    The fleet sits below the studies (it does not import :mod:`fdlab.reliability`); it
+    reads the study through these members and reproduces its seeding.
+    """
+
+    @property
+    def mode(self) -> str:
+        """Which randomness applies (``"internal"``, ``"external"``, ``"both"``, ``"fixed"``)."""
+        ...
+
+    @property
+    def params(self) -> DriveParams:
+        """Fixed parameters the draws start from."""
+        ...
+
+    @property
+    def amplitude(self) -> float:
+        """Current while on of the random usage [A]."""
+        ...
+
+    @property
+    def mean_high(self) -> float:
+        """Mean on time of the random usage [s]."""
+        ...
+
+    @property
+    def mean_low(self) -> float:
+        """Mean off time of the random usage [s]."""
+        ...
+
+    @property
+    def random_usage(self) -> bool:
+        """Whether every unit draws its own on/off usage."""
+        ...
+
+    def all_distributions(self) -> dict[str, Any]:
+        """Random parameters (name → frozen ``scipy.stats`` distribution), in draw order."""
+        ...
+
+    def fixed_schedule(self) -> Schedule:
+        """Usage of every unit when it is not random."""
+        ...
+
+    def draw(self, seed: np.random.SeedSequence) -> tuple[DriveParams, Schedule, dict]:
+        """One unit from its seed: ``(params, schedule, drawn values)``.
+
+        Parameters
+        ----------
+        seed : numpy.random.SeedSequence
+            The run's seed.
+
+        Returns
+        -------
+        tuple
+            ``(DriveParams, Schedule, dict of drawn values)``.
+        """
+        ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -176,9 +233,7 @@ def cycle_lives(
         keep = ~fails & (t < horizon)
         if not keep.all():
             idx, alpha, t, prev_tl = idx[keep], alpha[keep], t[keep], prev_tl[keep]
-            b_a, m_a, rate, a_fail, phi_fail = (
-                x[keep] for x in (b_a, m_a, rate, a_fail, phi_fail)
-            )
+            b_a, m_a, rate, a_fail, phi_fail = (x[keep] for x in (b_a, m_a, rate, a_fail, phi_fail))
             th_blk, tl_blk = th_blk[keep], tl_blk[keep]
         kc += 1
     return ft
@@ -225,7 +280,7 @@ def _normal(dist: Any) -> tuple[float, float] | None:
 class _Plan:
     """What a chunk needs to draw and integrate its units (pickled to the workers)."""
 
-    study: Study
+    study: UnitDraws
     seed: int
     params: DriveParams
     table: SharpStageTable
@@ -235,7 +290,7 @@ class _Plan:
     fixed: CycleSource | None
 
 
-def _check_study(study: Study) -> tuple[DriveParams, float, CycleSource | None]:
+def _check_study(study: UnitDraws) -> tuple[DriveParams, float, CycleSource | None]:
     dists = study.all_distributions()
     varied = sorted(set(dists) & set(DRIVE_FIELDS))
     if varied:
@@ -257,8 +312,6 @@ def _check_study(study: Study) -> tuple[DriveParams, float, CycleSource | None]:
 
 def _draw_chunk(plan: _Plan, runs: range) -> tuple[Array, Array, CycleBlocks, list[dict]]:
     """b, m, the cycle blocks and the rejected draws of the runs ``runs``."""
-    from ..reliability.montecarlo import run_seed
-
     study, n = plan.study, len(runs)
     b = np.full(n, plan.params.wear.b)  # type: ignore[attr-defined]
     m = np.full(n, plan.params.wear.m)  # type: ignore[attr-defined]
@@ -281,7 +334,8 @@ def _draw_chunk(plan: _Plan, runs: range) -> tuple[Array, Array, CycleBlocks, li
         slow = list(range(n))
     for j in slow:
         try:
-            p, _, _ = study.draw(run_seed(plan.seed, runs[j]))
+            # fdlab.reliability.run_seed(seed, i)
+            p, _, _ = study.draw(np.random.SeedSequence(plan.seed, spawn_key=(runs[j],)))
         except ValueError as exc:
             errors.append({"run": runs[j], "reason": f"sampling: {exc}"})
             b[j] = np.nan
@@ -342,7 +396,7 @@ def _positive_int(name: str, value: object, low: int) -> int:
 
 
 def reduced_fleet(
-    study: Study,
+    study: UnitDraws,
     runs: int,
     seed: int,
     *,

@@ -16,6 +16,11 @@ are in the batch. Supported: the linear wear law and on/off usage (any
 hard :func:`fdlab.inputs.square` or :func:`fdlab.inputs.step`, a
 :class:`fdlab.reliability.RandomSquare`; see :func:`fdlab.inputs.as_cycle_source`). Other
 schedules go through :func:`fdlab.simulate`.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -37,7 +42,19 @@ _BLOCK = 64
 
 
 def supported(params: DriveParams, schedule: Schedule) -> bool:
-    """Tell whether :func:`full_lives` can integrate this unit (linear law, on/off usage)."""
+    """Tell whether :func:`full_lives` can integrate this unit (linear law, on/off usage).
+
+    Parameters
+    ----------
+    params : DriveParams
+        The unit's parameters; the wear law must be linear (eq. 15).
+    schedule : Schedule
+        The unit's usage; it must read as an on/off :class:`fdlab.inputs.CycleSource`.
+
+    Returns
+    -------
+    bool
+    """
     return isinstance(params.wear, LinearWear) and as_cycle_source(schedule) is not None
 
 
@@ -76,8 +93,8 @@ def full_lives(
     schedules : sequence of Schedule
         One per unit; on/off currents (see :func:`supported`).
     threshold : float
-        Failure when D̄ first reaches it.
-    horizon : float
+        Failure when D̄ first reaches it [–].
+    horizon : float or ndarray (n,)
         Give up (censor) at this time [s].
     grid : array, optional
         Times [s] at which D̄ is recorded (NaN after the unit's failure or horizon).
@@ -86,7 +103,7 @@ def full_lives(
     h_init : float
         First step after each switch [s].
     initial_state : ndarray (n, 3), optional
-        ``(ω1, ω2, D)`` at t = 0 per unit (default at rest and new).
+        ``(ω1, ω2, D)`` at t = 0 per unit [rad/s, rad/s, –] (default at rest and new).
     first_off : ndarray (n,), optional
         Length of an off phase the units start with [s] (default 0: start on).
     final_state : dict, optional
@@ -98,6 +115,7 @@ def full_lives(
     failure_time : ndarray (n,)
         [s]; NaN if the unit did not fail before ``horizon``.
     dbar : ndarray (n, len(grid))
+        D̄ on the grid [–].
     """
     n = len(params)
     if len(schedules) != n:

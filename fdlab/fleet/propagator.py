@@ -112,7 +112,17 @@ class FrozenAlphaPropagator:
         self.ca = p["c"] * alpha
 
     def take(self, index: NDArray[np.intp]) -> FrozenAlphaPropagator:
-        """Restrict the propagator to the units ``index``."""
+        """Restrict the propagator to the units ``index``.
+
+        Parameters
+        ----------
+        index : ndarray of int
+            Positions of the units to keep [–].
+
+        Returns
+        -------
+        FrozenAlphaPropagator
+        """
         sub = FrozenAlphaPropagator.__new__(FrozenAlphaPropagator)
         for name in _FIELDS:
             setattr(sub, name, getattr(self, name)[index])
@@ -149,20 +159,64 @@ class FrozenAlphaPropagator:
         )
 
     def deterioration(self, h: ArrayLike) -> Array:
-        """Deterioration gained over ``[0, h]``, ``c·α·∫Δv² ds`` (eq. 14 at frozen α) [–]."""
+        """Deterioration gained over ``[0, h]``, ``c·α·∫Δv² ds`` (eq. 14 at frozen α).
+
+        Parameters
+        ----------
+        h : array_like
+            Interval length [s].
+
+        Returns
+        -------
+        ndarray
+            Increment of D [–].
+        """
         return self.ca * np.maximum(self.slip_square_integral(h), 0.0)
 
     def slip(self, h: ArrayLike) -> Array:
-        """Slip speed ``Δv(h) = r1·ω1 − r2·ω2`` [m/s]."""
+        """Slip speed ``Δv(h) = r1·ω1 − r2·ω2`` (eq. 13).
+
+        Parameters
+        ----------
+        h : array_like
+            Time since the start of the interval [s].
+
+        Returns
+        -------
+        ndarray
+            Slip speed [m/s].
+        """
         return self.dvs + self.g1 * np.exp(self.lam1 * h) + self.g2 * np.exp(self.lam2 * h)
 
     def speeds(self, h: ArrayLike) -> tuple[Array, Array]:
-        """``(ω1(h), ω2(h))`` [rad/s]."""
+        """Speeds ``(ω1(h), ω2(h))``, exact at frozen α (eqs. 4–5).
+
+        Parameters
+        ----------
+        h : array_like
+            Time since the start of the interval [s].
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            Motor and wheel speeds [rad/s].
+        """
         e1, e2 = np.exp(self.lam1 * h), np.exp(self.lam2 * h)
         return self.w1s + e1 * self.u11 + e2 * self.u21, self.w2s + e1 * self.u12 + e2 * self.u22
 
     def speed_integrals(self, h: ArrayLike) -> tuple[Array, Array]:
-        """``(∫_0^h ω1 ds, ∫_0^h ω2 ds)`` [rad]."""
+        """Angles turned ``(∫_0^h ω1 ds, ∫_0^h ω2 ds)``.
+
+        Parameters
+        ----------
+        h : array_like
+            Interval length [s].
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            Motor and wheel angles [rad].
+        """
         f1, f2 = phi_integral(self.lam1, h), phi_integral(self.lam2, h)
         return (
             self.w1s * h + f1 * self.u11 + f2 * self.u21,
@@ -187,6 +241,7 @@ class ZeroOrderHold:
     Parameters
     ----------
     params : DriveParams
+        Drive parameters (Table 3).
     dt : float
         Sample interval [s].
     rel_tol : float
@@ -200,13 +255,35 @@ class ZeroOrderHold:
         self._fields = _drive_fields(params)
 
     def get(self, alpha: float) -> tuple[tuple[float, ...], ...]:
-        """Return the coefficients at ``alpha`` [N·s/m] (rebuilt if α moved > rel_tol)."""
+        """Return the coefficients at ``alpha`` (rebuilt if α moved by more than rel_tol).
+
+        Parameters
+        ----------
+        alpha : float
+            Contact coefficient [N·s/m].
+
+        Returns
+        -------
+        tuple of tuple of float
+            ``(Φ₀, Φ₁, W, S₀, S₁)`` (see the class docstring).
+        """
         if not abs(alpha - self.alpha) <= self.rel_tol * max(self.alpha, 1e-12):
             self._build(alpha)
         return self.coeffs
 
     def matrix(self, alpha: float) -> Array:
-        """``F`` of ``ż = F·z`` for ``z = (ω1, ω2, I)`` with the current held (İ = 0)."""
+        """``F`` of ``ż = F·z`` for ``z = (ω1, ω2, I)`` with the current held (İ = 0).
+
+        Parameters
+        ----------
+        alpha : float
+            Contact coefficient [N·s/m].
+
+        Returns
+        -------
+        ndarray (3, 3)
+            Rows of eqs. 4–5 and İ = 0 [1/s; the current column in rad/(s²·A)].
+        """
         p = self.p
         F = np.zeros((3, 3))
         F[0, 0] = -(p.B1 + alpha * p.r1**2) / p.J1

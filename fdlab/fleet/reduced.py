@@ -25,6 +25,16 @@ Where it breaks: on pieces shorter than the boundary layer (th of a few seconds:
 stop then starts from off the slow manifold; tl → 0 is tabulated), ramps or any
 non-square current (no tabulated boundary layer: rejected), and very close to failure
 where α ≈ 0.1 makes the slow mechanical mode (≈ 15 s) comparable with the wear (minutes).
+
+The full model behind the table is the fleet integrator of :mod:`fdlab.fleet.lives`, i.e.
+the one frozen-α propagator :class:`fdlab.fleet.FrozenAlphaPropagator`; the slow mode that
+sets how long a boundary layer is followed is that propagator's λ1. For millions of
+lives, :func:`fdlab.fleet.reduced_fleet` runs the same arithmetic chunk by chunk.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -33,15 +43,17 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import inputs, model
-from ..inputs import DutyCycle, as_cycle_source
+from ..inputs import CycleSource, DutyCycle, as_cycle_source
 from ..params import DRIVE_FIELDS, PAPER, DriveParams, LinearWear, dbar_from_alpha
 from ..simulation import DEFAULT_MAX_TIME
 from . import lives as lockstep
+from .propagator import FrozenAlphaPropagator, _drive_fields
 
 __all__ = [
     "phi",
@@ -53,6 +65,7 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+Index = NDArray[np.intp]
 ALPHA_GRID = np.geomspace(0.05, 20.0, 22)
 """α at which the sharp stage is tabulated [N·s/m] (clamped outside)."""
 REST_GRID = np.array(
@@ -84,26 +97,70 @@ M_REF = 0.01
 second order: α changes by m·ΔD ≈ 0.6 % during a start)."""
 
 
-def _coeffs(p: dict[str, Array] | DriveParams, current: ArrayLike) -> tuple[Array, Array, Array]:
-    g = (lambda k: p[k]) if isinstance(p, dict) else (lambda k: getattr(p, k))
-    beta = g("B1") * g("B2")
-    s = g("B1") * g("r2") ** 2 + g("B2") * g("r1") ** 2
-    k = g("r1") * g("Km") * np.asarray(current, dtype=float) * g("B2")
+def _coeffs(p: DriveParams, current: ArrayLike) -> tuple[Array, Array, Array]:
+    """``β = B1·B2``, ``S = B1·r2² + B2·r1²`` and ``K = r1·Km·I·B2`` of the slow flow."""
+    beta = np.asarray(p.B1 * p.B2, dtype=float)
+    s = np.asarray(p.B1 * p.r2**2 + p.B2 * p.r1**2, dtype=float)
+    k = p.r1 * p.Km * np.asarray(current, dtype=float) * p.B2
     return beta, s, k
 
 
+def _linear(params: DriveParams) -> LinearWear:
+    """Return the linear wear law of ``params`` (eq. 15), or raise a one-line error."""
+    if not isinstance(params.wear, LinearWear):
+        raise ValueError(
+            f"params.wear: the reduced model needs the linear wear law (eq. 15), got "
+            f"{type(params.wear).__name__}"
+        )
+    return params.wear
+
+
 def phi(alpha: ArrayLike, beta: ArrayLike, s: ArrayLike) -> Array:
-    """``Φ(α) = β² ln α + 2βSα + S²α²/2`` (antiderivative of (β+Sα)²/α)."""
+    """``Φ(α) = β² ln α + 2βSα + S²α²/2``, the antiderivative of ``(β + Sα)²/α``.
+
+    With the linear law (eq. 15) the slow flow of eq. 14 is ``dΦ(α)/dt = −m·c·K²``.
+
+    Parameters
+    ----------
+    alpha : array_like
+        Contact coefficient α > 0 [N·s/m].
+    beta : array_like
+        ``β = B1·B2`` [N²·m²·s²].
+    s : array_like
+        ``S = B1·r2² + B2·r1²`` [N·m³·s].
+
+    Returns
+    -------
+    ndarray
+        Φ(α) [units of β²].
+    """
     a = np.asarray(alpha, dtype=float)
-    return beta * beta * np.log(a) + 2.0 * beta * s * a + 0.5 * s * s * a * a
+    b = np.asarray(beta, dtype=float)
+    sv = np.asarray(s, dtype=float)
+    return np.asarray(b * b * np.log(a) + 2.0 * b * sv * a + 0.5 * sv * sv * a * a)
 
 
 def smooth_time(
     alpha_a: ArrayLike, alpha_b: ArrayLike, current: ArrayLike, params: DriveParams
 ) -> Array:
-    """Time [s] the quasi-steady flow takes from α_a down to α_b (linear law, closed form)."""
+    """Time the quasi-steady flow takes from α_a down to α_b (eqs. 14–15, closed form).
+
+    Parameters
+    ----------
+    alpha_a, alpha_b : array_like
+        Contact coefficient at the start and at the end, ``alpha_a ≥ alpha_b > 0`` [N·s/m].
+    current : array_like
+        Current held [A].
+    params : DriveParams
+        Drive parameters with the linear wear law.
+
+    Returns
+    -------
+    ndarray
+        Duration [s].
+    """
     beta, s, k = _coeffs(params, current)
-    m = params.wear.m
+    m = _linear(params).m
     return (phi(alpha_a, beta, s) - phi(alpha_b, beta, s)) / (m * params.c * k * k)
 
 
@@ -122,10 +179,27 @@ def _alpha_from_phi(target: Array, start: Array, beta: Array, s: Array) -> Array
 def alpha_after(
     alpha: ArrayLike, duration: ArrayLike, current: ArrayLike, params: DriveParams
 ) -> Array:
-    """α after ``duration`` [s] of quasi-steady running at ``current`` from ``alpha``."""
+    """α after ``duration`` of quasi-steady running from ``alpha`` (eqs. 14–15).
+
+    Parameters
+    ----------
+    alpha : array_like
+        Contact coefficient at the start [N·s/m].
+    duration : array_like
+        Time on the slow manifold, ≥ 0 [s].
+    current : array_like
+        Current held [A].
+    params : DriveParams
+        Drive parameters with the linear wear law.
+
+    Returns
+    -------
+    ndarray
+        Contact coefficient at the end [N·s/m].
+    """
     beta, s, k = _coeffs(params, current)
     a0 = np.asarray(alpha, dtype=float)
-    target = phi(a0, beta, s) - params.wear.m * params.c * k * k * np.asarray(duration)
+    target = phi(a0, beta, s) - _linear(params).m * params.c * k * k * np.asarray(duration)
     return _alpha_from_phi(target, a0, beta, s)
 
 
@@ -154,11 +228,35 @@ class SharpStageTable:
     cycle: Array
 
     def start_increment(self, alpha: ArrayLike) -> Array:
-        """Return the deterioration of the first start-up at α [–] (from rest and new)."""
-        return np.interp(np.log(alpha), np.log(self.alpha), self.start)
+        """Increment of D of the first start-up, from rest and new (linear in ln α).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Contact coefficient at the start [N·s/m] (clamped to the table).
+
+        Returns
+        -------
+        ndarray
+            Increment of D [–].
+        """
+        return np.asarray(np.interp(np.log(alpha), np.log(self.alpha), self.start))
 
     def cycle_increment(self, alpha: ArrayLike, rest: ArrayLike) -> Array:
-        """Bilinear in (ln α, ln rest), clamped at the table's edges."""
+        """Increment of D of a stop, a rest and the restart (bilinear in ln α, ln rest).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Contact coefficient at the stop [N·s/m] (clamped to the table).
+        rest : array_like
+            Off time before the restart [s] (clamped to the table).
+
+        Returns
+        -------
+        ndarray
+            Increment of D [–].
+        """
         la = np.clip(np.log(np.asarray(alpha, dtype=float)), *np.log(self.alpha[[0, -1]]))
         lr = np.clip(np.log(np.asarray(rest, dtype=float)), *np.log(self.rest[[0, -1]]))
         ga, gr = np.log(self.alpha), np.log(self.rest)
@@ -167,7 +265,7 @@ class SharpStageTable:
         fa = (la - ga[i]) / (ga[i + 1] - ga[i])
         fr = (lr - gr[j]) / (gr[j + 1] - gr[j])
         c = self.cycle
-        return (
+        return np.asarray(
             (1 - fa) * (1 - fr) * c[i, j]
             + fa * (1 - fr) * c[i + 1, j]
             + (1 - fa) * fr * c[i, j + 1]
@@ -176,15 +274,9 @@ class SharpStageTable:
 
 
 def _settle_time(alpha: float, current: float, params: DriveParams) -> float:
-    a = alpha
-    p = params
-    A = np.array(
-        [
-            [-(p.B1 + a * p.r1**2) / p.J1, a * p.r1 * p.r2 / p.J1],
-            [a * p.r1 * p.r2 / p.J2, -(p.B2 + a * p.r2**2) / p.J2],
-        ]
-    )
-    slow = float(np.max(np.linalg.eigvals(A).real))
+    """How long the full model follows a switch [s]: 12 slow time constants, bounded."""
+    # the slow mechanical mode λ1 < 0 of the shared frozen-α propagator
+    slow = float(FrozenAlphaPropagator(_drive_fields(params), alpha, current, 0.0, 0.0).lam1)
     # long enough for the boundary layer to die out, short enough that α is not worn away
     halving = float(smooth_time(alpha, 0.5 * alpha, current, params))
     return float(np.clip(min(12.0 / abs(slow), halving), 6.0, 600.0))
@@ -214,7 +306,24 @@ def sharp_stage_table(
     """Tabulate the sharp-stage increments with the full model (cached per drive).
 
     All cases run as one vectorised full-model integration (:func:`fdlab.fleet.full_lives`,
-    validated against :func:`fdlab.simulate`); it takes about a second.
+    eqs. 4, 5, 14, 15, validated against :func:`fdlab.simulate`). Each increment is the
+    jump of D at the switch that makes the slow flow meet the full model once the
+    boundary layer has died out.
+
+    Parameters
+    ----------
+    params : DriveParams
+        Drive parameters (its wear law is replaced by ``b = α``, ``m = M_REF``).
+    current : float
+        Current while on [A].
+    alphas : array_like
+        Contact coefficients of the table [N·s/m], increasing.
+    rests : array_like
+        Rest times of the table [s], increasing.
+
+    Returns
+    -------
+    SharpStageTable
     """
     key = tuple(getattr(params, k) for k in DRIVE_FIELDS)
     alphas_t = tuple(np.asarray(alphas, float))
@@ -222,11 +331,18 @@ def sharp_stage_table(
 
 
 @lru_cache(maxsize=16)
-def _table(key: tuple, current: float, alphas: tuple, rests: tuple) -> SharpStageTable:
-    base = DriveParams(**dict(zip(DRIVE_FIELDS, key, strict=True)))
+def _table(
+    key: tuple[float, ...], current: float, alphas: tuple[float, ...], rests: tuple[float, ...]
+) -> SharpStageTable:
+    drive: dict[str, Any] = dict(zip(DRIVE_FIELDS, key, strict=True))
+    base = DriveParams(**drive)
     # every (α, rest) case is one unit of a single vectorised full-model run (lockstep):
     # column 0 starts from rest, column j ≥ 1 from the slow manifold, off for rests[j-1]
-    units, x0, off, horizon, settle = [], [], [], [], []
+    units: list[DriveParams] = []
+    x0: list[tuple[float, float, float]] = []
+    off: list[float] = []
+    horizon: list[float] = []
+    settle: list[float] = []
     on_forever = DutyCycle(current, math.inf, 1.0)
     for a in alphas:
         p = base.with_values(b=a, m=M_REF)
@@ -250,7 +366,7 @@ def _table(key: tuple, current: float, alphas: tuple, rests: tuple) -> SharpStag
     )
     shifts = np.array(
         [
-            _shift(p.wear.b, d, ts, current, p)
+            _shift(_linear(p).b, d, ts, current, p)
             for p, d, ts in zip(units, end["deterioration"], settle, strict=True)
         ]
     ).reshape(len(alphas), len(rests) + 1)
@@ -265,16 +381,38 @@ def reduced_lives(
     horizon: float = DEFAULT_MAX_TIME,
     grid: ArrayLike | None = None,
 ) -> tuple[Array, Array]:
-    """Failure times [s] (NaN if censored) and D̄ on ``grid`` for many units, reduced model.
+    """Failure times and D̄ on ``grid`` of many units under the reduced model.
 
-    Units may differ in the wear law's m, b and in their on/off usage; units with other
-    drive parameters or currents are grouped, each group with its own table.
+    Per cycle: the tabulated sharp-stage increment at the switch, then the slow flow of
+    eqs. 14–15 in closed form (:func:`smooth_time`, :func:`alpha_after`); vectorised over
+    the units. Units may differ in the wear law's m, b and in their on/off usage; units
+    with other drive parameters or currents are grouped, each group with its own table.
+
+    Parameters
+    ----------
+    params : sequence of DriveParams
+        One per unit; linear wear law (eq. 15).
+    schedules : sequence of Schedule
+        One per unit; an on/off square current, fixed or random (no ramps).
+    threshold : float
+        Failure when D̄ first reaches it [–].
+    horizon : float
+        Give up (censor) at this time [s].
+    grid : array_like, optional
+        Times [s] at which D̄ is recorded (NaN after the unit's failure or horizon).
+
+    Returns
+    -------
+    failure_time : ndarray (n,)
+        [s]; NaN if the unit did not fail before ``horizon``.
+    dbar : ndarray (n, len(grid))
+        D̄ on the grid [–].
     """
     n = len(params)
     grid = np.zeros(0) if grid is None else np.asarray(grid, dtype=float)
     ft = np.full(n, np.nan)
     db = np.full((n, grid.size), np.nan)
-    groups: dict[tuple, list[int]] = {}
+    groups: dict[tuple[tuple[float, ...], float], list[int]] = {}
     for i, (p, s) in enumerate(zip(params, schedules, strict=True)):
         src = as_cycle_source(s)
         if src is None or not isinstance(p.wear, LinearWear):
@@ -292,15 +430,22 @@ def reduced_lives(
     return ft, db
 
 
-def _group(table, params, schedules, threshold, horizon, grid):
+def _group(
+    table: SharpStageTable,
+    params: list[DriveParams],
+    schedules: list[inputs.Schedule],
+    threshold: float,
+    horizon: float,
+    grid: Array,
+) -> tuple[Array, Array]:
     n = len(params)
     p0 = params[0]
-    b = np.array([p.wear.b for p in params])
-    m = np.array([p.wear.m for p in params])
+    b = np.array([_linear(p).b for p in params])
+    m = np.array([_linear(p).m for p in params])
     beta, s, k = _coeffs(p0, table.current)
     rate = m * p0.c * k * k  # dΦ/dt
     a_fail = b * (1.0 - threshold)
-    srcs = [as_cycle_source(sc) for sc in schedules]
+    srcs = [cast(CycleSource, as_cycle_source(sc)) for sc in schedules]  # checked by caller
     t = np.zeros(n)
     alpha = b.copy()
     prev_tl = np.full(n, np.inf)
@@ -308,7 +453,8 @@ def _group(table, params, schedules, threshold, horizon, grid):
     db = np.full((n, grid.size), np.nan)
     active = np.arange(n)
     kc = 0
-    th_all = tl_all = np.zeros((n, 0))
+    th_all: Array = np.zeros((n, 0))
+    tl_all: Array = np.zeros((n, 0))
     while active.size:
         if kc >= th_all.shape[1]:
             blocks = [src.cycles(kc, kc + 64) for src in srcs]
@@ -343,7 +489,7 @@ def _group(table, params, schedules, threshold, horizon, grid):
             a[~fails],
             (t[a] + th)[~fails],
             t_off_end[~fails],
-            dbar_from_alpha(alpha[a], b[a])[~fails],
+            np.asarray(dbar_from_alpha(alpha[a], b[a]))[~fails],
         )
         t[a] = t_off_end
         prev_tl[a] = tl
@@ -353,7 +499,20 @@ def _group(table, params, schedules, threshold, horizon, grid):
     return ft, db
 
 
-def _record(db, grid, a, t0, t1, alpha_on, phi_on, rate, b, beta, s):
+def _record(
+    db: Array,
+    grid: Array,
+    a: Index,
+    t0: Array,
+    t1: Array,
+    alpha_on: Array,
+    phi_on: Array,
+    rate: Array,
+    b: Array,
+    beta: Array,
+    s: Array,
+) -> None:
+    """D̄ on the grid points inside the on-phases ``[t0, t1]`` (slow flow from α_on)."""
     if grid.size == 0:
         return
     lo = np.searchsorted(grid, t0, side="left")
@@ -367,7 +526,8 @@ def _record(db, grid, a, t0, t1, alpha_on, phi_on, rate, b, beta, s):
     db[a[rows], cols] = dbar_from_alpha(al, b[rows])
 
 
-def _record_const(db, grid, a, t0, t1, value):
+def _record_const(db: Array, grid: Array, a: Index, t0: Array, t1: Array, value: Array) -> None:
+    """D̄ held at ``value`` on the grid points inside the rests ``(t0, t1]``."""
     if grid.size == 0 or a.size == 0:
         return
     lo = np.searchsorted(grid, t0, side="right")
