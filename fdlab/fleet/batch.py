@@ -48,8 +48,9 @@ from .reduced import ALPHA_GRID, REST_GRID, SharpStageTable, _coeffs, _table, ph
 __all__ = ["UnitDraws", "FleetResult", "reduced_fleet", "cycle_lives"]
 
 Array = NDArray[np.float64]
-DEFAULT_CHUNK = 50_000
-"""Units per chunk of :func:`reduced_fleet` (≈ 100 bytes of working memory per unit)."""
+DEFAULT_CHUNK = 20_000
+"""Units per chunk of :func:`reduced_fleet` (working memory ≈ 0.2 kB per unit, 1 kB more
+with random usage: a block of 64 on and off durations)."""
 NEWTON_STEPS = 8
 """Newton steps inverting Φ per cycle for every unit (then only for those not converged)."""
 _BLOCK = 64
@@ -210,11 +211,13 @@ def cycle_lives(
     prev_tl = np.ones(n)
     kc = 0
     th_blk = tl_blk = np.zeros((n, 0))
+    row = np.arange(n)  # of each running unit in the current block (a view may broadcast)
     while idx.size:
         j, col = divmod(kc, _BLOCK)
         if col == 0:
             th_blk, tl_blk = blocks(j, idx)
-        th, tl = th_blk[:, col], tl_blk[:, col]
+            row = np.arange(idx.size)
+        th, tl = th_blk[row, col], tl_blk[row, col]
         if kc == 0:
             inc = table.start_increment(alpha)
         else:
@@ -234,7 +237,7 @@ def cycle_lives(
         if not keep.all():
             idx, alpha, t, prev_tl = idx[keep], alpha[keep], t[keep], prev_tl[keep]
             b_a, m_a, rate, a_fail, phi_fail = (x[keep] for x in (b_a, m_a, rate, a_fail, phi_fail))
-            th_blk, tl_blk = th_blk[keep], tl_blk[keep]
+            row = row[keep]
         kc += 1
     return ft
 
