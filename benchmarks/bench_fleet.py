@@ -96,14 +96,15 @@ def main() -> None:
             t_last[0] = now
 
     cpu_children0 = _children_cpu()
-    (w0, c0) = _clock()
+    (mw0, mc0) = _clock()
     many = batch.reduced_fleet(study, args.many, args.seed, jobs=args.jobs, progress=progress)
-    w1, c1 = _clock()
-    many_cpu = (c1 - c0) + (_children_cpu() - cpu_children0)
+    mw1, mc1 = _clock()
+    many_s = mw1 - mw0
+    many_cpu = (mc1 - mc0) + (_children_cpu() - cpu_children0)
     rss_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     rss_workers = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     ft_h = many.failure_time / 3600.0
-    print(f"{args.many} lives, {args.jobs} jobs: {w1 - w0:.1f} s wall, {many_cpu:.1f} s CPU")
+    print(f"{args.many} lives, {args.jobs} jobs: {many_s:.1f} s wall, {many_cpu:.1f} s CPU")
 
     walls: dict[str, list[float]] = {"today": [], "fast": []}
     cpus: dict[str, list[float]] = {"today": [], "fast": []}
@@ -161,12 +162,13 @@ def main() -> None:
                 "chunk_size": one,
                 "traced_peak_B": {f"{k}_chunks": v for k, v in peaks.items()},
                 "beyond_result_B": {f"{k}_chunks": v for k, v in beyond.items()},
+                "beyond_result_MB": {f"{k}_chunks": v / 2**20 for k, v in beyond.items()},
             },
             "many": {
                 "lives": args.many,
                 "jobs": args.jobs,
                 "chunk_size": many.meta["chunk_size"],
-                "s": w1 - w0,
+                "s": many_s,
                 "cpu_s": many_cpu,
                 "peak_rss_MB": rss_self,
                 "peak_rss_workers_MB": rss_workers,
