@@ -43,7 +43,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -413,6 +413,7 @@ def reduced_lives(
     ft = np.full(n, np.nan)
     db = np.full((n, grid.size), np.nan)
     groups: dict[tuple[tuple[float, ...], float], list[int]] = {}
+    sources: list[CycleSource] = []
     for i, (p, s) in enumerate(zip(params, schedules, strict=True)):
         src = as_cycle_source(s)
         if src is None or not isinstance(p.wear, LinearWear):
@@ -420,11 +421,12 @@ def reduced_lives(
                 "the reduced model needs the linear wear law and an on/off square current "
                 "(fixed or random); use model='full' for ramps and other schedules"
             )
+        sources.append(src)
         groups.setdefault((tuple(getattr(p, k) for k in DRIVE_FIELDS), src.amplitude), []).append(i)
     for (key, amp), idx in groups.items():
         table = _table(key, amp, tuple(ALPHA_GRID), tuple(REST_GRID))
         f, d = _group(
-            table, [params[i] for i in idx], [schedules[i] for i in idx], threshold, horizon, grid
+            table, [params[i] for i in idx], [sources[i] for i in idx], threshold, horizon, grid
         )
         ft[idx], db[idx] = f, d
     return ft, db
@@ -433,7 +435,7 @@ def reduced_lives(
 def _group(
     table: SharpStageTable,
     params: list[DriveParams],
-    schedules: list[inputs.Schedule],
+    srcs: list[CycleSource],
     threshold: float,
     horizon: float,
     grid: Array,
@@ -445,7 +447,6 @@ def _group(
     beta, s, k = _coeffs(p0, table.current)
     rate = m * p0.c * k * k  # dΦ/dt
     a_fail = b * (1.0 - threshold)
-    srcs = [cast(CycleSource, as_cycle_source(sc)) for sc in schedules]  # checked by caller
     t = np.zeros(n)
     alpha = b.copy()
     prev_tl = np.full(n, np.inf)
