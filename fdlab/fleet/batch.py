@@ -236,7 +236,7 @@ def cycle_lives(
         keep = ~fails & (t < horizon)
         if not keep.all():
             idx, alpha, t, prev_tl = idx[keep], alpha[keep], t[keep], prev_tl[keep]
-            b_a, m_a, rate, a_fail, phi_fail = (x[keep] for x in (b_a, m_a, rate, a_fail, phi_fail))
+            m_a, rate, a_fail, phi_fail = (x[keep] for x in (m_a, rate, a_fail, phi_fail))
             row = row[keep]
         kc += 1
     return ft
