@@ -1,6 +1,12 @@
 """Type stub of ``fdlab.fleet`` (read by lazy_loader at run time)."""
 
-from . import lives as lives, propagator as propagator, reduced as reduced
+from . import batch as batch, lives as lives, propagator as propagator, reduced as reduced
+from .batch import (
+    UnitDraws as UnitDraws,
+    FleetResult as FleetResult,
+    reduced_fleet as reduced_fleet,
+    cycle_lives as cycle_lives,
+)
 from .lives import (
     supported as supported,
     full_lives as full_lives,
