@@ -38,7 +38,8 @@ friction drive system", ESREL 2016.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -48,6 +49,7 @@ from scipy.linalg import block_diag
 from .. import model
 from .._choices import FORMULATIONS, Formulation
 from ..params import PAPER, DriveParams, LinearWear
+from . import _kernels
 
 __all__ = [
     "FORMULATIONS",
@@ -63,7 +65,7 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-Matrix3 = tuple[tuple[float, float, float], ...]
+_F = TypeVar("_F", bound=Callable[..., object])
 
 STATE_NAMES: dict[Formulation, tuple[str, str, str]] = {
     "known": ("omega_motor", "omega_wheel", "deterioration"),
@@ -220,6 +222,43 @@ def _rk4(
     return x, phi
 
 
+_SAMPLE_PARAMETERS = """states : array_like, shape (3,) or (n, 3)
+        State(s) at ``t_k`` (see :func:`rhs`).
+    current : float
+        Motor current held on ``[t_k, t_k + dt)`` [A].
+    dt : float
+        Sample interval [s].
+    formulation : {"known", "unknown"}
+        Meaning of the third state.
+    params : DriveParams
+        Drive and wear law.
+    substeps : int, optional
+        RK4 sub-steps; default ``ceil(dt / RK4_MAX_STEP)``."""
+
+
+def _sample_parameters(func: _F) -> _F:
+    """Write the parameters :func:`transition` and :func:`transition_jacobian` share."""
+    func.__doc__ = (func.__doc__ or "").replace("{parameters}", _SAMPLE_PARAMETERS)
+    return func
+
+
+def _sample(
+    states: ArrayLike,
+    current: float,
+    dt: float,
+    formulation: Formulation,
+    params: DriveParams,
+    substeps: int | None,
+    with_jac: bool,
+) -> tuple[Array, Array | None]:
+    dt = _check_dt(dt)
+    n = _substeps(dt, substeps)
+    check_formulation(formulation)
+    x = np.asarray(states, dtype=float)
+    return _rk4(x, float(current), dt / n, n, params, formulation, with_jac)
+
+
+@_sample_parameters
 def transition(
     states: ArrayLike,
     current: float,
@@ -233,33 +272,17 @@ def transition(
 
     Parameters
     ----------
-    states : array_like, shape (3,) or (n, 3)
-        State(s) at ``t_k`` (see :func:`rhs`).
-    current : float
-        Motor current on ``[t_k, t_k + dt)`` [A].
-    dt : float
-        Sample interval [s].
-    formulation : {"known", "unknown"}
-        Meaning of the third state.
-    params : DriveParams
-        Drive and wear law.
-    substeps : int, optional
-        RK4 sub-steps; default ``ceil(dt / RK4_MAX_STEP)``.
+    {parameters}
 
     Returns
     -------
     ndarray, same shape as ``states``
         The state(s) at ``t_k + dt``.
     """
-    dt = _check_dt(dt)
-    n = _substeps(dt, substeps)
-    check_formulation(formulation)
-    x, _ = _rk4(
-        np.asarray(states, dtype=float), float(current), dt / n, n, params, formulation, False
-    )
-    return x
+    return _sample(states, current, dt, formulation, params, substeps, False)[0]
 
 
+@_sample_parameters
 def transition_jacobian(
     states: ArrayLike,
     current: float,
@@ -273,18 +296,7 @@ def transition_jacobian(
 
     Parameters
     ----------
-    states : array_like, shape (3,) or (n, 3)
-        State(s) at ``t_k``.
-    current : float
-        Held current [A].
-    dt : float
-        Sample interval [s].
-    formulation : {"known", "unknown"}
-        Meaning of the third state.
-    params : DriveParams
-        Drive and wear law.
-    substeps : int, optional
-        RK4 sub-steps; default ``ceil(dt / RK4_MAX_STEP)``.
+    {parameters}
 
     Returns
     -------
@@ -293,14 +305,38 @@ def transition_jacobian(
     F : ndarray, shape (3, 3) or (n, 3, 3)
         ``∂x_{k+1}/∂x_k``.
     """
-    dt = _check_dt(dt)
-    n = _substeps(dt, substeps)
-    check_formulation(formulation)
-    x, phi = _rk4(
-        np.asarray(states, dtype=float), float(current), dt / n, n, params, formulation, True
-    )
+    x, phi = _sample(states, current, dt, formulation, params, substeps, True)
     assert phi is not None
     return x, phi
+
+
+def _numpy_system(
+    formulation: Formulation, p: DriveParams, cur: float, n: int, with_jacobian: bool
+) -> tuple[Callable[[float, Array], Array], Callable[[float, Array], Array]]:
+    """:func:`propagate`'s LSODA system with the numpy :func:`rhs` and :func:`jacobian`."""
+    m = 12 if with_jacobian else 3
+
+    def f(_t: float, y: Array) -> Array:
+        y = y.reshape(n, m)
+        x = y[:, :3]
+        out = np.empty_like(y)
+        out[:, :3] = rhs(x, cur, formulation, params=p)
+        if with_jacobian:
+            jx = jacobian(x, formulation, params=p)
+            out[:, 3:] = (jx @ y[:, 3:].reshape(n, 3, 3)).reshape(n, 9)
+        return out.ravel()
+
+    def jac(_t: float, y: Array) -> Array:
+        # block-diagonal Newton matrix: J for x and kron(J, I3) for the row-major Φ; the
+        # Hessian coupling ∂(JΦ)/∂x is left out (it only slows Newton, not the accuracy)
+        y = y.reshape(n, m)
+        j = jacobian(y[:, :3], formulation, params=p)
+        blocks = list(j)
+        if with_jacobian:
+            blocks = [block_diag(ji, np.kron(ji, np.eye(3))) for ji in j]
+        return np.asarray(block_diag(*blocks), dtype=float)
+
+    return f, jac
 
 
 def propagate(
@@ -358,27 +394,12 @@ def propagate(
             return transition_jacobian(x0, cur, dt, formulation, params=p)
         return transition(x0, cur, dt, formulation, params=p), None
     m = 12 if with_jacobian else 3
-
-    def f(_t: float, y: Array) -> Array:
-        y = y.reshape(n, m)
-        x = y[:, :3]
-        out = np.empty_like(y)
-        out[:, :3] = rhs(x, cur, formulation, params=p)
-        if with_jacobian:
-            jx = jacobian(x, formulation, params=p)
-            out[:, 3:] = (jx @ y[:, 3:].reshape(n, 3, 3)).reshape(n, 9)
-        return out.ravel()
-
-    def jac(_t: float, y: Array) -> Array:
-        # block-diagonal Newton matrix: J for x and kron(J, I3) for the row-major Φ; the
-        # Hessian coupling ∂(JΦ)/∂x is left out (it only slows Newton, not the accuracy)
-        y = y.reshape(n, m)
-        j = jacobian(y[:, :3], formulation, params=p)
-        blocks = list(j)
-        if with_jacobian:
-            blocks = [block_diag(ji, np.kron(ji, np.eye(3))) for ji in j]
-        return block_diag(*blocks)
-
+    step = SampleStep(formulation, params=p)
+    if step.supported:  # the same system on Python floats (_kernels)
+        raw = _kernels.raw_constants(p, formulation == "known")
+        f, jac = _kernels.ode_system(raw, cur, n, with_jacobian)
+    else:
+        f, jac = _numpy_system(formulation, p, cur, n, with_jacobian)
     y0 = np.zeros((n, m))
     y0[:, :3] = rows
     if with_jacobian:
@@ -393,31 +414,6 @@ def propagate(
         return x_next, None
     phi = y[:, 3:].reshape(n, 3, 3)
     return x_next, (phi.reshape(shape[:-1] + (3, 3)))
-
-
-def _matmul(a: Matrix3, b: Matrix3) -> Matrix3:
-    """3×3 product of nested tuples (no numpy call: this runs once per RK4 stage)."""
-    b0, b1, b2 = b
-    return tuple(
-        (
-            r[0] * b0[0] + r[1] * b1[0] + r[2] * b2[0],
-            r[0] * b0[1] + r[1] * b1[1] + r[2] * b2[1],
-            r[0] * b0[2] + r[1] * b1[2] + r[2] * b2[2],
-        )
-        for r in a
-    )
-
-
-_EYE3: Matrix3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
-
-
-def _axpy_eye(s: float, a: Matrix3) -> Matrix3:
-    """``I + s·a`` for a 3×3 nested tuple."""
-    return (
-        (1.0 + s * a[0][0], s * a[0][1], s * a[0][2]),
-        (s * a[1][0], 1.0 + s * a[1][1], s * a[1][2]),
-        (s * a[2][0], s * a[2][1], 1.0 + s * a[2][2]),
-    )
 
 
 class SampleStep:
@@ -435,47 +431,37 @@ class SampleStep:
         Meaning of the third state.
     params : DriveParams
         Drive and wear law.
+
+    Attributes
+    ----------
+    supported : bool
+        Whether the float path covers this wear law.
+    constants : tuple of float
+        The folded constants (``α = a0 + s·x3``; see :mod:`fdlab.estimation._kernels`).
     """
 
     def __init__(self, formulation: Formulation = "known", *, params: DriveParams = PAPER) -> None:
         p = params
         self.formulation = check_formulation(formulation)
-        self.known = formulation == "known"
+        known = formulation == "known"
         wear = p.wear
-        self.supported = not self.known or isinstance(wear, LinearWear)
-        self._wb = float(getattr(wear, "b", 0.0))
-        self._wm = float(getattr(wear, "m", 0.0))
-        self._k = (p.Km / p.J1, p.r1 / p.J1, p.B1 / p.J1, p.r2 / p.J2, p.B2 / p.J2, p.r1, p.r2, p.c)
-
-    def _rate(self, w1: float, w2: float, x3: float, cur: float) -> tuple[float, float, float]:
-        """Eqs. 4, 5, 14 (the known law's α = b − m·D, eq. 15)."""
-        ki, p1, b1, p2, b2, r1, r2, c = self._k
-        a = self._wb - self._wm * x3 if self.known else x3
-        dv = r1 * w1 - r2 * w2
-        adv = a * dv
-        return (
-            ki * cur - p1 * adv - b1 * w1,
-            p2 * adv - b2 * w2,
-            c * adv * dv if self.known else 0.0,
+        self.supported = not known or isinstance(wear, LinearWear)
+        a0, s = (
+            (float(getattr(wear, "b", 0.0)), -float(getattr(wear, "m", 0.0)))
+            if known
+            else (0.0, 1.0)
         )
-
-    def _jac(self, w1: float, w2: float, x3: float) -> Matrix3:
-        """``∂f/∂x`` of :meth:`_rate` (the entries of :func:`fdlab.model.jacobian_at_alpha`)."""
-        _, p1, b1, p2, b2, r1, r2, c = self._k
-        dv = r1 * w1 - r2 * w2
-        if not self.known:
-            a = x3
-            return (
-                (-(b1 + a * p1 * r1), a * p1 * r2, -p1 * dv),
-                (a * p2 * r1, -(b2 + a * p2 * r2), p2 * dv),
-                (0.0, 0.0, 0.0),
-            )
-        m = self._wm
-        a = self._wb - m * x3
-        return (
-            (-(b1 + a * p1 * r1), a * p1 * r2, p1 * m * dv),
-            (a * p2 * r1, -(b2 + a * p2 * r2), -p2 * m * dv),
-            (2.0 * c * a * dv * r1, -2.0 * c * a * dv * r2, -c * m * dv * dv),
+        self.constants: _kernels.Consts = (
+            p.Km / p.J1,
+            p.r1 / p.J1,
+            p.B1 / p.J1,
+            p.r2 / p.J2,
+            p.B2 / p.J2,
+            p.r1,
+            p.r2,
+            p.c if known else 0.0,
+            a0,
+            s,
         )
 
     def states(self, rows: Sequence[Sequence[float]], current: float, dt: float) -> Array:
@@ -495,50 +481,8 @@ class SampleStep:
         ndarray, shape (len(rows), 3)
             The states at ``t_k + dt``.
         """
-        if self.known:
-            rate = self._rate
-            n = _substeps(dt, None)
-            h = dt / n
-            hh, h6 = 0.5 * h, h / 6.0
-            out = []
-            for w1, w2, x3 in rows:
-                for _ in range(n):
-                    a1, a2, a3 = rate(w1, w2, x3, current)
-                    b1, b2, b3 = rate(w1 + hh * a1, w2 + hh * a2, x3 + hh * a3, current)
-                    c1, c2, c3 = rate(w1 + hh * b1, w2 + hh * b2, x3 + hh * b3, current)
-                    d1, d2, d3 = rate(w1 + h * c1, w2 + h * c2, x3 + h * c3, current)
-                    w1 += h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
-                    w2 += h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
-                    x3 += h6 * (a3 + 2.0 * b3 + 2.0 * c3 + d3)
-                out.append((w1, w2, x3))
-            return np.array(out)
-        return self._states_unknown(rows, current, dt)
-
-    def _states_unknown(self, rows: Sequence[Sequence[float]], current: float, dt: float) -> Array:
-        """:meth:`states` of the unknown law, the rate inlined (α is constant over the step)."""
-        ki, p1, b1, p2, b2, r1, r2, _ = self._k
         n = _substeps(dt, None)
-        h = dt / n
-        hh, h6 = 0.5 * h, h / 6.0
-        u = ki * current
-        out = []
-        for w1, w2, a in rows:
-            for _ in range(n):
-                e = a * (r1 * w1 - r2 * w2)
-                f1, f2 = u - p1 * e - b1 * w1, p2 * e - b2 * w2
-                y1, y2 = w1 + hh * f1, w2 + hh * f2
-                e = a * (r1 * y1 - r2 * y2)
-                g1, g2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
-                y1, y2 = w1 + hh * g1, w2 + hh * g2
-                e = a * (r1 * y1 - r2 * y2)
-                k1, k2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
-                y1, y2 = w1 + h * k1, w2 + h * k2
-                e = a * (r1 * y1 - r2 * y2)
-                m1, m2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
-                w1 += h6 * (f1 + 2.0 * g1 + 2.0 * k1 + m1)
-                w2 += h6 * (f2 + 2.0 * g2 + 2.0 * k2 + m2)
-            out.append((w1, w2, a))
-        return np.array(out)
+        return np.array(_kernels.rk4_rows(self.constants, rows, current, n, dt / n))
 
     def state_jacobian(
         self, state: Sequence[float], current: float, dt: float
@@ -562,33 +506,5 @@ class SampleStep:
             ``∂x_{k+1}/∂x_k``, the exact derivative of the RK4 map.
         """
         n = _substeps(dt, None)
-        h = dt / n
-        hh, h6 = 0.5 * h, h / 6.0
-        rate, jac = self._rate, self._jac
-        w1, w2, x3 = (float(v) for v in state)
-        phi: Matrix3 | None = None
-        for _ in range(n):
-            a1, a2, a3 = rate(w1, w2, x3, current)
-            y1, y2, y3 = w1 + hh * a1, w2 + hh * a2, x3 + hh * a3
-            b1, b2, b3 = rate(y1, y2, y3, current)
-            u1, u2, u3 = w1 + hh * b1, w2 + hh * b2, x3 + hh * b3
-            c1, c2, c3 = rate(u1, u2, u3, current)
-            v1, v2, v3 = w1 + h * c1, w2 + h * c2, x3 + h * c3
-            d1, d2, d3 = rate(v1, v2, v3, current)
-            j1 = jac(w1, w2, x3)
-            j2 = _matmul(jac(y1, y2, y3), _axpy_eye(hh, j1))
-            j3 = _matmul(jac(u1, u2, u3), _axpy_eye(hh, j2))
-            j4 = _matmul(jac(v1, v2, v3), _axpy_eye(h, j3))
-            step = tuple(
-                (
-                    r1[0] + h6 * (r2[0] + 2.0 * r3[0] + 2.0 * r4[0] + r5[0]),
-                    r1[1] + h6 * (r2[1] + 2.0 * r3[1] + 2.0 * r4[1] + r5[1]),
-                    r1[2] + h6 * (r2[2] + 2.0 * r3[2] + 2.0 * r4[2] + r5[2]),
-                )
-                for r1, r2, r3, r4, r5 in zip(_EYE3, j1, j2, j3, j4, strict=True)
-            )
-            phi = step if phi is None else _matmul(step, phi)
-            w1 += h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
-            w2 += h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
-            x3 += h6 * (a3 + 2.0 * b3 + 2.0 * c3 + d3)
-        return np.array((w1, w2, x3)), np.array(phi)
+        x, phi = _kernels.rk4_jacobian(self.constants, state, current, n, dt / n)
+        return np.array(x), np.array(phi).reshape(3, 3)
