@@ -30,43 +30,12 @@ Vec3 = tuple[float, float, float]
 Mat3 = tuple[float, float, float, float, float, float, float, float, float]  # row-major
 
 
-_EYE: Mat3 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
-
-
 def rate(k: Consts, w1: float, w2: float, x3: float, cur: float) -> Vec3:
     """Eqs. 4, 5 and 14 at one state (``α = a0 + s·x3``)."""
     ki, p1, b1, p2, b2, r1, r2, kc, a0, s = k
     dv = r1 * w1 - r2 * w2
     adv = (a0 + s * x3) * dv
     return ki * cur - p1 * adv - b1 * w1, p2 * adv - b2 * w2, kc * adv * dv
-
-
-def jac(k: Consts, w1: float, w2: float, x3: float) -> Mat3:
-    """``∂f/∂x`` of :func:`rate` (the entries of :func:`fdlab.model.jacobian_at_alpha`)."""
-    _, p1, b1, p2, b2, r1, r2, kc, a0, s = k
-    a = a0 + s * x3
-    dv = r1 * w1 - r2 * w2
-    g = 2.0 * kc * a * dv
-    return (
-        -(b1 + a * p1 * r1),
-        a * p1 * r2,
-        -p1 * s * dv,
-        a * p2 * r1,
-        -(b2 + a * p2 * r2),
-        p2 * s * dv,
-        g * r1,
-        -g * r2,
-        kc * s * dv * dv,
-    )
-
-
-def _chain(j: Mat3, h: float, a: Mat3) -> Mat3:
-    """``j·(I + h·a)``: one RK4 stage of the Jacobian (chain rule)."""
-    a0, a1, a2, a3, a4, a5, a6, a7, a8 = a
-    return _matmul(
-        j,
-        (1.0 + h * a0, h * a1, h * a2, h * a3, 1.0 + h * a4, h * a5, h * a6, h * a7, 1.0 + h * a8),
-    )
 
 
 def _matmul(a: Mat3, b: Mat3) -> Mat3:
@@ -90,32 +59,82 @@ def rk4_rows(
     k: Consts, rows: Sequence[Sequence[float]], cur: float, n: int, h: float
 ) -> list[Vec3]:
     """``n`` RK4 steps of ``h`` [s] from each row (the current held)."""
-    ki, p1, b1, p2, b2, r1, r2, kc, a0, s = k
+    if k[7] == 0.0:  # the unknown law: α is constant over the step
+        return _rk4_rows_frozen(k, rows, cur, n, h)
     hh, h6 = 0.5 * h, h / 6.0
-    u = ki * cur
     out: list[Vec3] = []
     for w1, w2, x3 in rows:
         for _ in range(n):
-            dv = r1 * w1 - r2 * w2
-            e = (a0 + s * x3) * dv
-            f1, f2, f3 = u - p1 * e - b1 * w1, p2 * e - b2 * w2, kc * e * dv
-            y1, y2, y3 = w1 + hh * f1, w2 + hh * f2, x3 + hh * f3
-            dv = r1 * y1 - r2 * y2
-            e = (a0 + s * y3) * dv
-            g1, g2, g3 = u - p1 * e - b1 * y1, p2 * e - b2 * y2, kc * e * dv
-            y1, y2, y3 = w1 + hh * g1, w2 + hh * g2, x3 + hh * g3
-            dv = r1 * y1 - r2 * y2
-            e = (a0 + s * y3) * dv
-            q1, q2, q3 = u - p1 * e - b1 * y1, p2 * e - b2 * y2, kc * e * dv
-            y1, y2, y3 = w1 + h * q1, w2 + h * q2, x3 + h * q3
-            dv = r1 * y1 - r2 * y2
-            e = (a0 + s * y3) * dv
-            m1, m2, m3 = u - p1 * e - b1 * y1, p2 * e - b2 * y2, kc * e * dv
-            w1 += h6 * (f1 + 2.0 * g1 + 2.0 * q1 + m1)
-            w2 += h6 * (f2 + 2.0 * g2 + 2.0 * q2 + m2)
-            x3 += h6 * (f3 + 2.0 * g3 + 2.0 * q3 + m3)
+            a1, a2, a3 = rate(k, w1, w2, x3, cur)
+            b1_, b2_, b3_ = rate(k, w1 + hh * a1, w2 + hh * a2, x3 + hh * a3, cur)
+            c1, c2, c3 = rate(k, w1 + hh * b1_, w2 + hh * b2_, x3 + hh * b3_, cur)
+            d1, d2, d3 = rate(k, w1 + h * c1, w2 + h * c2, x3 + h * c3, cur)
+            w1 += h6 * (a1 + 2.0 * b1_ + 2.0 * c1 + d1)
+            w2 += h6 * (a2 + 2.0 * b2_ + 2.0 * c2 + d2)
+            x3 += h6 * (a3 + 2.0 * b3_ + 2.0 * c3 + d3)
         out.append((w1, w2, x3))
     return out
+
+
+def _rk4_rows_frozen(
+    k: Consts, rows: Sequence[Sequence[float]], cur: float, n: int, h: float
+) -> list[Vec3]:
+    """:func:`rk4_rows` at a constant α = x3 (eqs. 4, 5 inlined: no third rate)."""
+    ki, p1, b1, p2, b2, r1, r2, _, _, _ = k
+    hh, h6 = 0.5 * h, h / 6.0
+    u = ki * cur
+    out: list[Vec3] = []
+    for w1, w2, a in rows:
+        for _ in range(n):
+            e = a * (r1 * w1 - r2 * w2)
+            f1, f2 = u - p1 * e - b1 * w1, p2 * e - b2 * w2
+            y1, y2 = w1 + hh * f1, w2 + hh * f2
+            e = a * (r1 * y1 - r2 * y2)
+            g1, g2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
+            y1, y2 = w1 + hh * g1, w2 + hh * g2
+            e = a * (r1 * y1 - r2 * y2)
+            q1, q2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
+            y1, y2 = w1 + h * q1, w2 + h * q2
+            e = a * (r1 * y1 - r2 * y2)
+            m1, m2 = u - p1 * e - b1 * y1, p2 * e - b2 * y2
+            w1 += h6 * (f1 + 2.0 * g1 + 2.0 * q1 + m1)
+            w2 += h6 * (f2 + 2.0 * g2 + 2.0 * q2 + m2)
+        out.append((w1, w2, a))
+    return out
+
+
+def _stage(
+    k: Consts, w1: float, w2: float, x3: float, cur: float, h: float, a: Mat3 | None
+) -> tuple[Vec3, Mat3]:
+    """:func:`rate` at one point, and :func:`jac` there times ``I + h·a`` (the chain rule).
+
+    With ``a`` None the Jacobian itself (the entries of :func:`fdlab.model.jacobian_at_alpha`).
+    """
+    ki, p1, b1, p2, b2, r1, r2, kc, a0, s = k
+    al = a0 + s * x3
+    dv = r1 * w1 - r2 * w2
+    adv = al * dv
+    g = 2.0 * kc * al * dv
+    j0, j1, j2 = -(b1 + al * p1 * r1), al * p1 * r2, -p1 * s * dv
+    j3, j4, j5 = al * p2 * r1, -(b2 + al * p2 * r2), p2 * s * dv
+    j6, j7, j8 = g * r1, -g * r2, kc * s * dv * dv
+    f = (ki * cur - p1 * adv - b1 * w1, p2 * adv - b2 * w2, kc * adv * dv)
+    if a is None:
+        return f, (j0, j1, j2, j3, j4, j5, j6, j7, j8)
+    c0, c1, c2, c3, c4, c5, c6, c7, c8 = a
+    c0, c4, c8 = 1.0 + h * c0, 1.0 + h * c4, 1.0 + h * c8
+    c1, c2, c3, c5, c6, c7 = h * c1, h * c2, h * c3, h * c5, h * c6, h * c7
+    return f, (
+        j0 * c0 + j1 * c3 + j2 * c6,
+        j0 * c1 + j1 * c4 + j2 * c7,
+        j0 * c2 + j1 * c5 + j2 * c8,
+        j3 * c0 + j4 * c3 + j5 * c6,
+        j3 * c1 + j4 * c4 + j5 * c7,
+        j3 * c2 + j4 * c5 + j5 * c8,
+        j6 * c0 + j7 * c3 + j8 * c6,
+        j6 * c1 + j7 * c4 + j8 * c7,
+        j6 * c2 + j7 * c5 + j8 * c8,
+    )
 
 
 def rk4_jacobian(
@@ -126,22 +145,24 @@ def rk4_jacobian(
     w1, w2, x3 = state
     phi: Mat3 | None = None
     for _ in range(n):
-        a1, a2, a3 = rate(k, w1, w2, x3, cur)
+        (a1, a2, a3), p = _stage(k, w1, w2, x3, cur, 0.0, None)
         y1, y2, y3 = w1 + hh * a1, w2 + hh * a2, x3 + hh * a3
-        b1, b2, b3 = rate(k, y1, y2, y3, cur)
-        u1, u2, u3 = w1 + hh * b1, w2 + hh * b2, x3 + hh * b3
-        c1, c2, c3 = rate(k, u1, u2, u3, cur)
-        v1, v2, v3 = w1 + h * c1, w2 + h * c2, x3 + h * c3
-        d1, d2, d3 = rate(k, v1, v2, v3, cur)
-        j1 = jac(k, w1, w2, x3)
-        j2 = _chain(jac(k, y1, y2, y3), hh, j1)
-        j3 = _chain(jac(k, u1, u2, u3), hh, j2)
-        j4 = _chain(jac(k, v1, v2, v3), h, j3)
-        st = tuple(
-            e + h6 * (p + 2.0 * q + 2.0 * r + t)
-            for e, p, q, r, t in zip(_EYE, j1, j2, j3, j4, strict=True)
+        (b1, b2, b3), q = _stage(k, y1, y2, y3, cur, hh, p)
+        y1, y2, y3 = w1 + hh * b1, w2 + hh * b2, x3 + hh * b3
+        (c1, c2, c3), r = _stage(k, y1, y2, y3, cur, hh, q)
+        y1, y2, y3 = w1 + h * c1, w2 + h * c2, x3 + h * c3
+        (d1, d2, d3), t = _stage(k, y1, y2, y3, cur, h, r)
+        step = (
+            1.0 + h6 * (p[0] + 2.0 * q[0] + 2.0 * r[0] + t[0]),
+            0.0 + h6 * (p[1] + 2.0 * q[1] + 2.0 * r[1] + t[1]),
+            0.0 + h6 * (p[2] + 2.0 * q[2] + 2.0 * r[2] + t[2]),
+            0.0 + h6 * (p[3] + 2.0 * q[3] + 2.0 * r[3] + t[3]),
+            1.0 + h6 * (p[4] + 2.0 * q[4] + 2.0 * r[4] + t[4]),
+            0.0 + h6 * (p[5] + 2.0 * q[5] + 2.0 * r[5] + t[5]),
+            0.0 + h6 * (p[6] + 2.0 * q[6] + 2.0 * r[6] + t[6]),
+            0.0 + h6 * (p[7] + 2.0 * q[7] + 2.0 * r[7] + t[7]),
+            1.0 + h6 * (p[8] + 2.0 * q[8] + 2.0 * r[8] + t[8]),
         )
-        step: Mat3 = st  # type: ignore[assignment]
         phi = step if phi is None else _matmul(step, phi)
         w1 += h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
         w2 += h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2)

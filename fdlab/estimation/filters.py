@@ -417,6 +417,7 @@ class DriveEstimator:
         self.last_gated = False
         self._q = (config.q_motor, config.q_wheel, config.q_third_value)
         self._q_diag = np.diag(self._q)
+        self._Q_cache: tuple[float, float, Array] = (math.nan, math.nan, self._q_diag)
         # the drift of α (unknown law): q_α += drift_gain·α̂·m·c·α̂·Δv̂² (eqs. 9, 14, 15)
         drift = config.drift_gain_value if form == "unknown" else 0.0
         wear = params.wear
@@ -444,6 +445,10 @@ class DriveEstimator:
     def P(self) -> Array:
         """Its covariance (3, 3) (a copy)."""
         return np.array(self._adapter.state()[1], dtype=float)
+
+    def _state_view(self) -> tuple[Array, Array]:
+        """Return the filter's own x (3,) and P (3, 3), not copies (read before the next step)."""
+        return self._adapter.state()
 
     def estimate(self) -> Estimate:
         """Return the current estimate with α̂, D̄̂ and their standard deviations.
@@ -491,8 +496,11 @@ class DriveEstimator:
             dv = r1 * w1 - r2 * w2
             a = max(a, 0.0)
             q3 += drift * a * (mc * a * dv * dv)
-        Q = self._q_diag * dt
-        Q[2, 2] = q3 * dt
+        dt_c, q3_c, Q = self._Q_cache
+        if dt != dt_c or q3 != q3_c:  # the filters read Q, never write it: reuse it
+            Q = self._q_diag * dt
+            Q[2, 2] = q3 * dt
+            self._Q_cache = (dt, q3, Q)
         self._adapter.predict(float(current), dt, Q)
         self.t += dt
         self.last_nis, self.last_gated = None, False

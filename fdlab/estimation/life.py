@@ -226,27 +226,26 @@ def run_life(
             switch_on.append(t)
         t_prev = t
         wall0 = time.perf_counter()
-        for k in range(grid.size):
-            h = grid[k] - t_prev
+        grid_s, kind_s = grid.tolist(), kind.tolist()  # Python floats and ints: same values
+        last = len(grid_s) - 1
+        for k, (t_k, kind_k) in enumerate(zip(grid_s, kind_s, strict=True)):
+            h = t_k - t_prev
             if h <= 0:
                 continue
             est.predict(cur, h, sc.q_third_coast if h > LONG_STEP else None)
-            if kind[k] == RAW:
-                nis.append(est.update(z[k]))
-                n_updates += 1
-            elif kind[k] == BLOCK:
-                nis.append(est.update(z[k], R=r_block))
-                n_updates += 1
-            else:
+            if kind_k == NONE:
                 nis.append(math.nan)
-            ts.append(grid[k])
+            else:
+                nis.append(est.update(z[k], R=r_block if kind_k == BLOCK else None))
+                n_updates += 1
+            ts.append(t_k)
             xs.append(est.x)
             Ps.append(est.P)
-            kinds.append(int(kind[k]))
+            kinds.append(kind_k)
             currents.append(cur)
             truth.append(states[k])
-            t_prev = grid[k]
-            if on and kind[k] == RAW and (k + 1 == grid.size or kind[k + 1] != RAW):
+            t_prev = t_k
+            if on and kind_k == RAW and (k == last or kind_s[k + 1] != RAW):
                 startup_ends.append(len(ts) - 1)
         wall += time.perf_counter() - wall0
         if res.failure_time is None:

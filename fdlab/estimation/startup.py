@@ -236,7 +236,7 @@ def run_startup(
     for k in range(n):
         est.predict(currents[k], dts[k])
         nis[k] = est.update(z[k])
-        xs[k], Ps[k] = est.x, est.P
+        xs[k], Ps[k] = est._state_view()
     wall = time.perf_counter() - wall0
     return assemble_track(
         est,
