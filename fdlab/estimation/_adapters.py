@@ -110,7 +110,7 @@ class _FastEKF(_DriveEKF):
     The operations of filterpy's ``predict`` and ``update`` for the encoders' linear
     ``h(x) = (ω1, ω2)``, in the same order, so the values are the same to the last bit:
     ``P·Hᵀ`` and ``H·P·Hᵀ`` are the first two columns and the leading block of P (H selects
-    ω1, ω2), ``I − K·H`` is I with K subtracted from its first two columns. What it skips:
+    ω1, ω2), ``I − K·H`` is I minus K in its first two columns. What it skips:
     the copies of ``x_prior``, ``P_prior``, ``x_post`` and ``P_post`` (they are the
     arrays ``x`` and ``P`` themselves: filterpy rebuilds both on every step, and
     :class:`_EKF` symmetrises P in place right after) and the deep copy of z, the
@@ -133,8 +133,10 @@ class _FastEKF(_DriveEKF):
         self.K = PHT.dot(self.SI)
         self.y = z - self.x[:2]
         self.x = self.x + np.dot(self.K, self.y)
-        I_KH = np.eye(3)
-        I_KH[:, :2] -= self.K
+        (k0, k1), (k2, k3), (k4, k5) = self.K.tolist()
+        I_KH = np.array(
+            ((1.0 - k0, 0.0 - k1, 0.0), (0.0 - k2, 1.0 - k3, 0.0), (0.0 - k4, 0.0 - k5, 1.0))
+        )
         self.P = np.dot(I_KH, P).dot(I_KH.T) + np.dot(self.K, R).dot(self.K.T)
         self._log_likelihood = self._likelihood = self._mahalanobis = None
         self.z = z.copy()

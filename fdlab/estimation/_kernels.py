@@ -238,7 +238,7 @@ def ode_system(
             w1, w2, x3 = v[i], v[i + 1], v[i + 2]
             out[i : i + 3] = _model_rate(raw, w1, w2, x3, cur)
             jx = np.array(_model_jac(raw, w1, w2, x3)).reshape(3, 3)
-            out[i + 3 : i + 12] = np.dot(jx, y[i + 3 : i + 12].reshape(3, 3)).ravel()
+            np.dot(jx, y[i + 3 : i + 12].reshape(3, 3), out=out[i + 3 : i + 12].reshape(3, 3))
         return out
 
     def newton(_t: float, y: Array) -> Array:
