@@ -124,17 +124,7 @@ def _stage(
     c0, c1, c2, c3, c4, c5, c6, c7, c8 = a
     c0, c4, c8 = 1.0 + h * c0, 1.0 + h * c4, 1.0 + h * c8
     c1, c2, c3, c5, c6, c7 = h * c1, h * c2, h * c3, h * c5, h * c6, h * c7
-    return f, (
-        j0 * c0 + j1 * c3 + j2 * c6,
-        j0 * c1 + j1 * c4 + j2 * c7,
-        j0 * c2 + j1 * c5 + j2 * c8,
-        j3 * c0 + j4 * c3 + j5 * c6,
-        j3 * c1 + j4 * c4 + j5 * c7,
-        j3 * c2 + j4 * c5 + j5 * c8,
-        j6 * c0 + j7 * c3 + j8 * c6,
-        j6 * c1 + j7 * c4 + j8 * c7,
-        j6 * c2 + j7 * c5 + j8 * c8,
-    )
+    return f, _matmul((j0, j1, j2, j3, j4, j5, j6, j7, j8), (c0, c1, c2, c3, c4, c5, c6, c7, c8))
 
 
 def rk4_jacobian(

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from .._choices import FILTERS, Filter, Formulation
 from ..params import PAPER, DriveParams, alpha_from_dbar, dbar_from_alpha
+from ._docs import shared_parameters
 from .baseline import direct_alpha
 from .process import STATE_NAMES
 from .sensors import corrupt
@@ -271,6 +272,7 @@ class StartupReport:
         }
 
 
+@shared_parameters
 def estimate_startup(
     kind: Filter = "ukf",
     formulation: Formulation = "unknown",
@@ -284,10 +286,7 @@ def estimate_startup(
 
     Parameters
     ----------
-    kind : {"ekf", "ukf"}
-        The filter.
-    formulation : {"known", "unknown"}
-        Its formulation.
+    {filter_parameters}
     runs : int
         Monte Carlo runs.
     rng : int, SeedSequence or None

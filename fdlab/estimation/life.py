@@ -43,6 +43,7 @@ from .._choices import Filter, Formulation
 from ..inputs import FIG10, Schedule
 from ..params import PAPER, DriveParams
 from ..simulation import simulate
+from ._docs import shared_parameters
 from .consistency import check_consistency
 from .filters import DriveEstimator, FilterConfig, make_prior
 from .process import LONG_STEP, STATE_NAMES
@@ -354,6 +355,7 @@ class LifeStudy:
         }
 
 
+@shared_parameters
 def life_study(
     kind: Filter = "ekf",
     formulation: Formulation = "known",
@@ -368,10 +370,7 @@ def life_study(
 
     Parameters
     ----------
-    kind : {"ekf", "ukf"}
-        The filter.
-    formulation : {"known", "unknown"}
-        Its formulation.
+    {filter_parameters}
     runs : int
         Independent runs; >= 1.
     rng : int, Generator, SeedSequence or None

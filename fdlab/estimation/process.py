@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -50,6 +49,7 @@ from .. import model
 from .._choices import FORMULATIONS, Formulation
 from ..params import PAPER, DriveParams, LinearWear
 from . import _kernels
+from ._docs import shared_parameters
 
 __all__ = [
     "FORMULATIONS",
@@ -65,7 +65,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-_F = TypeVar("_F", bound=Callable[..., object])
 
 STATE_NAMES: dict[Formulation, tuple[str, str, str]] = {
     "known": ("omega_motor", "omega_wheel", "deterioration"),
@@ -222,26 +221,6 @@ def _rk4(
     return x, phi
 
 
-_SAMPLE_PARAMETERS = """states : array_like, shape (3,) or (n, 3)
-        State(s) at ``t_k`` (see :func:`rhs`).
-    current : float
-        Motor current held on ``[t_k, t_k + dt)`` [A].
-    dt : float
-        Sample interval [s].
-    formulation : {"known", "unknown"}
-        Meaning of the third state.
-    params : DriveParams
-        Drive and wear law.
-    substeps : int, optional
-        RK4 sub-steps; default ``ceil(dt / RK4_MAX_STEP)``."""
-
-
-def _sample_parameters(func: _F) -> _F:
-    """Write the parameters :func:`transition` and :func:`transition_jacobian` share."""
-    func.__doc__ = (func.__doc__ or "").replace("{parameters}", _SAMPLE_PARAMETERS)
-    return func
-
-
 def _sample(
     states: ArrayLike,
     current: float,
@@ -258,7 +237,7 @@ def _sample(
     return _rk4(x, float(current), dt / n, n, params, formulation, with_jac)
 
 
-@_sample_parameters
+@shared_parameters
 def transition(
     states: ArrayLike,
     current: float,
@@ -272,7 +251,7 @@ def transition(
 
     Parameters
     ----------
-    {parameters}
+    {sample_parameters}
 
     Returns
     -------
@@ -282,7 +261,7 @@ def transition(
     return _sample(states, current, dt, formulation, params, substeps, False)[0]
 
 
-@_sample_parameters
+@shared_parameters
 def transition_jacobian(
     states: ArrayLike,
     current: float,
@@ -296,7 +275,7 @@ def transition_jacobian(
 
     Parameters
     ----------
-    {parameters}
+    {sample_parameters}
 
     Returns
     -------
