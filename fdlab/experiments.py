@@ -110,8 +110,7 @@ def startup_runs(
         The true drive.
     """
     from .estimation.sensors import corrupt
-    from .estimation.startup import STARTUP
-    from .estimation.startup import _truth as startup_truth  # one generator per run, given
+    from .estimation.startup import STARTUP, startup_truth
 
     if not (isinstance(runs, int | np.integer) and runs >= 1):
         raise ValueError(f"runs must be an integer >= 1, got {runs!r}")
@@ -120,7 +119,7 @@ def startup_runs(
     sc = replace(STARTUP if scenario is None else scenario, duration=float(duration))
     children = np.random.default_rng(rng).spawn(int(runs))
     pairs = [child.spawn(2) for child in children]
-    t, states, current = startup_truth(sc, [a for a, _ in pairs], params)
+    t, states, current = startup_truth(sc, generators=[a for a, _ in pairs], params=params)
     z = np.stack([corrupt(states[i, :, :2], sc.sensors, b) for i, (_, b) in enumerate(pairs)])
     return StartupRuns(t, states, current, z, sc)
 

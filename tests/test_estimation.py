@@ -260,3 +260,17 @@ def test_life_block_means_average_raw_readings_through_the_sensor_model(monkeypa
     speeds = raw_blocks[0].reshape(4, 50, 2)
     assert np.all(np.ptp(speeds[:, :, 0], axis=1) > 0)  # 50 distinct simulated instants
     assert (tr.kind == life.BLOCK).sum() == 4
+
+
+def test_startup_truth_takes_one_generator_per_run():
+    from dataclasses import replace
+
+    sc = replace(STARTUP, duration=0.05)
+    gens = np.random.default_rng(3).spawn(2)
+    _, given, _ = startup_truth(sc, generators=gens)
+    _, seeded, _ = startup_truth(sc, 2, rng=3)
+    np.testing.assert_array_equal(given, seeded)
+    with pytest.raises(ValueError, match="rng or generators"):
+        startup_truth(sc, rng=1, generators=np.random.default_rng(3).spawn(2))
+    with pytest.raises(ValueError, match="runs must equal"):
+        startup_truth(sc, 3, generators=np.random.default_rng(3).spawn(2))

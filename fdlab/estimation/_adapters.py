@@ -91,6 +91,8 @@ class _DriveEKF(ExtendedKalmanFilter):
     """filterpy EKF whose ``predict_x`` hook is the RK4 transition and its exact Jacobian."""
 
     x: Array
+    P: Array
+    Q: Array
     F: Array
 
     def __init__(self, transition: _Transition) -> None:
@@ -284,6 +286,9 @@ class _DriveUKF(UnscentedKalmanFilter):
     """
 
     points_fn: _SigmaPoints
+    x: Array
+    P: Array
+    S: Array
 
     def compute_process_sigmas(self, dt: float, fx: Any = None, **fx_args: Any) -> None:
         """Filterpy's hook: propagate every sigma point with one call of ``fx``."""

@@ -14,7 +14,8 @@ _F = TypeVar("_F", bound=Callable[..., object])
 
 BLOCKS = {
     "sample_parameters": """states : array_like, shape (3,) or (n, 3)
-        State(s) at ``t_k`` (see :func:`rhs`).
+        State(s) at ``t_k``: ``(ω1, ω2, D)`` [rad/s, rad/s, –] or ``(ω1, ω2, α)`` [rad/s,
+        rad/s, N·s/m] (see :func:`rhs`).
     current : float
         Motor current held on ``[t_k, t_k + dt)`` [A].
     dt : float

@@ -44,11 +44,12 @@ def nees(x_true: ArrayLike, x_hat: ArrayLike, P: ArrayLike) -> Array:
     Parameters
     ----------
     x_true : array_like, shape (..., n)
-        True states.
+        True states [the units of the state, e.g. rad/s, rad/s and – or N·s/m for the
+        drive's ``(ω1, ω2, D or α)``].
     x_hat : array_like, shape (..., n)
-        Estimates.
+        Estimates [the units of the state].
     P : array_like, shape (..., n, n)
-        Their covariances.
+        Their covariances [the products of the state's units].
 
     Returns
     -------
@@ -66,9 +67,9 @@ def nis(y: ArrayLike, S: ArrayLike) -> Array:
     Parameters
     ----------
     y : array_like, shape (..., m)
-        Innovations.
+        Innovations [the measurement's units, rad/s for the encoders].
     S : array_like, shape (..., m, m)
-        Innovation covariances.
+        Innovation covariances [the squares of those units, (rad/s)²].
 
     Returns
     -------
@@ -88,7 +89,7 @@ def chi2_interval(dof: int, runs: int = 1, probability: float = 0.95) -> tuple[f
     runs : int
         Number of Monte Carlo runs averaged; >= 1.
     probability : float
-        Coverage of the band, in (0, 1).
+        Coverage of the band, in (0, 1) [–].
 
     Returns
     -------
@@ -114,9 +115,9 @@ class Consistency:
         Time average of the per-instant average (ANEES or ANIS) [–]; the consistent
         value is ``dof``.
     interval : (float, float)
-        Two-sided band of one instant's average over ``runs`` runs.
+        Two-sided band of one instant's average over ``runs`` runs [–].
     fraction_inside : float
-        Fraction of the instants whose average lies in the band.
+        Fraction of the instants whose average lies in the band [–].
     dof : int
         Degrees of freedom (state or measurement dimension).
     runs : int
@@ -124,7 +125,7 @@ class Consistency:
     instants : int
         Instants tested (after the burn-in; instants without a value are left out).
     required_fraction : float
-        Pass threshold on ``fraction_inside``.
+        Pass threshold on ``fraction_inside`` [–].
     """
 
     mean: float
@@ -171,14 +172,14 @@ def check_consistency(
     Parameters
     ----------
     values : array_like, shape (runs, n_times) or (n_times,)
-        NEES or NIS of each run at each instant (after the burn-in); NaN where a run has
-        no value (an instant without any value is left out).
+        NEES or NIS of each run at each instant (after the burn-in) [–]; NaN where a run
+        has no value (an instant without any value is left out).
     dof : int
         Degrees of freedom of each value.
     probability : float
-        Coverage of the band (default 95 %).
+        Coverage of the band (default 95 %) [–].
     required_fraction : float
-        Fraction of the instants that must lie in the band.
+        Fraction of the instants that must lie in the band [–].
 
     Returns
     -------

@@ -95,8 +95,9 @@ class FilterConfig:
         keeps P regular), 1e-4 for α (the floor of the random walk; the wear-driven part
         is ``drift_gain``'s).
     gate_probability : float or None
-        NIS gate: reject a measurement whose NIS exceeds ``chi2.ppf(gate_probability, 2)``;
-        ``None`` disables gating. Default 0.9999 (threshold 18.4).
+        NIS gate [–]: reject a measurement whose NIS exceeds
+        ``chi2.ppf(gate_probability, 2)``; ``None`` disables gating. Default 0.9999
+        (threshold 18.4).
     merwe : (alpha, beta, kappa)
         :class:`~filterpy.kalman.MerweScaledSigmaPoints` parameters (UKF only).
     drift_gain : float or None
@@ -192,15 +193,16 @@ class Estimate:
     t : float
         Time [s].
     x : ndarray (3,)
-        State estimate (see :data:`fdlab.estimation.process.STATE_NAMES`).
+        State estimate [rad/s, rad/s, – (D) or N·s/m (α)] (see
+        :data:`fdlab.estimation.process.STATE_NAMES`).
     P : ndarray (3, 3)
-        Its covariance.
+        Its covariance [products of the state's units].
     alpha, alpha_sigma : float
         α̂ [N·s/m] and its standard deviation.
     dbar, dbar_sigma : float
         D̄̂ [–] (eq. 22 or 26) and its standard deviation.
     nis : float or None
-        NIS of the last measurement (None after a prediction only).
+        NIS of the last measurement [–] (None after a prediction only).
     gated : bool
         True if the last measurement was rejected by the NIS gate.
     """
@@ -276,7 +278,7 @@ def check_covariance(P: ArrayLike, n: int = 3, name: str = "P0") -> Array:
     Parameters
     ----------
     P : array_like
-        Candidate covariance.
+        Candidate covariance [products of the units of the vector it describes].
     n : int
         Required size.
     name : str
@@ -359,14 +361,15 @@ class DriveEstimator:
     config : FilterConfig
         Filter, formulation and tuning.
     x0, P0 : array_like, optional
-        Prior mean (3,) and covariance (3, 3). Default: :func:`make_prior` with
-        ``prior_dbar`` and ``prior_sigma_dbar``, at rest.
+        Prior mean (3,) [rad/s, rad/s, – (D) or N·s/m (α)] and covariance (3, 3) [their
+        products]. Default: :func:`make_prior` with ``prior_dbar`` and
+        ``prior_sigma_dbar``, at rest.
     params : DriveParams
         The estimator's model (for the unknown law only its drive fields and its nominal
         ``b``, ``m`` are used, to convert α̂ into D̂ and D̄̂ with eqs. 25–26).
     prior_dbar, prior_sigma_dbar : float
-        Believed D̄ and its standard deviation when x0/P0 are not given (default: new,
-        σ = 0.3).
+        Believed D̄ and its standard deviation [–] when x0/P0 are not given (default:
+        new, σ = 0.3).
     sensors : EncoderSpec
         Sample interval and measurement noise R (default 1 kHz, 0.5 and 0.05 rad/s).
     R : array_like (2, 2), optional
@@ -483,8 +486,8 @@ class DriveEstimator:
         dt : float, optional
             Interval [s]; default one sample of the sensors.
         q_third : float, optional
-            The third state's random-walk density for this prediction (overrides the
-            configuration's).
+            The third state's random-walk density for this prediction [1/s for D,
+            (N·s/m)²/s for α] (overrides the configuration's).
         """
         dt = self.dt if dt is None else float(dt)
         q3 = self._q[2]

@@ -75,9 +75,9 @@ class LifeScenario:
     block_samples : int
         Raw readings averaged into one decimated measurement.
     q_third_coast : float or None
-        Random-walk density of the third state during coasts (dt > 20 ms); None: the
-        filter's own. For the unknown law the α drift in the smooth stage is ~100×
-        slower than during a start-up.
+        Random-walk density of the third state during coasts (dt > 20 ms) [1/s for D,
+        (N·s/m)²/s for α]; None: the filter's own. For the unknown law the α drift in the
+        smooth stage is ~100× slower than during a start-up.
     prior_dbar, prior_sigma_dbar : float
         The filter's belief at t = 0 [–].
     sensors : EncoderSpec

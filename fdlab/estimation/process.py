@@ -153,7 +153,8 @@ def jacobian(
     Parameters
     ----------
     states : array_like, shape (3,) or (n, 3)
-        State(s) (see :func:`rhs`).
+        State(s): ``(ω1, ω2, D)`` [rad/s, rad/s, –] or ``(ω1, ω2, α)`` [rad/s, rad/s,
+        N·s/m] (see :func:`rhs`).
     formulation : {"known", "unknown"}
         Meaning of the third state.
     params : DriveParams
@@ -339,7 +340,7 @@ def propagate(
     Parameters
     ----------
     states : array_like, shape (3,) or (n, 3)
-        State(s) at the start.
+        State(s) at the start [rad/s, rad/s, – (D) or N·s/m (α)].
     current : float
         Held current [A].
     dt : float
@@ -351,7 +352,7 @@ def propagate(
     with_jacobian : bool
         Also integrate the variational equation.
     rtol : float
-        LSODA's relative tolerance.
+        LSODA's relative tolerance [–].
 
     Returns
     -------

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -144,9 +145,10 @@ def _truth(
 
 def startup_truth(
     scenario: StartupScenario = STARTUP,
-    runs: int = 1,
+    runs: int | None = None,
     *,
     rng: Seed = None,
+    generators: Sequence[np.random.Generator] | None = None,
     params: DriveParams = PAPER,
 ) -> tuple[Array, Array, Array]:
     """Simulate true start-ups: times (n,), states (runs, n, 3) ``(ω1, ω2, D)``, current (n,).
@@ -160,11 +162,16 @@ def startup_truth(
     ----------
     scenario : StartupScenario
         The start-up.
-    runs : int
-        Independent runs; run i draws its disturbances from the i-th generator spawned
-        from ``rng``, so a run does not depend on how many are made.
+    runs : int, optional
+        Independent runs (default 1, or one per generator of ``generators``); run i draws
+        its disturbances from the i-th generator spawned from ``rng``, so a run does not
+        depend on how many are made.
     rng : int, Generator, SeedSequence or None
         Randomness (:func:`numpy.random.default_rng`).
+    generators : sequence of numpy.random.Generator, optional
+        One generator per run instead of ``rng``: run i draws its disturbances from
+        ``generators[i]`` only (e.g. one child of a run's own spawned seed, as
+        :func:`startup_study` does).
     params : DriveParams
         The true drive.
 
@@ -177,6 +184,16 @@ def startup_truth(
     current : ndarray (n,)
         Current held on each sample interval [A].
     """
+    if generators is not None:
+        gens = list(generators)
+        if rng is not None:
+            raise ValueError("give rng or generators, not both")
+        if not gens or not all(isinstance(g, np.random.Generator) for g in gens):
+            raise ValueError("generators must be a non-empty sequence of numpy Generators")
+        if runs is not None and runs != len(gens):
+            raise ValueError(f"runs must equal len(generators) = {len(gens)}, got {runs!r}")
+        return _truth(scenario, gens, params)
+    runs = 1 if runs is None else runs
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs!r}")
     return _truth(scenario, np.random.default_rng(rng).spawn(runs), params)
@@ -270,9 +287,9 @@ class StartupStudy:
     dbar_true, dbar_hat, dbar_sigma : ndarray (runs, n)
         True D̄, D̄̂ and its standard deviation [–].
     nees : ndarray (runs, n)
-        NEES of each run at each instant (3 degrees of freedom).
+        NEES of each run at each instant [–] (3 degrees of freedom).
     nis : ndarray (runs, n)
-        NIS of each run at each instant (2 degrees of freedom).
+        NIS of each run at each instant [–] (2 degrees of freedom).
     us_per_step : float
         Filter compute per sample [µs].
     burn_in : float
@@ -298,7 +315,18 @@ class StartupStudy:
     scenario: StartupScenario = STARTUP
 
     def at(self, time_s: float) -> int:
-        """Index of the sample nearest ``time_s`` [s]."""
+        """Index of the sample nearest ``time_s``.
+
+        Parameters
+        ----------
+        time_s : float
+            Instant [s].
+
+        Returns
+        -------
+        int
+            The index into :attr:`t`.
+        """
         return int(np.argmin(np.abs(self.t - time_s)))
 
     def nees_test(self) -> Consistency:

@@ -39,14 +39,15 @@ class TrackResult:
     t : ndarray (n,)
         Instants [s].
     x, x_true : ndarray (n, 3)
-        Estimated and true state in the filter's formulation.
+        Estimated and true state in the filter's formulation [rad/s, rad/s, – (D) or
+        N·s/m (α)].
     P : ndarray (n, 3, 3)
-        Covariance of ``x``.
+        Covariance of ``x`` [products of the state's units].
     kind : ndarray (n,) of int
-        :data:`NONE` prediction only, :data:`RAW` raw sample, :data:`BLOCK` decimated
-        (block-mean) measurement.
+        A code [–]: :data:`NONE` prediction only, :data:`RAW` raw sample, :data:`BLOCK`
+        decimated (block-mean) measurement.
     nis : ndarray (n,)
-        NIS of each measurement (NaN where none).
+        NIS of each measurement [–] (NaN where none).
     alpha_hat, alpha_sigma, alpha_true : ndarray (n,)
         α̂, its standard deviation and the true α [N·s/m].
     dbar_hat, dbar_sigma, dbar_true : ndarray (n,)
@@ -64,7 +65,8 @@ class TrackResult:
     failure_time : float or None
         True failure time [s] (life scenario).
     startup_ends : ndarray (k,) of int
-        Indices of the last full-rate sample of each switch-on window (life scenario).
+        Indices [–] of the last full-rate sample of each switch-on window (life
+        scenario).
     switch_on_times : ndarray (k,)
         Instants of the switch-ons [s] (life scenario).
     current : ndarray (n,)
@@ -131,7 +133,7 @@ def truth_in_formulation(states: Array, formulation: Formulation, *, params: Dri
     Parameters
     ----------
     states : ndarray (n, 3)
-        True ``(ω1, ω2, D)``.
+        True ``(ω1, ω2, D)`` [rad/s, rad/s, –].
     formulation : {"known", "unknown"}
         The filter's formulation.
     params : DriveParams
@@ -167,7 +169,7 @@ def assemble_track(
     record : (t, x, P, kind, nis)
         Sequences of the recorded instants [s], states, covariances, kinds and NIS.
     truth : ndarray (n, 3)
-        True ``(ω1, ω2, D)`` at the recorded instants.
+        True ``(ω1, ω2, D)`` at the recorded instants [rad/s, rad/s, –].
     true_params : DriveParams
         The true drive.
     wall : float
