@@ -9,9 +9,10 @@ Writes ``benchmarks/results/filters.json``.
   call, a numpy array per stage). Same tuning, prior and data as fdlab's UKF.
 * fdlab's EKF and UKF (:class:`fdlab.estimation.DriveEstimator`), and the unoptimised
   fdlab path (``FilterConfig(plain=True)``: filterpy's stock methods with the numpy
-  transition per sigma point), whose estimates the fast path must equal within ``RTOL``.
+  transition per sigma point), whose estimates the fast path must equal within ``RTOL``
+  (asserted for both filters; the plain EKF is run once, untimed).
 * The whole life (``fdlab estimate --scenario life``, EKF, known law): its filter compute
-  against its update count times the baseline's per-sample cost.
+  per update against the baseline's per-sample cost.
 
 Each figure is the median of ``REPEATS`` timings of the same work, interleaved.
 """
@@ -86,8 +87,15 @@ def main(runs: int) -> dict[str, object]:
     # random walk), which the baseline cannot express
     base_cfg = estimation.FilterConfig("ukf", "unknown", drift_gain=0.0)
     n = runs * ts.size
-    timings: dict[str, list[float]] = {"baseline": [], "ekf": [], "ukf": [], "ukf_plain": []}
+    timings: dict[str, list[float]] = {
+        "baseline": [],
+        "ekf": [],
+        "ukf": [],
+        "ukf_plain": [],
+        "life": [],
+    }
     alphas: dict[str, list[np.ndarray]] = {}
+    life_walls: list[float] = []
     for _ in range(REPEATS):
         wall = 0.0
         for i in range(runs):
@@ -106,29 +114,40 @@ def main(runs: int) -> dict[str, object]:
                 wall += tr.wall_s
                 alphas[name].append(tr.alpha_hat)
             timings[name].append(wall / n)
+        w0 = time.perf_counter()
+        tr = estimation.life_study("ekf", "known", 1, rng=0).tracks[0]
+        life_walls.append(time.perf_counter() - w0)
+        timings["life"].append(tr.wall_s / tr.n_updates)
     base_alpha = [_baseline(zs[i], cur, base_cfg)[0] for i in range(runs)]
     fast, plain = np.array(alphas["ukf"]), np.array(alphas["ukf_plain"])
     err_plain = float(np.max(np.abs(fast - plain) / np.abs(plain)))
     err_base = float(np.max(np.abs(plain - np.array(base_alpha)) / np.abs(plain)))
     assert err_plain <= RTOL, f"fast UKF differs from the plain fdlab UKF by {err_plain:.2e}"
+    ekf_plain_cfg = estimation.FilterConfig("ekf", "unknown", drift_gain=0.0, plain=True)
+    ekf_plain = np.array(
+        [
+            estimation.run_startup(ekf_plain_cfg, sc, 100 + i, truth=(ts, states[i], cur)).alpha_hat
+            for i in range(runs)
+        ]
+    )
+    err_ekf = float(np.max(np.abs(np.array(alphas["ekf"]) - ekf_plain) / np.abs(ekf_plain)))
+    assert err_ekf <= RTOL, f"fast EKF differs from the plain fdlab EKF by {err_ekf:.2e}"
     per = {k: float(np.median(v)) for k, v in timings.items()}
-    w0 = time.perf_counter()
-    life = estimation.life_study("ekf", "known", 1, rng=0)
-    life_wall = time.perf_counter() - w0
-    tr = life.tracks[0]
     figures = {
         "runs": runs,
         "samples": n,
-        "us_per_sample": {k: 1e6 * v for k, v in per.items()},
+        "us_per_sample": {k: 1e6 * v for k, v in per.items() if k != "life"},
         "ekf_over_baseline": per["ekf"] / per["baseline"],
         "ukf_over_baseline": per["ukf"] / per["baseline"],
         "ukf_plain_over_baseline": per["ukf_plain"] / per["baseline"],
         "ukf_fast_vs_plain_max_rel_diff": err_plain,
+        "ekf_fast_vs_plain_max_rel_diff": err_ekf,
         "ukf_plain_vs_baseline_max_rel_diff": err_base,
         "life_updates": tr.n_updates,
-        "life_filter_s": tr.wall_s,
-        "life_wall_s": life_wall,
-        "life_over_baseline_updates": tr.wall_s / (tr.n_updates * per["baseline"]),
+        "life_us_per_update": 1e6 * per["life"],
+        "life_filter_s": per["life"] * tr.n_updates,
+        "life_wall_s": float(np.median(life_walls)),
+        "life_over_baseline_updates": per["life"] / per["baseline"],
     }
     return figures
 
