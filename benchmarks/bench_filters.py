@@ -14,7 +14,9 @@ Writes ``benchmarks/results/filters.json``.
 * The whole life (``fdlab estimate --scenario life``, EKF, known law): its filter compute
   per update against the baseline's per-sample cost.
 
-Each figure is the median of ``REPEATS`` timings of the same work, interleaved.
+Each figure is the median of ``REPEATS`` timings of the same work, interleaved run by run;
+the timings are the process's CPU time (``time.process_time``, as fdlab's ``wall_s`` of a
+track), so other jobs sharing the machine's cores do not enter the ratios.
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from _results import write_result
 from fdlab import estimation
 from fdlab.params import PAPER
 
-REPEATS = 3
+REPEATS = 5
 RTOL = 1e-9
 
 
@@ -61,7 +63,7 @@ def _rk4_obvious(x: np.ndarray, dt: float, current: float = 0.0) -> np.ndarray:
 def _baseline(
     z: np.ndarray, cur: np.ndarray, cfg: estimation.FilterConfig
 ) -> tuple[np.ndarray, float]:
-    """Plain filterpy UKF over one start-up; (α̂ per sample, wall time [s])."""
+    """Plain filterpy UKF over one start-up; (α̂ per sample, CPU time [s])."""
     sc = estimation.STARTUP
     x0, P0 = estimation.make_prior(sc.prior_dbar, sc.prior_sigma_dbar, formulation="unknown")
     a, b, k = cfg.merwe
@@ -70,12 +72,12 @@ def _baseline(
     f.x, f.P, f.R = x0.copy(), P0.copy(), sc.sensors.R.copy()
     f.Q = cfg.Q(sc.sensors.dt)
     out = np.empty(z.shape[0])
-    w0 = time.perf_counter()
+    w0 = time.process_time()
     for i in range(z.shape[0]):
         f.predict(current=float(cur[i]))
         f.update(z[i])
         out[i] = f.x[2]
-    return out, time.perf_counter() - w0
+    return out, time.process_time() - w0
 
 
 def main(runs: int) -> dict[str, object]:
@@ -96,24 +98,22 @@ def main(runs: int) -> dict[str, object]:
     }
     alphas: dict[str, list[np.ndarray]] = {}
     life_walls: list[float] = []
+    configs = {
+        "ekf": estimation.FilterConfig("ekf", "unknown", drift_gain=0.0),
+        "ukf": base_cfg,
+        "ukf_plain": estimation.FilterConfig("ukf", "unknown", drift_gain=0.0, plain=True),
+    }
     for _ in range(REPEATS):
-        wall = 0.0
-        for i in range(runs):
-            _, w = _baseline(zs[i], cur, base_cfg)
-            wall += w
-        timings["baseline"].append(wall / n)
-        for name, cfg in (
-            ("ekf", estimation.FilterConfig("ekf", "unknown", drift_gain=0.0)),
-            ("ukf", base_cfg),
-            ("ukf_plain", estimation.FilterConfig("ukf", "unknown", drift_gain=0.0, plain=True)),
-        ):
-            wall = 0.0
-            alphas[name] = []
-            for i in range(runs):
+        cpu = dict.fromkeys(("baseline", *configs), 0.0)
+        alphas = {name: [] for name in configs}
+        for i in range(runs):  # interleaved run by run
+            cpu["baseline"] += _baseline(zs[i], cur, base_cfg)[1]
+            for name, cfg in configs.items():
                 tr = estimation.run_startup(cfg, sc, 100 + i, truth=(ts, states[i], cur))
-                wall += tr.wall_s
+                cpu[name] += tr.wall_s
                 alphas[name].append(tr.alpha_hat)
-            timings[name].append(wall / n)
+        for name, v in cpu.items():
+            timings[name].append(v / n)
         w0 = time.perf_counter()
         tr = estimation.life_study("ekf", "known", 1, rng=0).tracks[0]
         life_walls.append(time.perf_counter() - w0)

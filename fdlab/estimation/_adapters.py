@@ -81,6 +81,13 @@ class _Transition:
         return process.transition(sigmas, current, dt, self.formulation, params=self.params)
 
 
+def _nis(y: Array, SI: Array) -> float:
+    """``yᵀ·SI·y`` of the 2-vector y on floats (numpy's ``y @ SI @ y``, the same bits)."""
+    y0, y1 = y.ravel().tolist()
+    (s00, s01), (s10, s11) = SI.tolist()
+    return (y0 * s00 + y1 * s10) * y0 + (y0 * s01 + y1 * s11) * y1
+
+
 def _symmetrise(P: Array) -> None:
     """``P ← (P + Pᵀ)/2`` in place."""
     P += P.T
@@ -130,7 +137,7 @@ class _FastEKF(_DriveEKF):
         P = self.P
         R = self.R if R is None else R
         PHT = P[:, :2]
-        self.S = PHT[:2] + R
+        self.S = P[:2, :2] + R
         self.SI = linalg.inv(self.S, check_finite=False)
         self.K = PHT.dot(self.SI)
         self.y = z - self.x[:2]
@@ -180,8 +187,7 @@ class _EKF:
         self._before = (f.x, f.P)
         f.update(z.reshape(2, 1), HJacobian=_h_jacobian, Hx=_h, R=R)
         _symmetrise(f.P)
-        y = f.y[:, 0]
-        return float(y @ f.SI @ y)
+        return _nis(f.y, f.SI)
 
     def undo(self) -> None:
         self.filter.x, self.filter.P = self._before
@@ -220,29 +226,38 @@ def _cholesky_upper(A: Array) -> Array:
 class _SigmaPoints(MerweScaledSigmaPoints):
     """Merwe's scaled sigma points, built on floats for the 3-state filter."""
 
-    def rows(self, x: Array, P: Array) -> list[Row] | Array:
-        """Return the sigma points as float rows (:meth:`sigma_points`' array if P is not SPD).
-
-        ``x``, ``x + u_i``, ``x − u_i`` for the rows ``u_i`` of ``√((n+λ)P)``: filterpy's
-        order and square-root convention, the same values as :meth:`sigma_points`.
-        """
+    def _float_rows(self, x: Array, P: Array) -> list[Row] | None:
+        """``x``, ``x ± u_i`` for the rows ``u_i`` of ``√((n+λ)P)`` (None if P is not SPD)."""
         n = self.n
         lam = self.alpha**2 * (n + self.kappa) - n
         U = _upper_rows((lam + n) * P) if n == 3 else None
         if U is None:
-            return self.sigma_points(x, P)
+            return None
         x0, x1, x2 = x.tolist()
         out = [(x0, x1, x2)]
         out += [(x0 + u0, x1 + u1, x2 + u2) for u0, u1, u2 in U]
         out += [(x0 - u0, x1 - u1, x2 - u2) for u0, u1, u2 in U]
         return out
 
+    def rows(self, x: Array, P: Array) -> list[Row] | Array:
+        """Return the sigma points as float rows (:meth:`sigma_points`' array if P is not SPD).
+
+        Filterpy's order and square-root convention, the same values as
+        :meth:`sigma_points`.
+        """
+        out = self._float_rows(x, P)
+        return self.sigma_points(x, P) if out is None else out
+
     def sigma_points(self, x: ArrayLike, P: ArrayLike) -> Array:
         """``x``, ``x ± rows of √((n+λ)P)`` (filterpy's order and square root convention)."""
         n = self.n
         x = np.asarray(x, dtype=float)
+        P = np.asarray(P, dtype=float)
+        rows = self._float_rows(x, P)
+        if rows is not None:  # the same values as the array expression below
+            return np.array(rows)
         lam = self.alpha**2 * (n + self.kappa) - n
-        U = self.sqrt((lam + n) * np.asarray(P, dtype=float))
+        U = self.sqrt((lam + n) * P)
         out = np.empty((2 * n + 1, n))
         out[0] = x
         out[1 : n + 1] = x + U
@@ -379,8 +394,7 @@ class _UKF:
         self._before = (f.x, f.P)
         f.update(z, R=R, UT=self._ut)
         _symmetrise(f.P)
-        y = f.y
-        return float(y @ f.SI @ y)
+        return _nis(f.y, f.SI)
 
     def undo(self) -> None:
         self.filter.x, self.filter.P = self._before

@@ -215,6 +215,8 @@ def ode_system(
     """
     m = 12 if with_jacobian else 3
     size = rows * m
+    jx = np.empty((3, 3))  # J at one state, refilled on every call (np.dot reads it at once)
+    jx_flat = jx.reshape(9)
 
     def f(_t: float, y: Array) -> object:
         v: list[float] = y.tolist()
@@ -227,7 +229,7 @@ def ode_system(
         for i in range(0, size, 12):
             w1, w2, x3 = v[i], v[i + 1], v[i + 2]
             out[i : i + 3] = _model_rate(raw, w1, w2, x3, cur)
-            jx = np.array(_model_jac(raw, w1, w2, x3)).reshape(3, 3)
+            jx_flat[:] = _model_jac(raw, w1, w2, x3)
             np.dot(jx, y[i + 3 : i + 12].reshape(3, 3), out=out[i + 3 : i + 12].reshape(3, 3))
         return out
 

@@ -226,7 +226,7 @@ def run_life(
         if on:
             switch_on.append(t)
         t_prev = t
-        wall0 = time.perf_counter()
+        wall0 = time.process_time()  # CPU time of the filter loop
         grid_s, kind_s = grid.tolist(), kind.tolist()  # Python floats and ints: same values
         last = len(grid_s) - 1
         for k, (t_k, kind_k) in enumerate(zip(grid_s, kind_s, strict=True)):
@@ -248,7 +248,7 @@ def run_life(
             t_prev = t_k
             if on and kind_k == RAW and (k == last or kind_s[k + 1] != RAW):
                 startup_ends.append(len(ts) - 1)
-        wall += time.perf_counter() - wall0
+        wall += time.process_time() - wall0
         if res.failure_time is None:
             x_true = res.states[-1].copy()
             # the solver's round-off may leave a stopped roller at −1e-12 rad/s

@@ -249,12 +249,12 @@ def run_startup(
     xs, Ps, nis = np.empty((n, 3)), np.empty((n, 3, 3)), np.empty(n)
     dts = np.diff(ts, prepend=0.0).tolist()
     currents = cur.tolist()
-    wall0 = time.perf_counter()
+    wall0 = time.process_time()  # CPU time: other jobs on the machine do not count
     for k in range(n):
         est.predict(currents[k], dts[k])
         nis[k] = est.update(z[k])
         xs[k], Ps[k] = est._state_view()
-    wall = time.perf_counter() - wall0
+    wall = time.process_time() - wall0
     return assemble_track(
         est,
         (ts, xs, Ps, [RAW] * n, nis),

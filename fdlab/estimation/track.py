@@ -57,7 +57,8 @@ class TrackResult:
     filter_kind : {"ekf", "ukf"}
         The filter.
     wall_s : float
-        Filter compute time (truth simulation excluded) [s].
+        Filter compute time: the process's CPU time in the filter loop (truth simulation
+        excluded) [s].
     n_updates : int
         Measurement updates.
     n_gated : int
