@@ -4,8 +4,12 @@ Each adapter plugs the drive's process model into filterpy's own hooks: ``predic
 (:class:`~filterpy.kalman.ExtendedKalmanFilter`) and ``compute_process_sigmas``,
 ``cross_variance``, the unscented transform, the inverse and the sigma-point object
 (:class:`~filterpy.kalman.UnscentedKalmanFilter`, all sigma points propagated in one call
-of :class:`fdlab.estimation.SampleStep`). With ``plain`` the UKF adapter uses filterpy's
-stock methods and the numpy :func:`fdlab.estimation.transition` per sigma point instead.
+of :class:`fdlab.estimation.SampleStep`, the sigma points built as float rows). The fast
+filters also override filterpy's ``predict`` and ``update`` with the same operations in
+the same order (the same values to the last bit) minus filterpy's per-step copies, its
+deep copy of z and, in the UKF, the per-sigma-point call of h. With ``plain`` the
+adapters use filterpy's stock methods and the numpy :func:`fdlab.estimation.transition`
+(UKF, per sigma point) or :func:`fdlab.estimation.transition_jacobian` (EKF) instead.
 
 References
 ----------

@@ -20,7 +20,10 @@ and integrates with classical RK4 in ``substeps`` steps; its Jacobian ``∂x_{k+
 the exact derivative of that RK4 map (chain rule through the four stages), so it matches
 finite differences to round-off. For long prediction intervals (the smooth stage, where a
 1 ms explicit step would need millions of steps) :func:`propagate` integrates the stiff ODE
-with scipy's implicit LSODA and, for the EKF, the variational equation ``Φ̇ = J(x)·Φ``.
+with scipy's implicit LSODA and, for the EKF, the variational equation ``Φ̇ = J(x)·Φ``; its
+right-hand side and Newton matrix are evaluated on Python floats with the operations of
+:func:`rhs` and :func:`jacobian` in their order, so LSODA sees the numpy functions' values
+to the last bit (tested) at a fraction of the cost.
 
 :func:`rhs`, :func:`jacobian`, :func:`transition` and :func:`transition_jacobian` are
 vectorised numpy functions over a leading axis (``states`` of shape ``(3,)`` or
