@@ -57,23 +57,6 @@ MODULES = _public_modules()
 # them). Everything of the core, fdlab.linear, fdlab.paper.claims/report, the core plots
 # and the command line complies.
 KNOWN: dict[str, set[str]] = {
-    "fdlab.estimation.consistency": {
-        "Consistency",
-        "check_consistency",
-        "chi2_interval",
-        "nees",
-        "nis",
-    },
-    "fdlab.estimation.filters": {
-        "DriveEstimator",
-        "Estimate",
-        "FilterConfig",
-        "check_covariance",
-    },
-    "fdlab.estimation.life": {"LifeScenario"},
-    "fdlab.estimation.process": {"jacobian", "propagate", "transition", "transition_jacobian"},
-    "fdlab.estimation.startup": {"StartupStudy"},
-    "fdlab.estimation.track": {"TrackResult", "assemble_track", "truth_in_formulation"},
     "fdlab.reliability.rul": {"WearLawEstimator", "contact_energy", "predict_rul", "rul_samples"},
     "fdlab.reliability.study": {"RULStudy", "run_rul", "unit_for"},
 }

@@ -95,8 +95,9 @@ class FilterConfig:
         keeps P regular), 1e-4 for α (the floor of the random walk; the wear-driven part
         is ``drift_gain``'s).
     gate_probability : float or None
-        NIS gate: reject a measurement whose NIS exceeds ``chi2.ppf(gate_probability, 2)``;
-        ``None`` disables gating. Default 0.9999 (threshold 18.4).
+        NIS gate [–]: reject a measurement whose NIS exceeds
+        ``chi2.ppf(gate_probability, 2)``; ``None`` disables gating. Default 0.9999
+        (threshold 18.4).
     merwe : (alpha, beta, kappa)
         :class:`~filterpy.kalman.MerweScaledSigmaPoints` parameters (UKF only).
     drift_gain : float or None
@@ -192,15 +193,16 @@ class Estimate:
     t : float
         Time [s].
     x : ndarray (3,)
-        State estimate (see :data:`fdlab.estimation.process.STATE_NAMES`).
+        State estimate [rad/s, rad/s, – (D) or N·s/m (α)] (see
+        :data:`fdlab.estimation.process.STATE_NAMES`).
     P : ndarray (3, 3)
-        Its covariance.
+        Its covariance [products of the state's units].
     alpha, alpha_sigma : float
         α̂ [N·s/m] and its standard deviation.
     dbar, dbar_sigma : float
         D̄̂ [–] (eq. 22 or 26) and its standard deviation.
     nis : float or None
-        NIS of the last measurement (None after a prediction only).
+        NIS of the last measurement [–] (None after a prediction only).
     gated : bool
         True if the last measurement was rejected by the NIS gate.
     """
@@ -276,7 +278,7 @@ def check_covariance(P: ArrayLike, n: int = 3, name: str = "P0") -> Array:
     Parameters
     ----------
     P : array_like
-        Candidate covariance.
+        Candidate covariance [products of the units of the vector it describes].
     n : int
         Required size.
     name : str
@@ -359,14 +361,15 @@ class DriveEstimator:
     config : FilterConfig
         Filter, formulation and tuning.
     x0, P0 : array_like, optional
-        Prior mean (3,) and covariance (3, 3). Default: :func:`make_prior` with
-        ``prior_dbar`` and ``prior_sigma_dbar``, at rest.
+        Prior mean (3,) [rad/s, rad/s, – (D) or N·s/m (α)] and covariance (3, 3) [their
+        products]. Default: :func:`make_prior` with ``prior_dbar`` and
+        ``prior_sigma_dbar``, at rest.
     params : DriveParams
         The estimator's model (for the unknown law only its drive fields and its nominal
         ``b``, ``m`` are used, to convert α̂ into D̂ and D̄̂ with eqs. 25–26).
     prior_dbar, prior_sigma_dbar : float
-        Believed D̄ and its standard deviation when x0/P0 are not given (default: new,
-        σ = 0.3).
+        Believed D̄ and its standard deviation [–] when x0/P0 are not given (default:
+        new, σ = 0.3).
     sensors : EncoderSpec
         Sample interval and measurement noise R (default 1 kHz, 0.5 and 0.05 rad/s).
     R : array_like (2, 2), optional
@@ -417,6 +420,7 @@ class DriveEstimator:
         self.last_gated = False
         self._q = (config.q_motor, config.q_wheel, config.q_third_value)
         self._q_diag = np.diag(self._q)
+        self._Q_cache: tuple[float, float, Array] = (math.nan, math.nan, self._q_diag)
         # the drift of α (unknown law): q_α += drift_gain·α̂·m·c·α̂·Δv̂² (eqs. 9, 14, 15)
         drift = config.drift_gain_value if form == "unknown" else 0.0
         wear = params.wear
@@ -444,6 +448,10 @@ class DriveEstimator:
     def P(self) -> Array:
         """Its covariance (3, 3) (a copy)."""
         return np.array(self._adapter.state()[1], dtype=float)
+
+    def _state_view(self) -> tuple[Array, Array]:
+        """Return the filter's own x (3,) and P (3, 3), not copies (read before the next step)."""
+        return self._adapter.state()
 
     def estimate(self) -> Estimate:
         """Return the current estimate with α̂, D̄̂ and their standard deviations.
@@ -478,8 +486,8 @@ class DriveEstimator:
         dt : float, optional
             Interval [s]; default one sample of the sensors.
         q_third : float, optional
-            The third state's random-walk density for this prediction (overrides the
-            configuration's).
+            The third state's random-walk density for this prediction [1/s for D,
+            (N·s/m)²/s for α] (overrides the configuration's).
         """
         dt = self.dt if dt is None else float(dt)
         q3 = self._q[2]
@@ -491,8 +499,11 @@ class DriveEstimator:
             dv = r1 * w1 - r2 * w2
             a = max(a, 0.0)
             q3 += drift * a * (mc * a * dv * dv)
-        Q = self._q_diag * dt
-        Q[2, 2] = q3 * dt
+        dt_c, q3_c, Q = self._Q_cache
+        if dt != dt_c or q3 != q3_c:  # the filters read Q, never write it: reuse it
+            Q = self._q_diag * dt
+            Q[2, 2] = q3 * dt
+            self._Q_cache = (dt, q3, Q)
         self._adapter.predict(float(current), dt, Q)
         self.t += dt
         self.last_nis, self.last_gated = None, False

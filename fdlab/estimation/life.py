@@ -43,6 +43,7 @@ from .._choices import Filter, Formulation
 from ..inputs import FIG10, Schedule
 from ..params import PAPER, DriveParams
 from ..simulation import simulate
+from ._docs import shared_parameters
 from .consistency import check_consistency
 from .filters import DriveEstimator, FilterConfig, make_prior
 from .process import LONG_STEP, STATE_NAMES
@@ -74,9 +75,9 @@ class LifeScenario:
     block_samples : int
         Raw readings averaged into one decimated measurement.
     q_third_coast : float or None
-        Random-walk density of the third state during coasts (dt > 20 ms); None: the
-        filter's own. For the unknown law the α drift in the smooth stage is ~100×
-        slower than during a start-up.
+        Random-walk density of the third state during coasts (dt > 20 ms) [1/s for D,
+        (N·s/m)²/s for α]; None: the filter's own. For the unknown law the α drift in the
+        smooth stage is ~100× slower than during a start-up.
     prior_dbar, prior_sigma_dbar : float
         The filter's belief at t = 0 [–].
     sensors : EncoderSpec
@@ -225,30 +226,29 @@ def run_life(
         if on:
             switch_on.append(t)
         t_prev = t
-        wall0 = time.perf_counter()
-        for k in range(grid.size):
-            h = grid[k] - t_prev
+        wall0 = time.process_time()  # CPU time of the filter loop
+        grid_s, kind_s = grid.tolist(), kind.tolist()  # Python floats and ints: same values
+        last = len(grid_s) - 1
+        for k, (t_k, kind_k) in enumerate(zip(grid_s, kind_s, strict=True)):
+            h = t_k - t_prev
             if h <= 0:
                 continue
             est.predict(cur, h, sc.q_third_coast if h > LONG_STEP else None)
-            if kind[k] == RAW:
-                nis.append(est.update(z[k]))
-                n_updates += 1
-            elif kind[k] == BLOCK:
-                nis.append(est.update(z[k], R=r_block))
-                n_updates += 1
-            else:
+            if kind_k == NONE:
                 nis.append(math.nan)
-            ts.append(grid[k])
+            else:
+                nis.append(est.update(z[k], R=r_block if kind_k == BLOCK else None))
+                n_updates += 1
+            ts.append(t_k)
             xs.append(est.x)
             Ps.append(est.P)
-            kinds.append(int(kind[k]))
+            kinds.append(kind_k)
             currents.append(cur)
             truth.append(states[k])
-            t_prev = grid[k]
-            if on and kind[k] == RAW and (k + 1 == grid.size or kind[k + 1] != RAW):
+            t_prev = t_k
+            if on and kind_k == RAW and (k == last or kind_s[k + 1] != RAW):
                 startup_ends.append(len(ts) - 1)
-        wall += time.perf_counter() - wall0
+        wall += time.process_time() - wall0
         if res.failure_time is None:
             x_true = res.states[-1].copy()
             # the solver's round-off may leave a stopped roller at −1e-12 rad/s
@@ -355,6 +355,7 @@ class LifeStudy:
         }
 
 
+@shared_parameters
 def life_study(
     kind: Filter = "ekf",
     formulation: Formulation = "known",
@@ -369,10 +370,7 @@ def life_study(
 
     Parameters
     ----------
-    kind : {"ekf", "ukf"}
-        The filter.
-    formulation : {"known", "unknown"}
-        Its formulation.
+    {filter_parameters}
     runs : int
         Independent runs; >= 1.
     rng : int, Generator, SeedSequence or None
