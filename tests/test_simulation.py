@@ -211,15 +211,18 @@ def test_the_correction_of_the_saved_deterioration_is_measured():
 
 @pytest.mark.parametrize("name", LIVES)
 def test_the_solver_keeps_the_invariants_itself_on_the_paper_lives(name):
-    """The raw D needs (almost) no correction: what the README quotes, and past failure ≤ tol."""
+    """The raw D needs (almost) no correction: what the README says, and past failure ≤ tol.
+
+    The corrections are round-off (the solver's path differs across CPUs and numpy/scipy
+    builds: 2e-6 and 1e-8 seen past failure), so the README states bounds, held here.
+    """
     res = simulate(LIVES[name])
-    spec = ".0e"  # the README quotes Fig. 10's (Fig. 8's is 0: no correction at all)
-    assert_quoted(res.stats.max_clip_correction, "core", f"{name}.max_clip_correction", spec)
     tolerance = DEFAULT_RTOL * PAPER.d_max + DEFAULT_ATOL[2]  # the solver's error bound on D
+    assert format(tolerance, ".0e") == "1e-04"  # as the README quotes it
+    assert 0.0 <= res.stats.max_clip_correction < 1e-3 * tolerance
     if name == "fig08":
         past = simulate(LIVES[name], t_end=310 * HOUR, stop_at_failure=False)
         assert 0.0 < past.stats.max_clip_correction <= tolerance
-        assert_quoted(past.stats.max_clip_correction, "core", "fig08.max_clip_correction_to_310h")
 
 
 param_factor = st.floats(0.5, 2.0)
