@@ -56,10 +56,7 @@ MODULES = _public_modules()
 # Objects that do not comply yet, per module (each owner removes its entries as it fixes
 # them). Everything of the core, fdlab.linear, fdlab.paper.claims/report, the core plots
 # and the command line complies.
-KNOWN: dict[str, set[str]] = {
-    "fdlab.reliability.rul": {"WearLawEstimator", "contact_energy", "predict_rul", "rul_samples"},
-    "fdlab.reliability.study": {"RULStudy", "run_rul", "unit_for"},
-}
+KNOWN: dict[str, set[str]] = {}
 
 NUMERIC = re.compile(r"\b(float|array_like|array-like|ndarray)\b", re.IGNORECASE)
 UNIT = re.compile(r"\[[^\]]+\]")
@@ -215,7 +212,6 @@ def _writes_equations(module_name: str) -> bool:
 # Modules that write the paper's equations but do not cite it yet (shrinks like KNOWN).
 UNCITED = {
     "fdlab.estimation.sensors",
-    "fdlab.reliability.rul",
 }
 
 

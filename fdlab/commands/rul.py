@@ -71,20 +71,8 @@ def run(args: argparse.Namespace) -> int:
     out = {
         "scenario": args.scenario,
         "unit_seed": unit_seed,
-        "filter": args.filter,
-        "formulation": "known" if args.scenario == "paper-square" else "unknown",
         "usage": args.usage,
-        "unit": {"b": study.unit.wear.b, "m": study.unit.wear.m},
-        **met,
-        "predictions": [p.as_hours for p in study.predictions],
-        "wear_law_final": (
-            None
-            if not study.wear_law
-            else dict(zip(("b", "m", "sigma_b", "sigma_m"), study.wear_law[-1], strict=True))
-        ),
-        "model_rel_sigma": study.model_rel_sigma,
-        "samples": n,
-        "wall_s": study.wall_s,
+        **study.to_dict(),
     }
     if args.plot:
         out["plot"] = args.plot

@@ -1,12 +1,19 @@
 """Type stub of ``fdlab.reliability`` (read by lazy_loader at run time)."""
 
 from . import (
+    calibration as calibration,
     metrics as metrics,
     montecarlo as montecarlo,
     rul as rul,
     sampling as sampling,
     stats as stats,
     study as study,
+)
+from .calibration import (
+    SPREAD_SCALE as SPREAD_SCALE,
+    CALIBRATION_UNITS as CALIBRATION_UNITS,
+    conformity_scores as conformity_scores,
+    conformal_scale as conformal_scale,
 )
 from .metrics import (
     AlphaLambda as AlphaLambda,

@@ -20,6 +20,11 @@ eq. 13), where Êc is the contact energy integrated along the filter's own estim
 (:func:`contact_energy`).
 
 The prognostic metrics are in :mod:`fdlab.reliability.metrics`.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
@@ -34,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..fleet import reduced
 from ..inputs import FIG10, CycleSource, DutyCycle, ExponentialSquare
-from ..params import DRIVE_FIELDS, PAPER, DriveParams
+from ..params import DRIVE_FIELDS, PAPER, DriveParams, LinearWear
 
 __all__ = [
     "SHARP_STAGE_S",
@@ -110,6 +115,28 @@ class RULPrediction:
         z = np.clip(rng.standard_normal(self.samples.size), -3.0, 3.0)
         return RULPrediction.from_samples(self.t, self.samples * (1.0 + rel_sigma * z))
 
+    def scaled(self, factor: float) -> RULPrediction:
+        """Return the prediction with its spread about the median scaled by ``factor``.
+
+        Every sample ``s`` becomes ``median + factor·(s − median)``, so the median stays
+        and each quantile's distance to it scales by ``factor`` (the interval's asymmetry
+        is kept). This is how a calibrated spread is applied
+        (:data:`fdlab.reliability.SPREAD_SCALE`).
+
+        Parameters
+        ----------
+        factor : float
+            Scale of the spread [–], > 0.
+        """
+        if not (math.isfinite(factor) and factor > 0):
+            raise ValueError(f"factor must be finite and > 0, got {factor!r}")
+        if factor == 1.0 or not math.isfinite(self.median):
+            return self
+        s = np.where(
+            np.isfinite(self.samples), self.median + factor * (self.samples - self.median), np.inf
+        )
+        return RULPrediction.from_samples(self.t, s)
+
     @property
     def as_hours(self) -> dict[str, float]:
         """Prediction time and RUL quantiles in hours (keys ending ``_h``)."""
@@ -119,6 +146,13 @@ class RULPrediction:
             "rul_lo_h": self.lo / 3600.0,
             "rul_hi_h": self.hi / 3600.0,
         }
+
+
+def _linear_law(params: DriveParams) -> tuple[float, float]:
+    """``(b, m)`` of the drive's wear law, which must be linear (eq. 15)."""
+    if not isinstance(params.wear, LinearWear):
+        raise ValueError(f"params.wear must be a LinearWear (eq. 15), got {params.wear!r}")
+    return params.wear.b, params.wear.m
 
 
 def rul_samples(
@@ -148,9 +182,19 @@ def rul_samples(
     rng : numpy.random.Generator, optional
         For the stochastic usage.
     threshold : float
-        Failure at D̄ = threshold, i.e. ``α = (1 − threshold)·b``.
+        Failure at D̄ = threshold [–], i.e. ``α = (1 − threshold)·b``.
     horizon : float
         Give up after this time [s] (inf returned).
+
+    Returns
+    -------
+    ndarray (n,)
+        Time to failure of each sample [s] (inf: not within ``horizon``).
+
+    References
+    ----------
+    Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+    friction drive system", ESREL 2016.
     """
     a = np.array(alpha, dtype=float, ndmin=1)
     b = np.broadcast_to(np.asarray(b, dtype=float), a.shape)
@@ -158,8 +202,8 @@ def rul_samples(
     if np.any(m <= 0) or np.any(b <= 0):
         raise ValueError("b and m samples must be > 0")
     current = usage.amplitude
-    p_ref = params.with_values(m=PAPER.wear.m, b=PAPER.wear.b)
-    m_ref = p_ref.wear.m
+    m_ref = _linear_law(PAPER)[1]
+    p_ref = params.with_values(m=m_ref, b=_linear_law(PAPER)[0])
     scale = m / m_ref  # time runs m/m_ref faster for slope m
     a_fail = (1.0 - threshold) * b
     n = a.size
@@ -286,12 +330,42 @@ def predict_rul(
     speeds: ArrayLike | None = None,
     settle: float = 0.0,
 ) -> RULPrediction:
-    """RUL distribution at time ``t`` [s] from samples of (α, b, m) (see :func:`rul_samples`).
+    """RUL distribution at time ``t`` from samples of (α, b, m) (see :func:`rul_samples`).
 
-    With ``speeds`` (the estimated ``(ω1, ω2)`` [rad/s] at ``t``) and ``settle`` > 0 [s],
-    the rest of an unfinished sharp stage is run first with the full model
-    (:func:`settle_sharp_stage`, at the usage's current) and the reduced model takes over
-    from there; ``on_remaining`` is then counted from ``t`` as before.
+    With ``speeds`` and ``settle`` > 0 the rest of an unfinished sharp stage is run first
+    with the full model (:func:`settle_sharp_stage`, at the usage's current) and the
+    reduced model takes over from there.
+
+    Parameters
+    ----------
+    t : float
+        Prediction time [s].
+    alpha, b, m : array_like (n,)
+        Samples of the current α [N·s/m] and of the linear law's b [N·s/m] and m [–].
+    usage : CycleSource
+        Assumed future usage.
+    params : DriveParams
+        Drive fields (B1 … c) of the reduced model.
+    on_remaining : float, optional
+        Remaining on-time of the current cycle, counted from ``t`` [s].
+    rng : numpy.random.Generator, optional
+        For the stochastic usage.
+    threshold : float
+        Failure at D̄ = threshold [–].
+    speeds : array_like (2,), optional
+        Estimated ``(ω1, ω2)`` at ``t`` [rad/s].
+    settle : float
+        Time until the sharp stage is over, counted from ``t`` [s] (0: it is).
+
+    Returns
+    -------
+    RULPrediction
+        Median and 5–95 % interval of the samples.
+
+    References
+    ----------
+    Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+    friction drive system", ESREL 2016.
     """
     if speeds is not None and settle > 0.0:
         if on_remaining is not None:
@@ -338,7 +412,7 @@ def reduced_model_error(
     low = getattr(usage, "t_low", getattr(usage, "mean_low", None))
     if high is None or low is None:
         raise ValueError(f"usage must be a DutyCycle or an ExponentialSquare, got {usage!r}")
-    key = tuple(getattr(params, k) for k in DRIVE_FIELDS) + (params.wear.b, params.wear.m)
+    key = tuple(getattr(params, k) for k in DRIVE_FIELDS) + _linear_law(params)
     return _model_error(
         key, float(usage.amplitude), float(high), float(low), float(threshold), int(points)
     )
@@ -397,9 +471,28 @@ def contact_energy(
 
     Parameters
     ----------
-    t : (n,) [s]; x : (n, 3) estimates; alpha : (n,) α̂ [N·s/m]
-    current : (n,)
+    t : array_like (n,)
+        Instants of the estimates [s].
+    x : array_like (n, 3)
+        The filter's states; the speeds ``(ω̂1, ω̂2)`` [rad/s] are the first two columns.
+    alpha : array_like (n,)
+        α̂ [N·s/m].
+    current : array_like (n,)
         Current on the interval ending at ``t[k]`` [A].
+    params : DriveParams
+        The drive (its nominal slope m bends α within a coast).
+    coast : float
+        Intervals longer than this are integrated with the model [s].
+
+    Returns
+    -------
+    ndarray (n,)
+        Êc at every instant [J], 0 at ``t[0]``.
+
+    References
+    ----------
+    Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+    friction drive system", ESREL 2016.
     """
     from ..estimation import process as discrete
 
@@ -433,9 +526,11 @@ class WearLawEstimator:
     prior_std : (σ_b, σ_m)
         Default: the population standard deviations (1, 0.001).
     c : float
-        Deterioration per joule (eq. 13).
+        Deterioration per joule (eq. 13) [1/J].
     energy_rel_sigma : float
-        Relative uncertainty of Êc (from the α̂ and speed errors it is integrated from).
+        Relative uncertainty of Êc (from the α̂ and speed errors it is integrated from) [–].
+    q : (float, float)
+        Random-walk variances of (b, m) per update [(N·s/m)², –].
     """
 
     def __init__(
@@ -458,7 +553,17 @@ class WearLawEstimator:
         self.energy_rel_sigma = float(energy_rel_sigma)
 
     def update(self, energy: float, alpha_hat: float, alpha_sigma: float) -> None:
-        """Add one start-up's ``(Êc [J], α̂ [N·s/m], σ(α̂))``."""
+        """Add one start-up's measurement.
+
+        Parameters
+        ----------
+        energy : float
+            Contact energy Êc at the start-up [J].
+        alpha_hat : float
+            The filter's α̂ there [N·s/m].
+        alpha_sigma : float
+            Its standard deviation [N·s/m].
+        """
         kf = self.kf
         kf.predict()
         m_hat = float(kf.x[1, 0])
@@ -478,7 +583,20 @@ class WearLawEstimator:
         return self.kf.P.copy()
 
     def sample(self, n: int, rng: np.random.Generator) -> tuple[Array, Array]:
-        """N samples of (b, m), truncated to positive values."""
+        """Draw samples of (b, m) from the posterior, truncated to positive values.
+
+        Parameters
+        ----------
+        n : int
+            Number of samples.
+        rng : numpy.random.Generator
+            Source of the samples.
+
+        Returns
+        -------
+        b, m : ndarray (n,)
+            Samples of b [N·s/m] and m [–].
+        """
         s = rng.multivariate_normal(self.mean, self.cov, size=n)
         s[:, 0] = np.maximum(s[:, 0], 1e-3)
         s[:, 1] = np.maximum(s[:, 1], 1e-6)

@@ -17,7 +17,6 @@ future usage assumed to be the same square (or another :class:`fdlab.inputs.Cycl
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, replace
 
@@ -25,11 +24,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._choices import RUL_SCENARIOS as SCENARIOS
+from .._choices import Filter, RULScenario
+from .._random import RNGLike, seed_sequence
 from ..estimation.filters import FilterConfig
 from ..estimation.life import LIFE, run_life
 from ..estimation.track import TrackResult
 from ..inputs import FIG10, CycleSource, ExponentialSquare
 from ..params import PAPER, DriveParams
+from .calibration import SPREAD_SCALE
 from .metrics import alpha_lambda, interval_coverage, prognostic_horizon, relative_accuracy
 from .rul import (
     SHARP_STAGE_S,
@@ -56,16 +58,40 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class RULStudy:
-    """Everything a RUL study produced (see :func:`run_rul`)."""
+    """Everything a RUL study produced (see :func:`run_rul`).
+
+    Attributes
+    ----------
+    scenario : {"paper-square", "internal"}
+        The scenario of the unit.
+    unit : DriveParams
+        The true unit.
+    track : TrackResult
+        The filter's whole-life track.
+    predictions : list of RULPrediction
+        One RUL distribution after every start-up.
+    eol : float
+        True end of life [s].
+    wear_law : list of (b̂, m̂, σb, σm)
+        The learned law after each start-up (unknown law; empty when it is known).
+    wall_s : float
+        Wall time of the study [s].
+    model_rel_sigma : float
+        The reduced model's own relative error included in the intervals [–].
+    spread_scale : float
+        Factor applied to every prediction's spread about its median [–]
+        (:data:`fdlab.reliability.SPREAD_SCALE`; 1: as predicted).
+    """
 
     scenario: str
     unit: DriveParams
     track: TrackResult
     predictions: list[RULPrediction]
     eol: float
-    wear_law: list[tuple[float, float, float, float]]  # (b̂, m̂, σb, σm) after each start-up
+    wear_law: list[tuple[float, float, float, float]]
     wall_s: float
-    model_rel_sigma: float = 0.0  # the reduced model's own relative error, in the intervals
+    model_rel_sigma: float = 0.0
+    spread_scale: float = 1.0
 
     @property
     def t(self) -> Array:
@@ -92,6 +118,29 @@ class RULStudy:
         """Upper bounds (95 %) of the predictions [s]."""
         return np.array([p.hi for p in self.predictions])
 
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready: the metrics, every prediction in hours, the learned law, the factors.
+
+        The keys ``fdlab rul --json`` prints (besides its own arguments).
+        """
+        law = self.wear_law[-1] if self.wear_law else None
+        return {
+            "filter": self.track.filter_kind,
+            "formulation": self.track.formulation,
+            "unit": {"b": self.unit.wear.alpha0, "m": -float(self.unit.wear.dalpha_dD(0.0))},
+            **self.metrics(),
+            "predictions": [p.as_hours for p in self.predictions],
+            "wear_law_final": (
+                None
+                if law is None
+                else dict(zip(("b", "m", "sigma_b", "sigma_m"), law, strict=True))
+            ),
+            "model_rel_sigma": self.model_rel_sigma,
+            "spread_scale": self.spread_scale,
+            "samples": int(self.predictions[0].samples.size) if self.predictions else 0,
+            "wall_s": self.wall_s,
+        }
+
     def metrics(self, alpha: float = 0.2, lambdas: tuple[float, ...] = (0.25, 0.5, 0.75)) -> dict:
         """Prognostic metrics (hours in the ``_h`` keys).
 
@@ -99,6 +148,18 @@ class RULStudy:
         interval of the prediction used at ``t_λ`` contains the true RUL, else 0.0 (the
         fraction over units is :func:`rul_coverage`); ``interval_coverage_90_all`` is the
         fraction over all the predictions of this life.
+
+        Parameters
+        ----------
+        alpha : float
+            Half-width of the α-λ cone, a fraction of the true RUL [–].
+        lambdas : tuple of float
+            Fractions of the prediction window at which α-λ and coverage are judged [–].
+
+        Returns
+        -------
+        dict
+            JSON-ready metrics.
         """
         al = alpha_lambda(self.t, self.rul, self.eol, alpha, lambdas)
         ra = relative_accuracy(self.t, self.rul, self.eol)
@@ -179,7 +240,21 @@ def rul_coverage(
 
 
 def unit_for(scenario: str, unit_seed: int = 0) -> DriveParams:
-    """Return the true unit of a scenario (``internal``: drawn with ``unit_seed``)."""
+    """Return the true unit of a scenario.
+
+    Parameters
+    ----------
+    scenario : {"paper-square", "internal"}
+        ``paper-square``: the paper's unit; ``internal``: one drawn from the internal
+        randomness.
+    unit_seed : int
+        Seed of the draw (``internal``).
+
+    Returns
+    -------
+    DriveParams
+        The unit.
+    """
     if scenario == "paper-square":
         return PAPER
     if scenario == "internal":
@@ -190,10 +265,10 @@ def unit_for(scenario: str, unit_seed: int = 0) -> DriveParams:
 
 
 def track_unit(
-    scenario: str = "internal",
+    scenario: RULScenario = "internal",
     unit_seed: int = 0,
-    kind: str = "ekf",
-    rng: int | np.random.SeedSequence | None = None,
+    kind: Filter = "ekf",
+    rng: RNGLike = None,
 ) -> tuple[DriveParams, TrackResult]:
     """Track the whole life of a scenario's unit: the true unit and the filter's track.
 
@@ -205,7 +280,7 @@ def track_unit(
         Seed of the unit's m, b (``internal``).
     kind : {"ekf", "ukf"}
         The filter.
-    rng : int or SeedSequence, optional
+    rng : int, Generator, SeedSequence or None
         Randomness of the sensor noise (default ``unit_seed``).
     """
     if scenario not in SCENARIOS:
@@ -227,39 +302,52 @@ def track_unit(
 
 def predict_along(
     track: TrackResult,
+    unit: DriveParams,
+    scenario: RULScenario,
     usage: CycleSource = FIG10,
     n_samples: int = 400,
-    rng: np.random.SeedSequence | int | None = None,
-) -> tuple[list[RULPrediction], list[tuple[float, float, float, float]], float]:
+    rng: RNGLike = None,
+    *,
+    spread_scale: float | None = None,
+) -> RULStudy:
     """Predict the RUL after every start-up of a tracked life.
 
     Parameters
     ----------
     track : TrackResult
         A whole life from :func:`track_unit` (its formulation decides known/unknown law).
+    unit : DriveParams
+        The true unit (recorded in the study).
+    scenario : {"paper-square", "internal"}
+        The unit's scenario (recorded in the study).
     usage : CycleSource
         Assumed future usage.
     n_samples : int
         RUL samples per prediction, ≥ 10.
-    rng : SeedSequence or int, optional
+    rng : int, Generator, SeedSequence or None
         Randomness of the RUL sampling and of the model error.
+    spread_scale : float, optional
+        Factor on every prediction's spread about its median [–]; default the calibrated
+        :data:`~fdlab.reliability.SPREAD_SCALE` of the formulation where the design is the
+        calibrated one (EKF, Fig. 10 usage), else 1.
 
     Returns
     -------
-    predictions : list of RULPrediction
-        One per start-up.
-    wear_law : list of (b̂, m̂, σb, σm)
-        The learned law after each start-up (unknown law; empty for the known law).
-    model_rel_sigma : float
-        The reduced model's own relative error, included in the intervals [–].
+    RULStudy
+        The predictions, the learned law and the factors applied (``wall_s``: the
+        prediction's own time).
     """
     if n_samples < 10:
         raise ValueError(f"n_samples must be >= 10, got {n_samples!r}")
     if track.failure_time is None:
         raise ValueError("track must be a whole life (failure_time set)")
+    wall0 = time.perf_counter()
     known = track.formulation == "known"
-    rng = np.random.default_rng(rng)
-    model_rng = rng.spawn(1)[0]
+    if spread_scale is None:
+        calibrated = track.filter_kind == "ekf" and usage == FIG10
+        spread_scale = SPREAD_SCALE[track.formulation] if calibrated else 1.0
+    gen = np.random.default_rng(rng)
+    model_rng = gen.spawn(1)[0]
     model_sigma = reduced_model_error(usage=usage, params=PAPER)
     energy = contact_energy(track.t, track.x, track.alpha_hat, track.current, PAPER)
     law = WearLawEstimator(c=PAPER.c)
@@ -274,14 +362,14 @@ def predict_along(
             th = float(usage.cycles(j, j + 1)[0][0])
             remaining = max(t_on + th - t_k, 0.0)
         if known:
-            d = rng.normal(track.x[k, 2], np.sqrt(track.P[k, 2, 2]), n_samples)
-            b = np.full(n_samples, PAPER.wear.b)
-            m = np.full(n_samples, PAPER.wear.m)
+            d = gen.normal(track.x[k, 2], np.sqrt(track.P[k, 2, 2]), n_samples)
+            b = np.full(n_samples, PAPER.wear.alpha0)
+            m = np.full(n_samples, -float(PAPER.wear.dalpha_dD(0.0)))
             alpha = b - m * d
         else:
             law.update(float(energy[k]), float(track.alpha_hat[k]), float(track.alpha_sigma[k]))
-            b, m = law.sample(n_samples, rng)
-            alpha = rng.normal(track.alpha_hat[k], track.alpha_sigma[k], n_samples)
+            b, m = law.sample(n_samples, gen)
+            alpha = gen.normal(track.alpha_hat[k], track.alpha_sigma[k], n_samples)
             mean, cov = law.mean, law.cov
             laws.append(
                 (
@@ -294,19 +382,23 @@ def predict_along(
         alpha = np.maximum(alpha, 1e-6)
         settle = max(t_on + SHARP_STAGE_S - t_k, 0.0)  # the rest of the sharp stage
         pred = predict_rul(
-            t_k, alpha, b, m, usage, PAPER, remaining, rng, speeds=track.x[k, :2], settle=settle
+            t_k, alpha, b, m, usage, PAPER, remaining, gen, speeds=track.x[k, :2], settle=settle
         )
-        preds.append(pred.with_model_error(model_sigma, model_rng))
-    return preds, laws, model_sigma
+        preds.append(pred.with_model_error(model_sigma, model_rng).scaled(spread_scale))
+    wall = time.perf_counter() - wall0
+    eol = float(track.failure_time)
+    return RULStudy(scenario, unit, track, preds, eol, laws, wall, model_sigma, spread_scale)
 
 
 def run_rul(
-    scenario: str = "internal",
+    scenario: RULScenario = "internal",
     unit_seed: int = 0,
-    kind: str = "ekf",
+    kind: Filter = "ekf",
     usage: CycleSource = FIG10,
     n_samples: int = 400,
-    rng: int | np.random.SeedSequence | None = None,
+    rng: RNGLike = None,
+    *,
+    spread_scale: float | None = None,
 ) -> RULStudy:
     """Track a unit's life, predict its RUL after every start-up, and return the study.
 
@@ -326,21 +418,24 @@ def run_rul(
         Assumed future usage.
     n_samples : int
         RUL samples per prediction, ≥ 10.
-    rng : int or SeedSequence, optional
+    rng : int, Generator, SeedSequence or None
         Root of the randomness (default ``unit_seed``): its first child drives the sensor
         noise, its second the RUL sampling.
+    spread_scale : float, optional
+        Factor on the predictions' spread [–] (see :func:`predict_along`).
+
+    Returns
+    -------
+    RULStudy
+        The track, the predictions and what was applied to them.
     """
     if n_samples < 10:
         raise ValueError(f"n_samples must be >= 10, got {n_samples!r}")
     wall0 = time.perf_counter()
-    root = (
-        rng
-        if isinstance(rng, np.random.SeedSequence)
-        else np.random.SeedSequence(unit_seed if rng is None else rng)
-    )
+    root = seed_sequence(unit_seed if rng is None else rng)
     noise_ss, predict_ss = root.spawn(2)
     unit, track = track_unit(scenario, unit_seed, kind, noise_ss)
-    preds, laws, model_sigma = predict_along(track, usage, n_samples, predict_ss)
-    wall = time.perf_counter() - wall0
-    eol = float(track.failure_time or math.nan)
-    return RULStudy(scenario, unit, track, preds, eol, laws, wall, model_sigma)
+    study = predict_along(
+        track, unit, scenario, usage, n_samples, predict_ss, spread_scale=spread_scale
+    )
+    return replace(study, wall_s=time.perf_counter() - wall0)
