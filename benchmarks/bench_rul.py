@@ -1,6 +1,6 @@
-"""RUL prognosis over many lives: ``benchmarks/results/rul.json``.
+"""RUL prognosis over many lives: calibration, then coverage: ``benchmarks/results/rul.json``.
 
-For each formulation, ``--units`` lives are tracked and predicted after every start-up
+For each formulation, whole lives are tracked and the RUL predicted after every start-up
 (:func:`fdlab.reliability.run_rul`, the ``fdlab rul`` pipeline):
 
 * ``unknown`` (``--scenario internal``): unit ``u`` drawn from the internal randomness
@@ -8,13 +8,19 @@ For each formulation, ``--units`` lives are tracked and predicted after every st
 * ``known`` (``--scenario paper-square``): the paper's unit, sensor noise and RUL sampling
   seeded ``u``.
 
-Per λ (0.25, 0.5, 0.75) the fraction of lives whose 90 % interval contains the true RUL
-(:func:`fdlab.reliability.rul_coverage`, the ``interval_coverage_90`` of ``fdlab rul
---json``; the target is 0.85–0.95), the α-λ (α = 0.2) pass fraction, the prognostic
-horizon over the life and the mean relative accuracy. Lives run in a process pool of
-``--jobs`` workers; the CPU time per life is recorded.
+1. **Calibration** on units 100–139 (:data:`fdlab.reliability.CALIBRATION_UNITS`): the
+   conformity scores of every prediction (spread as predicted) give the split-conformal
+   factor (:func:`fdlab.reliability.conformal_scale`); the benchmark fails if it moved
+   from :data:`fdlab.reliability.SPREAD_SCALE` at the 3 decimals the library holds.
+2. **Evaluation** on units 0 … ``--units``−1, disjoint from the calibration ones: per λ
+   (0.25, 0.5, 0.75) the fraction of lives whose 90 % interval contains the true RUL
+   (the target is 0.85–0.95), with the calibrated spread and, for comparison, as
+   predicted; the α-λ (α = 0.2) pass fraction, the relative accuracy at t_λ, the
+   prognostic horizon and the CPU time per life.
 
-Run: ``python benchmarks/bench_rul.py [--units 20] [--jobs 2] [--formulations unknown known]``
+Lives run in a process pool of ``--jobs`` workers.
+
+Run: ``python benchmarks/bench_rul.py [--units 40] [--jobs 2]``
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -31,59 +38,116 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import write_result
 
+from fdlab.reliability.calibration import (
+    CALIBRATION_UNITS,
+    SPREAD_SCALE,
+    conformal_scale,
+    conformity_scores,
+)
 from fdlab.reliability.study import RULStudy, rul_coverage, run_rul
 
 SCENARIO = {"unknown": "internal", "known": "paper-square"}
+LAMBDAS = (0.25, 0.5, 0.75)
 
 
-def _one(scenario: str, unit: int) -> tuple[RULStudy, float]:
-    """One life's study and the CPU time it took [s]."""
+def _one(form: str, unit: int) -> dict[str, object]:
+    """One life: its raw (scale 1) study's scores and metrics, and the calibrated metrics."""
     c0 = time.process_time()
-    st = run_rul(scenario, unit)
-    return st, time.process_time() - c0
+    raw = run_rul(SCENARIO[form], unit, spread_scale=1.0)  # type: ignore[arg-type]
+    cpu = time.process_time() - c0
+    calibrated = replace(
+        raw,
+        predictions=[p.scaled(SPREAD_SCALE[form]) for p in raw.predictions],
+        spread_scale=SPREAD_SCALE[form],
+    )
+    return {
+        "unit": unit,
+        "cpu_s": cpu,
+        "scores": conformity_scores(raw.predictions, raw.eol).tolist(),
+        "raw": _light(raw),
+        "calibrated": _light(calibrated),
+    }
+
+
+def _light(study: RULStudy) -> RULStudy:
+    """Drop the track and the samples: only what the metrics read crosses processes."""
+    preds = [replace(p, samples=np.empty(0)) for p in study.predictions]
+    return replace(study, track=None, predictions=preds)  # type: ignore[arg-type]
+
+
+def _summary(studies: list[RULStudy]) -> dict[str, object]:
+    cov = rul_coverage(studies, LAMBDAS)
+    mets = [s.metrics(lambdas=LAMBDAS) for s in studies]
+    ra = np.array([m["alpha_lambda"]["relative_accuracy"] for m in mets])
+    return {
+        **cov.to_dict(),
+        "alpha_lambda_pass_all": bool(np.all(cov.alpha_lambda_pass == 1.0)),
+        "relative_accuracy_at_lambda_mean": ra.mean(axis=0).tolist(),
+        "prognostic_horizon_over_life_median": float(
+            np.median([m["prognostic_horizon_h"] / m["life_h"] for m in mets])
+        ),
+    }
 
 
 def main() -> None:
-    """Run the lives of each formulation, pool their metrics, write ``rul.json``."""
+    """Calibrate on units 100–139, judge on 0 … units−1, write ``rul.json``."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--units", type=int, default=20)
+    ap.add_argument("--units", type=int, default=40)
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--formulations", nargs="+", default=["unknown", "known"])
     args = ap.parse_args()
-    figures: dict[str, object] = {"units": args.units, "load_average": os.getloadavg()[0]}
+    if not 20 <= args.units <= 100:
+        raise SystemExit("--units must be in 20..100 (the evaluation units stay below 100)")
+    figures: dict[str, object] = {
+        "units": args.units,
+        "calibration_units": [CALIBRATION_UNITS.start, CALIBRATION_UNITS.stop - 1],
+        "lambdas": list(LAMBDAS),
+        "jobs": args.jobs,
+        "load_average": os.getloadavg()[0],
+    }
+    moved = []
+    wall0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        for form in args.formulations:
-            scenario = SCENARIO[form]
-            futs = [pool.submit(_one, scenario, u) for u in range(args.units)]
-            done = [f.result() for f in futs]
-            studies = [d[0] for d in done]
-            cov = rul_coverage(studies)
-            mets = [s.metrics() for s in studies]
-            ph = [m["prognostic_horizon_h"] / m["life_h"] for m in mets]
-            ra = [m["relative_accuracy_mean"] for m in mets]
-            per_unit = [
-                {
-                    "unit": u,
-                    "life_h": m["life_h"],
-                    "interval_coverage_90": m["interval_coverage_90"],
-                    "rul_pred_h": m["alpha_lambda"]["rul_pred_h"],
-                    "alpha_lambda_pass": m["alpha_lambda"]["pass"],
-                }
-                for u, m in enumerate(mets)
-            ]
+        for form in ("unknown", "known"):
+            cal = list(pool.map(_one, [form] * len(CALIBRATION_UNITS), CALIBRATION_UNITS))
+            scores = np.concatenate([c["scores"] for c in cal])
+            fitted = conformal_scale(scores, 0.9)
+            if round(fitted, 3) != SPREAD_SCALE[form]:
+                moved.append(f"{form}: fitted {fitted:.3f}, SPREAD_SCALE has {SPREAD_SCALE[form]}")
+            ev = list(pool.map(_one, [form] * args.units, range(args.units)))
+            print(f"{form}: calibrated on {len(cal)}, judged on {len(ev)} lives", flush=True)
+            calibrated = _summary([e["calibrated"] for e in ev])
+            raw = _summary([e["raw"] for e in ev])
             figures[form] = {
-                "scenario": scenario,
-                **cov.to_dict(),
+                "scenario": SCENARIO[form],
+                "spread_scale_fitted": fitted,
+                "spread_scale": SPREAD_SCALE[form],
+                "calibration_scores": [c["scores"] for c in cal],
+                "calibration_raw_coverage_all": float(np.mean(np.abs(scores) <= 1.0)),
+                **calibrated,
+                "raw": {k: raw[k] for k in ("interval_coverage_90", "interval_coverage_90_all")},
                 "coverage_binomial_sigma": float(np.sqrt(0.9 * 0.1 / args.units)),
-                "alpha_lambda_pass_all": bool(np.all(cov.alpha_lambda_pass == 1.0)),
-                "prognostic_horizon_over_life_median": float(np.median(ph)),
-                "relative_accuracy_mean": float(np.mean(ra)),
-                "model_rel_sigma": studies[0].model_rel_sigma,
-                "cpu_s_per_life": float(np.mean([d[1] for d in done])),
-                "per_unit": per_unit,
+                "model_rel_sigma": ev[0]["raw"].model_rel_sigma,
+                "cpu_s_per_life": float(np.mean([e["cpu_s"] for e in ev + cal])),
+                "per_unit": [
+                    {
+                        "unit": e["unit"],
+                        "life_h": e["calibrated"].eol / 3600.0,
+                        "interval_coverage_90": e["calibrated"].metrics(lambdas=LAMBDAS)[
+                            "interval_coverage_90"
+                        ],
+                        "rul_pred_h": e["calibrated"].metrics(lambdas=LAMBDAS)["alpha_lambda"][
+                            "rul_pred_h"
+                        ],
+                    }
+                    for e in ev
+                ],
             }
-            print(form, {k: v for k, v in figures[form].items() if k != "per_unit"}, flush=True)
+            hidden = ("per_unit", "calibration_scores")
+            print(form, {k: v for k, v in figures[form].items() if k not in hidden}, flush=True)
+    figures["wall_s"] = time.perf_counter() - wall0
     write_result("rul", figures)
+    if moved:
+        raise SystemExit("the calibrated spread moved; update SPREAD_SCALE: " + "; ".join(moved))
 
 
 if __name__ == "__main__":
