@@ -10,8 +10,9 @@ For each formulation, whole lives are tracked and the RUL predicted after every 
 
 1. **Calibration** on units 100–139 (:data:`fdlab.reliability.CALIBRATION_UNITS`): the
    conformity scores of every prediction (spread as predicted) give the split-conformal
-   factor (:func:`fdlab.reliability.conformal_scale`); the benchmark fails if it moved
-   from :data:`fdlab.reliability.SPREAD_SCALE` at the 3 decimals the library holds.
+   factor (:func:`fdlab.reliability.conformal_scale`), rounded to the 3 decimals the
+   library holds; the evaluation uses it, and the benchmark fails at the end if it is not
+   :data:`fdlab.reliability.SPREAD_SCALE` (then update it and rerun).
 2. **Evaluation** on units 0 … ``--units``−1, disjoint from the calibration ones: per λ
    (0.25, 0.5, 0.75) the fraction of lives whose 90 % interval contains the true RUL
    (the target is 0.85–0.95), with the calibrated spread and, for comparison, as
@@ -50,15 +51,13 @@ SCENARIO = {"unknown": "internal", "known": "paper-square"}
 LAMBDAS = (0.25, 0.5, 0.75)
 
 
-def _one(form: str, unit: int) -> dict[str, object]:
-    """One life: its raw (scale 1) study's scores and metrics, and the calibrated metrics."""
+def _one(form: str, unit: int, scale: float = 1.0) -> dict[str, object]:
+    """One life: its raw (factor 1) study's scores, the raw and the scaled study."""
     c0 = time.process_time()
     raw = run_rul(SCENARIO[form], unit, spread_scale=1.0)  # type: ignore[arg-type]
     cpu = time.process_time() - c0
     calibrated = replace(
-        raw,
-        predictions=[p.scaled(SPREAD_SCALE[form]) for p in raw.predictions],
-        spread_scale=SPREAD_SCALE[form],
+        raw, predictions=[p.scaled(scale) for p in raw.predictions], spread_scale=scale
     )
     return {
         "unit": unit,
@@ -111,16 +110,18 @@ def main() -> None:
             cal = list(pool.map(_one, [form] * len(CALIBRATION_UNITS), CALIBRATION_UNITS))
             scores = np.concatenate([c["scores"] for c in cal])
             fitted = conformal_scale(scores, 0.9)
-            if round(fitted, 3) != SPREAD_SCALE[form]:
-                moved.append(f"{form}: fitted {fitted:.3f}, SPREAD_SCALE has {SPREAD_SCALE[form]}")
-            ev = list(pool.map(_one, [form] * args.units, range(args.units)))
+            scale = round(fitted, 3)  # as the library holds it
+            if scale != SPREAD_SCALE[form]:
+                moved.append(f"{form}: fitted {scale}, SPREAD_SCALE has {SPREAD_SCALE[form]}")
+            n = args.units
+            ev = list(pool.map(_one, [form] * n, range(n), [scale] * n))
             print(f"{form}: calibrated on {len(cal)}, judged on {len(ev)} lives", flush=True)
             calibrated = _summary([e["calibrated"] for e in ev])
             raw = _summary([e["raw"] for e in ev])
             figures[form] = {
                 "scenario": SCENARIO[form],
                 "spread_scale_fitted": fitted,
-                "spread_scale": SPREAD_SCALE[form],
+                "spread_scale": scale,
                 "calibration_scores": [c["scores"] for c in cal],
                 "calibration_raw_coverage_all": float(np.mean(np.abs(scores) <= 1.0)),
                 **calibrated,
