@@ -21,7 +21,7 @@ For each formulation, whole lives are tracked and the RUL predicted after every 
 
 Lives run in a process pool of ``--jobs`` workers.
 
-Run: ``python benchmarks/bench_rul.py [--units 40] [--jobs 2]``
+Run: ``python benchmarks/bench_rul.py [--units 100] [--jobs 2]``
 """
 
 from __future__ import annotations
@@ -91,10 +91,10 @@ def _summary(studies: list[RULStudy]) -> dict[str, object]:
 def main() -> None:
     """Calibrate on units 100–139, judge on 0 … units−1, write ``rul.json``."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--units", type=int, default=40)
+    ap.add_argument("--units", type=int, default=100)
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
-    if not 20 <= args.units <= 100:
+    if not 20 <= args.units <= CALIBRATION_UNITS.start:
         raise SystemExit("--units must be in 20..100 (the evaluation units stay below 100)")
     figures: dict[str, object] = {
         "units": args.units,

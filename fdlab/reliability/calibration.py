@@ -40,7 +40,7 @@ __all__ = ["SPREAD_SCALE", "CALIBRATION_UNITS", "conformity_scores", "conformal_
 
 Array = NDArray[np.float64]
 
-SPREAD_SCALE: dict[str, float] = {"known": 0.837, "unknown": 0.772}
+SPREAD_SCALE: dict[str, float] = {"known": 0.879, "unknown": 0.743}
 """Calibrated spread factor per wear-law formulation [–] (EKF, Fig. 10 usage assumed)."""
 
 CALIBRATION_UNITS = range(100, 140)
