@@ -2,8 +2,8 @@
 
 The RUL distributions of :func:`fdlab.reliability.run_rul` carry the filter's state
 uncertainty, the learned wear law's and the reduced model's own error. Judged over many
-lives they cover the truth more often than they claim (unknown law: 98 % of the
-predictions inside the 90 % interval; known law: 94 %): the filter's σ(α̂) is
+lives they cover the truth more often than they claim (``python benchmarks/bench_rul.py``
+reports the coverage as predicted beside the calibrated one): the filter's σ(α̂) is
 conservative and the wear law's posterior, fed one α̂ per start-up, is wider than its
 errors. Rather than tune the filters, the spread is *calibrated* the way split conformal
 prediction calibrates a regressor (Vovk, Gammerman & Shafer 2005; Kuleshov, Fenner &
@@ -44,7 +44,7 @@ SPREAD_SCALE: dict[str, float] = {"known": 0.879, "unknown": 0.743}
 """Calibrated spread factor per wear-law formulation [–] (EKF, Fig. 10 usage assumed)."""
 
 CALIBRATION_UNITS = range(100, 140)
-"""Unit seeds the factors are fitted on (the benchmark judges the intervals on 0–39)."""
+"""Unit seeds the factors are fitted on (the benchmark judges the intervals on 0–99)."""
 
 
 def conformity_scores(predictions: Sequence[RULPrediction], eol: float) -> Array:
