@@ -210,9 +210,7 @@ def _writes_equations(module_name: str) -> bool:
 
 
 # Modules that write the paper's equations but do not cite it yet (shrinks like KNOWN).
-UNCITED = {
-    "fdlab.estimation.sensors",
-}
+UNCITED: set[str] = set()
 
 
 @pytest.mark.parametrize("module_name", [m for m in MODULES if _writes_equations(m)])

@@ -5,6 +5,11 @@ is an idealisation). :class:`EncoderSpec` describes the sensors (sample rate, Ga
 noise, optional quantisation, optional current-sensor noise); :func:`measure` samples a
 simulated trajectory and :func:`sample_times` gives the sampling grid. All randomness
 comes from the ``rng`` argument.
+
+References
+----------
+Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
+friction drive system", ESREL 2016.
 """
 
 from __future__ import annotations
