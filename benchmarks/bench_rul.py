@@ -9,9 +9,10 @@ For each formulation, whole lives are tracked and the RUL predicted after every 
   seeded ``u``.
 
 1. **Calibration** on units 100–139 (:data:`fdlab.reliability.CALIBRATION_UNITS`): the
-   conformity scores of every prediction (spread as predicted) give the split-conformal
-   factor (:func:`fdlab.reliability.conformal_scale`), rounded to the 3 decimals the
-   library holds; the evaluation uses it, and the benchmark fails at the end if it is not
+   conformity scores of the predictions used at t_λ (spread as predicted,
+   :func:`fdlab.reliability.lambda_scores`) give the split-conformal factor
+   (:func:`fdlab.reliability.conformal_scale`), rounded to the 3 decimals the library
+   holds; the evaluation uses it, and the benchmark fails at the end if it is not
    :data:`fdlab.reliability.SPREAD_SCALE` (then update it and rerun).
 2. **Evaluation** on units 0 … ``--units``−1, disjoint from the calibration ones: per λ
    (0.25, 0.5, 0.75) the fraction of lives whose 90 % interval contains the true RUL
@@ -40,10 +41,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import write_result
 
 from fdlab.reliability.calibration import (
+    CALIBRATION_LAMBDAS,
     CALIBRATION_UNITS,
     SPREAD_SCALE,
     conformal_scale,
     conformity_scores,
+    lambda_scores,
 )
 from fdlab.reliability.study import RULStudy, rul_coverage, run_rul
 
@@ -63,6 +66,7 @@ def _one(form: str, unit: int, scale: float = 1.0) -> dict[str, object]:
         "unit": unit,
         "cpu_s": cpu,
         "scores": conformity_scores(raw.predictions, raw.eol).tolist(),
+        "lambda_scores": lambda_scores(raw.predictions, raw.eol).tolist(),
         "raw": _light(raw),
         "calibrated": _light(calibrated),
     }
@@ -108,8 +112,9 @@ def main() -> None:
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         for form in ("unknown", "known"):
             cal = list(pool.map(_one, [form] * len(CALIBRATION_UNITS), CALIBRATION_UNITS))
-            scores = np.concatenate([c["scores"] for c in cal])
-            fitted = conformal_scale(scores, 0.9)
+            scores = np.concatenate([c["scores"] for c in cal])  # every prediction
+            at_lambdas = np.concatenate([c["lambda_scores"] for c in cal])  # those at t_λ
+            fitted = conformal_scale(at_lambdas, 0.9)
             scale = round(fitted, 3)  # as the library holds it
             if scale != SPREAD_SCALE[form]:
                 moved.append(f"{form}: fitted {scale}, SPREAD_SCALE has {SPREAD_SCALE[form]}")
@@ -122,8 +127,11 @@ def main() -> None:
                 "scenario": SCENARIO[form],
                 "spread_scale_fitted": fitted,
                 "spread_scale": scale,
-                "calibration_scores": [c["scores"] for c in cal],
+                "spread_scale_all_predictions": conformal_scale(scores, 0.9),
+                "calibration_lambdas": list(CALIBRATION_LAMBDAS),
+                "calibration_scores": [c["lambda_scores"] for c in cal],
                 "calibration_raw_coverage_all": float(np.mean(np.abs(scores) <= 1.0)),
+                "calibration_raw_coverage_at_lambdas": float(np.mean(np.abs(at_lambdas) <= 1.0)),
                 **calibrated,
                 "raw": {k: raw[k] for k in ("interval_coverage_90", "interval_coverage_90_all")},
                 "coverage_binomial_sigma": float(np.sqrt(0.9 * 0.1 / args.units)),

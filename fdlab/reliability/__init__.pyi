@@ -12,7 +12,9 @@ from . import (
 from .calibration import (
     SPREAD_SCALE as SPREAD_SCALE,
     CALIBRATION_UNITS as CALIBRATION_UNITS,
+    CALIBRATION_LAMBDAS as CALIBRATION_LAMBDAS,
     conformity_scores as conformity_scores,
+    lambda_scores as lambda_scores,
     conformal_scale as conformal_scale,
 )
 from .metrics import (
@@ -21,6 +23,7 @@ from .metrics import (
     interval_coverage as interval_coverage,
     prognostic_horizon as prognostic_horizon,
     relative_accuracy as relative_accuracy,
+    lambda_index as lambda_index,
 )
 from .montecarlo import (
     MODELS as MODELS,

@@ -7,12 +7,16 @@ reports the coverage as predicted beside the calibrated one): the filter's σ(α
 conservative and the wear law's posterior, fed one α̂ per start-up, is wider than its
 errors. Rather than tune the filters, the spread is *calibrated* the way split conformal
 prediction calibrates a regressor (Vovk, Gammerman & Shafer 2005; Kuleshov, Fenner &
-Ermon 2018): on calibration lives, disjoint from those the intervals are judged on, each
+Ermon 2018): on calibration lives, disjoint from those the intervals are judged on, a
 prediction's conformity score is the distance of the true RUL to the median in units of
-the interval's half-width on that side (:func:`conformity_scores`); the factor is the
-⌈(n + 1)·0.9⌉-th smallest absolute score (:func:`conformal_scale`); every later
-prediction's spread about its median is multiplied by it
-(:meth:`fdlab.reliability.RULPrediction.scaled`).
+the interval's half-width on that side (:func:`conformity_scores`); the scores of the
+predictions the prognostic metrics judge — those used at ``t_λ``, λ = 0.25, 0.5, 0.75
+(:func:`lambda_scores`) — give the factor, their ⌈(n + 1)·0.9⌉-th smallest absolute value
+(:func:`conformal_scale`); every later prediction's spread about its median is multiplied
+by it (:meth:`fdlab.reliability.RULPrediction.scaled`). Judged at those instants the
+intervals are wider than over a whole life (the early predictions, from the population's
+prior, are the least conservative), so a factor fitted on all the predictions would leave
+them too wide.
 
 The factors in :data:`SPREAD_SCALE` hold for the design they were fitted on: the EKF, the
 whole-life sampling design :data:`fdlab.estimation.LIFE`, Fig. 10's usage assumed, and the
@@ -34,9 +38,17 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .metrics import lambda_index
 from .rul import RULPrediction
 
-__all__ = ["SPREAD_SCALE", "CALIBRATION_UNITS", "conformity_scores", "conformal_scale"]
+__all__ = [
+    "SPREAD_SCALE",
+    "CALIBRATION_UNITS",
+    "CALIBRATION_LAMBDAS",
+    "conformity_scores",
+    "lambda_scores",
+    "conformal_scale",
+]
 
 Array = NDArray[np.float64]
 
@@ -45,6 +57,9 @@ SPREAD_SCALE: dict[str, float] = {"known": 0.879, "unknown": 0.743}
 
 CALIBRATION_UNITS = range(100, 140)
 """Unit seeds the factors are fitted on (the benchmark judges the intervals on 0–99)."""
+
+CALIBRATION_LAMBDAS = (0.25, 0.5, 0.75)
+"""Fractions of the life whose predictions the factors are fitted on [–]."""
 
 
 def conformity_scores(predictions: Sequence[RULPrediction], eol: float) -> Array:
@@ -72,6 +87,30 @@ def conformity_scores(predictions: Sequence[RULPrediction], eol: float) -> Array
         half = (p.hi - p.median) if err > 0 else (p.median - p.lo)
         out[i] = err / half if half > 0 else (0.0 if err == 0 else math.copysign(math.inf, err))
     return out
+
+
+def lambda_scores(
+    predictions: Sequence[RULPrediction], eol: float, lambdas: Sequence[float] = CALIBRATION_LAMBDAS
+) -> Array:
+    """Conformity scores of the predictions used at each ``t_λ`` of one life [–].
+
+    Parameters
+    ----------
+    predictions : sequence of RULPrediction
+        The predictions along one life, in time order.
+    eol : float
+        The life's true end [s].
+    lambdas : sequence of float
+        Fractions of the prediction window [–] (:func:`fdlab.reliability.lambda_index`).
+
+    Returns
+    -------
+    ndarray (len(lambdas),)
+        The scores (:func:`conformity_scores`) of those predictions.
+    """
+    t = np.array([p.t for p in predictions])
+    scores = conformity_scores(predictions, eol)
+    return np.array([scores[lambda_index(t, eol, lam)] for lam in lambdas])
 
 
 def conformal_scale(scores: ArrayLike, level: float = 0.9) -> float:

@@ -23,13 +23,31 @@ __all__ = [
     "interval_coverage",
     "prognostic_horizon",
     "relative_accuracy",
+    "lambda_index",
 ]
 
 Array = NDArray[np.float64]
 
 
-def _lambda_index(t: Array, eol: float, lam: float) -> int:
-    """Index of the last prediction made at or before ``t_λ = t_P + λ(EOL − t_P)``."""
+def lambda_index(t: Array, eol: float, lam: float) -> int:
+    """Index of the last prediction made at or before ``t_λ = t_P + λ(EOL − t_P)``.
+
+    The prediction that α-λ and the interval coverage judge at λ.
+
+    Parameters
+    ----------
+    t : ndarray (n,)
+        Prediction times, increasing [s]; ``t_P = t[0]``.
+    eol : float
+        True end of life [s].
+    lam : float
+        Fraction of the prediction window [–].
+
+    Returns
+    -------
+    int
+        Index into ``t``.
+    """
     t_l = float(t[0]) + lam * (eol - float(t[0]))
     return max(int(np.searchsorted(t, t_l, side="right") - 1), 0)
 
@@ -58,7 +76,7 @@ def interval_coverage(
     lo_a, hi_a = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
     out = []
     for lam in lambdas:
-        k = _lambda_index(t, eol, lam)
+        k = lambda_index(t, eol, lam)
         truth = eol - t[k]
         out.append(bool(lo_a[k] <= truth <= hi_a[k]))
     return out
@@ -150,7 +168,7 @@ def alpha_lambda(
     t = np.asarray(t, dtype=float)
     r = np.asarray(rul, dtype=float)
     t_p = float(t[0])
-    k = np.array([_lambda_index(t, eol, lam) for lam in lambdas], dtype=int)
+    k = np.array([lambda_index(t, eol, lam) for lam in lambdas], dtype=int)
     truth = eol - t[k]
     pred = r[k]
     return AlphaLambda(
