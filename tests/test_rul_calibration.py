@@ -1,10 +1,10 @@
 """Calibrated RUL intervals: the conformal factor, and the coverage the README quotes.
 
-``benchmarks/bench_rul.py`` fits the spread factor on units 100–139 and judges the 90 %
-intervals on units 0–39 (``benchmarks/results/rul.json``). Here: the factor follows from
-the stored calibration scores; a calibration unit and an evaluation unit recomputed give
-what the file holds (so the pooled figures are what this code computes); the pooled
-coverage is inside the 85–95 % band at every λ for both laws.
+``benchmarks/bench_rul.py`` fits the spread factor on the predictions used at t_λ of units
+100–139 and judges the 90 % intervals on units 0–99 (``benchmarks/results/rul.json``).
+Here: the factor follows from the stored calibration scores; a calibration unit and an
+evaluation unit recomputed give what the file holds (so the pooled figures are what this
+code computes); the pooled coverage is inside the 85–95 % band at every λ for both laws.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from fdlab.reliability.calibration import (
     SPREAD_SCALE,
     conformal_scale,
     conformity_scores,
+    lambda_scores,
 )
 from fdlab.reliability.rul import RULPrediction
 from fdlab.reliability.study import run_rul
@@ -47,6 +48,17 @@ def test_conformity_score_is_the_truth_in_half_widths_on_its_side():
     assert conformity_scores(preds, 50.0).tolist() == [-2.5, -3.0]
 
 
+def test_lambda_scores_are_those_of_the_predictions_used_at_t_lambda():
+    # predictions every 10 s from 0 to 90 s, eol 100 s: t_λ = 25, 50, 75 s use those of 20,
+    # 50 and 70 s; each median 10 s short of the truth with half-widths of 20 s → 0.5
+    preds = [
+        RULPrediction(t, np.empty(0), 90.0 - t, 80.0 - t, 110.0 - t) for t in range(0, 100, 10)
+    ]
+    assert lambda_scores(preds, 100.0).tolist() == [0.5, 0.5, 0.5]
+    preds[5] = RULPrediction(50.0, np.empty(0), 40.0, 30.0, 45.0)  # the one used at λ = 0.5
+    assert lambda_scores(preds, 100.0).tolist() == [0.5, 2.0, 0.5]
+
+
 def test_scaled_keeps_the_median_and_scales_each_side():
     p = RULPrediction.from_samples(0.0, np.linspace(100.0, 300.0, 2001) ** 1.2)
     q = p.scaled(0.5)
@@ -62,6 +74,7 @@ def test_the_library_factor_is_the_one_fitted_on_the_calibration_units(form):
     rec = figure("rul", form)
     scores = np.concatenate(rec["calibration_scores"])
     assert len(rec["calibration_scores"]) == len(CALIBRATION_UNITS) == 40
+    assert {len(s) for s in rec["calibration_scores"]} == {3}  # one score per λ
     assert round(conformal_scale(scores, 0.9), 3) == SPREAD_SCALE[form] == rec["spread_scale"]
 
 
@@ -83,7 +96,7 @@ def test_a_recomputed_calibration_unit_gives_the_stored_scores(form):
     stored = figure("rul", form)["calibration_scores"][0]
     # the truth's solver path differs across machines by ~1e-7 of the life (~0.03 s): the
     # scores (errors over half-widths of minutes) agree to 1e-3
-    np.testing.assert_allclose(conformity_scores(st.predictions, st.eol), stored, atol=1e-3)
+    np.testing.assert_allclose(lambda_scores(st.predictions, st.eol), stored, atol=1e-3)
 
 
 @pytest.mark.slow
