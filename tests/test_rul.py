@@ -196,17 +196,6 @@ def test_reduced_model_error_of_the_fig10_unit():
     assert reduced_model_error() == pytest.approx(3.24e-4, rel=0.01)
 
 
-@pytest.mark.slow
-def test_internal_unit_alpha_lambda_floor():
-    from fdlab.reliability.study import run_rul
-
-    st = run_rul("internal", unit_seed=3)
-    m = st.metrics()
-    assert st.unit.wear.m != 0.01 and st.unit.wear.b != 10.0
-    assert m["alpha_lambda"]["pass"][1:] == [True, True], m["alpha_lambda"]
-    assert m["prognostic_horizon_h"] > 0.5 * m["life_h"]
-
-
 @pytest.mark.parametrize(
     "args, word",
     [

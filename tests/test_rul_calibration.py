@@ -84,6 +84,10 @@ def test_the_calibrated_90_percent_intervals_cover_85_to_95_percent_at_each_lamb
     assert figure("rul", "units") >= 20 and rec["units"] == figure("rul", "units")
     for c in rec["interval_coverage_90"]:
         assert 0.85 <= c <= 0.95, rec["interval_coverage_90"]
+    per_unit = np.array([u["interval_coverage_90"] for u in rec["per_unit"]])
+    assert per_unit.shape == (figure("rul", "units"), 3)
+    np.testing.assert_allclose(per_unit.mean(axis=0), rec["interval_coverage_90"], rtol=1e-12)
+    assert rec["alpha_lambda_pass_all"]  # α-λ (α = 0.2) passes at every λ for every unit
     # judged on other units than those the factor was fitted on
     assert max(u["unit"] for u in rec["per_unit"]) < CALIBRATION_UNITS.start
 
