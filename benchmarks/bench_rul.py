@@ -8,13 +8,13 @@ For each formulation, whole lives are tracked and the RUL predicted after every 
 * ``known`` (``--scenario paper-square``): the paper's unit, sensor noise and RUL sampling
   seeded ``u``.
 
-1. **Calibration** on units 100–139 (:data:`fdlab.reliability.CALIBRATION_UNITS`): the
+1. **Calibration** on units 100–199 (:data:`fdlab.reliability.CALIBRATION_UNITS`): the
    conformity scores of the predictions used at t_λ (spread as predicted,
    :func:`fdlab.reliability.lambda_scores`) give the split-conformal factor
    (:func:`fdlab.reliability.conformal_scale`), rounded to the 3 decimals the library
    holds; the evaluation uses it, and the benchmark fails at the end if it is not
    :data:`fdlab.reliability.SPREAD_SCALE` (then update it and rerun).
-2. **Evaluation** on units 0 … ``--units``−1, disjoint from the calibration ones: per λ
+2. **Evaluation** on units 200 … 200 + ``--units`` − 1, disjoint from the calibration ones: per λ
    (0.25, 0.5, 0.75) the fraction of lives whose 90 % interval contains the true RUL
    (the target is 0.85–0.95), with the calibrated spread and, for comparison, as
    predicted; the α-λ (α = 0.2) pass fraction, the relative accuracy at t_λ, the
@@ -51,6 +51,7 @@ from fdlab.reliability.calibration import (
 from fdlab.reliability.study import RULStudy, rul_coverage, run_rul
 
 SCENARIO = {"unknown": "internal", "known": "paper-square"}
+EVALUATION_START = 200  # judged units: seeds from here, after the calibration ones
 LAMBDAS = (0.25, 0.5, 0.75)
 
 
@@ -93,16 +94,18 @@ def _summary(studies: list[RULStudy]) -> dict[str, object]:
 
 
 def main() -> None:
-    """Calibrate on units 100–139, judge on 0 … units−1, write ``rul.json``."""
+    """Calibrate on units 100–199, judge on 200 … 200 + units − 1, write ``rul.json``."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--units", type=int, default=100)
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
-    if not 20 <= args.units <= CALIBRATION_UNITS.start:
-        raise SystemExit("--units must be in 20..100 (the evaluation units stay below 100)")
+    if not 20 <= args.units <= 1000:
+        raise SystemExit("--units must be in 20..1000")
+    judged = range(EVALUATION_START, EVALUATION_START + args.units)
     figures: dict[str, object] = {
         "units": args.units,
         "calibration_units": [CALIBRATION_UNITS.start, CALIBRATION_UNITS.stop - 1],
+        "evaluation_units": [judged.start, judged.stop - 1],
         "lambdas": list(LAMBDAS),
         "jobs": args.jobs,
         "load_average": os.getloadavg()[0],
@@ -119,7 +122,7 @@ def main() -> None:
             if scale != SPREAD_SCALE[form]:
                 moved.append(f"{form}: fitted {scale}, SPREAD_SCALE has {SPREAD_SCALE[form]}")
             n = args.units
-            ev = list(pool.map(_one, [form] * n, range(n), [scale] * n))
+            ev = list(pool.map(_one, [form] * n, judged, [scale] * n))
             print(f"{form}: calibrated on {len(cal)}, judged on {len(ev)} lives", flush=True)
             calibrated = _summary([e["calibrated"] for e in ev])
             raw = _summary([e["raw"] for e in ev])

@@ -1,7 +1,7 @@
 """Calibrated RUL intervals: the conformal factor, and the coverage the README quotes.
 
 ``benchmarks/bench_rul.py`` fits the spread factor on the predictions used at t_λ of units
-100–139 and judges the 90 % intervals on units 0–99 (``benchmarks/results/rul.json``).
+100–199 and judges the 90 % intervals on units 200–299 (``benchmarks/results/rul.json``).
 Here: the factor follows from the stored calibration scores; a calibration unit and an
 evaluation unit recomputed give what the file holds (so the pooled figures are what this
 code computes); the pooled coverage is inside the 85–95 % band at every λ for both laws.
@@ -73,7 +73,7 @@ def test_scaled_keeps_the_median_and_scales_each_side():
 def test_the_library_factor_is_the_one_fitted_on_the_calibration_units(form):
     rec = figure("rul", form)
     scores = np.concatenate(rec["calibration_scores"])
-    assert len(rec["calibration_scores"]) == len(CALIBRATION_UNITS) == 40
+    assert len(rec["calibration_scores"]) == len(CALIBRATION_UNITS) == 100
     assert {len(s) for s in rec["calibration_scores"]} == {3}  # one score per λ
     assert round(conformal_scale(scores, 0.9), 3) == SPREAD_SCALE[form] == rec["spread_scale"]
 
@@ -89,7 +89,7 @@ def test_the_calibrated_90_percent_intervals_cover_85_to_95_percent_at_each_lamb
     np.testing.assert_allclose(per_unit.mean(axis=0), rec["interval_coverage_90"], rtol=1e-12)
     assert rec["alpha_lambda_pass_all"]  # α-λ (α = 0.2) passes at every λ for every unit
     # judged on other units than those the factor was fitted on
-    assert max(u["unit"] for u in rec["per_unit"]) < CALIBRATION_UNITS.start
+    assert min(u["unit"] for u in rec["per_unit"]) >= CALIBRATION_UNITS.stop
 
 
 @pytest.mark.slow
@@ -106,9 +106,9 @@ def test_a_recomputed_calibration_unit_gives_the_stored_scores(form):
 @pytest.mark.slow
 @pytest.mark.parametrize("form", FORMS)
 def test_a_recomputed_evaluation_unit_gives_the_stored_verdicts(form):
-    st = run_rul(FORMS[form], 0)  # type: ignore[arg-type]
-    assert st.spread_scale == SPREAD_SCALE[form]
     stored = figure("rul", form)["per_unit"][0]
+    st = run_rul(FORMS[form], stored["unit"])  # type: ignore[arg-type]
+    assert st.spread_scale == SPREAD_SCALE[form]
     met = st.metrics()
     assert met["interval_coverage_90"] == stored["interval_coverage_90"]
     np.testing.assert_allclose(met["alpha_lambda"]["rul_pred_h"], stored["rul_pred_h"], rtol=1e-5)

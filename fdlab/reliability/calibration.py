@@ -21,7 +21,7 @@ them too wide.
 The factors in :data:`SPREAD_SCALE` hold for the design they were fitted on: the EKF, the
 whole-life sampling design :data:`fdlab.estimation.LIFE`, Fig. 10's usage assumed, and the
 units of the scenario. Elsewhere the spread is left as predicted (factor 1).
-``python benchmarks/bench_rul.py`` refits them on units 100–139 and fails if they moved.
+``python benchmarks/bench_rul.py`` refits them on units 100–199 and fails if they moved.
 
 References
 ----------
@@ -55,8 +55,8 @@ Array = NDArray[np.float64]
 SPREAD_SCALE: dict[str, float] = {"known": 0.879, "unknown": 0.743}
 """Calibrated spread factor per wear-law formulation [–] (EKF, Fig. 10 usage assumed)."""
 
-CALIBRATION_UNITS = range(100, 140)
-"""Unit seeds the factors are fitted on (the benchmark judges the intervals on 0–99)."""
+CALIBRATION_UNITS = range(100, 200)
+"""Unit seeds the factors are fitted on (the benchmark judges the intervals on 200–299)."""
 
 CALIBRATION_LAMBDAS = (0.25, 0.5, 0.75)
 """Fractions of the life whose predictions the factors are fitted on [–]."""
