@@ -190,11 +190,6 @@ def rul_samples(
     -------
     ndarray (n,)
         Time to failure of each sample [s] (inf: not within ``horizon``).
-
-    References
-    ----------
-    Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
-    friction drive system", ESREL 2016.
     """
     a = np.array(alpha, dtype=float, ndmin=1)
     b = np.broadcast_to(np.asarray(b, dtype=float), a.shape)
@@ -264,9 +259,8 @@ def settle_sharp_stage(
     full-rate window) finds the sharp stage unfinished: the slip is still large and
     wears the contact for a while. The reduced model assumes the stage has passed, so
     without this step the predicted RUL is too long by the wear of the rest of the
-    stage (up to 0.2 % of the RUL, several times the interval's width late in life).
-    Each sample starts from the estimated speeds and its own ``D = (b − α)/m`` and is
-    integrated at ``current`` for ``duration`` seconds by :func:`fdlab.fleet.full_lives`.
+    stage. Each sample starts from the estimated speeds and its own ``D = (b − α)/m``
+    and is integrated at ``current`` for ``duration`` seconds (:func:`fdlab.fleet.full_lives`).
 
     Parameters
     ----------
@@ -286,11 +280,6 @@ def settle_sharp_stage(
     -------
     ndarray (n,)
         α at the end of the interval [N·s/m].
-
-    References
-    ----------
-    Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
-    friction drive system", ESREL 2016.
     """
     from ..fleet import full_lives
 
@@ -361,11 +350,6 @@ def predict_rul(
     -------
     RULPrediction
         Median and 5–95 % interval of the samples.
-
-    References
-    ----------
-    Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
-    friction drive system", ESREL 2016.
     """
     if speeds is not None and settle > 0.0:
         if on_remaining is not None:
@@ -488,11 +472,6 @@ def contact_energy(
     -------
     ndarray (n,)
         Êc at every instant [J], 0 at ``t[0]``.
-
-    References
-    ----------
-    Rodriguez, Martinez & Bérenguer, "Deterioration modelling of contact surfaces for a
-    friction drive system", ESREL 2016.
     """
     from ..estimation import process as discrete
 
