@@ -52,7 +52,7 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-SPREAD_SCALE: dict[str, float] = {"known": 0.879, "unknown": 0.743}
+SPREAD_SCALE: dict[str, float] = {"known": 0.721, "unknown": 0.707}
 """Calibrated spread factor per wear-law formulation [–] (EKF, Fig. 10 usage assumed)."""
 
 CALIBRATION_UNITS = range(100, 200)
