@@ -71,6 +71,9 @@ THIRD_PARTY = (
     "collections",
 )
 nitpick_ignore_regex = [(r"py:.*", rf"{pkg}(\..*)?") for pkg in THIRD_PARTY]
+# private modules (``fdlab._cycles``, ``fdlab.estimation._kernels``) are implementation, not
+# API: a base class or a "see" that names one is not a broken link
+nitpick_ignore_regex += [(r"py:.*", r"fdlab(\.[a-z]+)*\._[a-z_]+(\..*)?")]
 
 # --- API reference ------------------------------------------------------------------------
 autosummary_generate = True

@@ -91,10 +91,15 @@ def test_the_closure_follows_every_import_and_refuses_what_is_not_a_module():
         "fdlab.inputs",
         "fdlab.params",
         "fdlab._choices",
+        "fdlab._cycles",
         "fdlab._docs",
         "fdlab._errors",
     }
-    assert closure.fdlab_imports("fdlab.inputs") == {"fdlab.params", "fdlab._choices"}
+    assert closure.fdlab_imports("fdlab.inputs") == {
+        "fdlab.params",
+        "fdlab._choices",
+        "fdlab._cycles",
+    }
     with pytest.raises(ValueError, match="is a package"):
         closure.closure(["fdlab.checker"])
     with pytest.raises(ValueError, match="not an fdlab module"):
@@ -108,6 +113,7 @@ def test_the_filtered_copy_holds_only_the_closure(tmp_path):
     assert files == [
         "fdlab/__init__.py",
         "fdlab/_choices.py",
+        "fdlab/_cycles.py",
         "fdlab/_errors.py",
         "fdlab/inputs.py",
         "fdlab/params.py",

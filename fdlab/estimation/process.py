@@ -420,7 +420,7 @@ class SampleStep:
     supported : bool
         Whether the float path covers this wear law.
     constants : tuple of float
-        The folded constants (``α = a0 + s·x3``; see :mod:`fdlab.estimation._kernels`).
+        The folded constants (``α = a0 + s·x3``; see ``fdlab.estimation._kernels``).
     """
 
     def __init__(self, formulation: Formulation = "known", *, params: DriveParams = PAPER) -> None:
