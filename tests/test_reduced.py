@@ -41,7 +41,11 @@ def test_sharp_stage_increments_are_the_papers():
 
 @pytest.mark.parametrize(
     "schedule, rel_error",
-    [(inputs.step(20.0), -4.99e-5), (inputs.square(20.0, 1e4, 10.0), -5.09e-4)],
+    [
+        (inputs.step(20.0), -4.99e-5),
+        (inputs.square(20.0, 1e4, 10.0), -5.09e-4),
+        (inputs.square(20.0, 5.0, 10.0), -1.909e-2),  # the README's "th = 5 s: −1.9 %"
+    ],
 )
 def test_deterministic_failure_times_against_the_simulator(schedule, rel_error):
     full = simulate(schedule, PAPER).failure_time
