@@ -79,6 +79,17 @@ def _light(study: RULStudy) -> RULStudy:
     return replace(study, track=None, predictions=preds)  # type: ignore[arg-type]
 
 
+def _unit_record(unit: int, study: RULStudy) -> dict[str, object]:
+    """Record what the tests recompute for one judged unit: verdicts and predictions at t_λ."""
+    met = study.metrics(lambdas=LAMBDAS)
+    return {
+        "unit": unit,
+        "life_h": study.eol / 3600.0,
+        "interval_coverage_90": met["interval_coverage_90"],
+        "rul_pred_h": met["alpha_lambda"]["rul_pred_h"],
+    }
+
+
 def _summary(studies: list[RULStudy]) -> dict[str, object]:
     cov = rul_coverage(studies, LAMBDAS)
     mets = [s.metrics(lambdas=LAMBDAS) for s in studies]
@@ -140,19 +151,7 @@ def main() -> None:
                 "coverage_binomial_sigma": float(np.sqrt(0.9 * 0.1 / args.units)),
                 "model_rel_sigma": ev[0]["raw"].model_rel_sigma,
                 "cpu_s_per_life": float(np.mean([e["cpu_s"] for e in ev + cal])),
-                "per_unit": [
-                    {
-                        "unit": e["unit"],
-                        "life_h": e["calibrated"].eol / 3600.0,
-                        "interval_coverage_90": e["calibrated"].metrics(lambdas=LAMBDAS)[
-                            "interval_coverage_90"
-                        ],
-                        "rul_pred_h": e["calibrated"].metrics(lambdas=LAMBDAS)["alpha_lambda"][
-                            "rul_pred_h"
-                        ],
-                    }
-                    for e in ev
-                ],
+                "per_unit": [_unit_record(e["unit"], e["calibrated"]) for e in ev],
             }
             hidden = ("per_unit", "calibration_scores")
             print(form, {k: v for k, v in figures[form].items() if k not in hidden}, flush=True)

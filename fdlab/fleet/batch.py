@@ -43,7 +43,15 @@ from numpy.typing import NDArray
 from ..inputs import CycleSource, Schedule, as_cycle_source
 from ..params import DRIVE_FIELDS, DriveParams, LinearWear
 from ..simulation import DEFAULT_MAX_TIME, check_threshold
-from .reduced import ALPHA_GRID, REST_GRID, SharpStageTable, _coeffs, _table, phi
+from .reduced import (
+    ALPHA_GRID,
+    REST_GRID,
+    SharpStageTable,
+    _alpha_from_phi,
+    _coeffs,
+    _table,
+    phi,
+)
 
 __all__ = ["UnitDraws", "FleetResult", "reduced_fleet", "cycle_lives"]
 
@@ -51,8 +59,6 @@ Array = NDArray[np.float64]
 DEFAULT_CHUNK = 20_000
 """Units per chunk of :func:`reduced_fleet` (working memory ≈ 0.2 kB per unit, 1 kB more
 with random usage: a block of 64 on and off durations)."""
-NEWTON_STEPS = 8
-"""Newton steps inverting Φ per cycle for every unit (then only for those not converged)."""
 _BLOCK = 64
 """Cycles per block of on/off durations (that of :class:`fdlab.reliability.RandomSquare`)."""
 
@@ -230,7 +236,7 @@ def cycle_lives(
         fails = failed_now | (t_fail <= dur)
         if fails.any():
             ft[idx[fails]] = t[fails] + np.where(failed_now[fails], 0.0, t_fail[fails])
-        alpha = _invert_phi(phi_on - rate * np.where(fails, 0.0, dur), alpha_on, beta, s)
+        alpha = _alpha_from_phi(phi_on - rate * np.where(fails, 0.0, dur), alpha_on, beta, s)
         t = t + th + tl
         prev_tl = tl
         keep = ~fails & (t < horizon)
@@ -240,34 +246,6 @@ def cycle_lives(
             row = row[keep]
         kc += 1
     return ft
-
-
-def _invert_phi(target: Array, start: Array, beta: Array, s: Array) -> Array:
-    """α ≤ start with Φ(α) = target: Newton in ln α from start.
-
-    Φ(e^u) is increasing and convex in u, so Newton from above decreases monotonically
-    to the root. :data:`NEWTON_STEPS` steps for all units, then more only for the units
-    whose own last step was not yet negligible: whether a unit iterates again depends on
-    that unit alone, so its result does not depend on the others.
-    """
-    u = np.log(start)
-    for _ in range(NEWTON_STEPS):
-        u = u - _newton_step(u, target, beta, s)
-    step = _newton_step(u, target, beta, s)
-    todo = np.nonzero(np.abs(step) > 1e-14)[0]
-    for _ in range(60):
-        if not todo.size:
-            break
-        u[todo] -= step[todo]
-        step[todo] = _newton_step(u[todo], target[todo], beta, s)
-        todo = todo[np.abs(step[todo]) > 1e-14]
-    return np.exp(u)
-
-
-def _newton_step(u: Array, target: Array, beta: Array, s: Array) -> Array:
-    a = np.exp(u)
-    q = beta + s * a
-    return (phi(a, beta, s) - target) / (q * q)
 
 
 # --- drawing the units of a study --------------------------------------------------

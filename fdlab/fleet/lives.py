@@ -29,7 +29,7 @@ from collections.abc import Sequence
 from typing import cast
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..inputs import Schedule, as_cycle_source
 from ..params import DRIVE_FIELDS, DriveParams, LinearWear
@@ -83,6 +83,7 @@ def full_lives(
     initial_state: Array | None = None,
     first_off: Array | None = None,
     final_state: dict[str, Array] | None = None,
+    wear: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> tuple[Array, Array]:
     """Integrate the full model for many units from rest and new, until failure or horizon.
 
@@ -109,6 +110,10 @@ def full_lives(
     final_state : dict, optional
         If given, filled with ``t``, ``omega_motor``, ``omega_wheel``, ``deterioration``
         at the end (failure or horizon); ``horizon`` may then be an array (n,).
+    wear : (array_like (n,), array_like (n,)), optional
+        Per-unit ``(b [N·s/m], m [–])`` of the linear law in place of those of ``params``
+        (which then give the drive fields only): many wear-law samples of one drive
+        without a :class:`~fdlab.params.DriveParams` each.
 
     Returns
     -------
@@ -122,6 +127,8 @@ def full_lives(
         raise ValueError("params and schedules must have the same length")
     grid = np.zeros(0) if grid is None else np.asarray(grid, dtype=float)
     p = _param_arrays(params)
+    if wear is not None:
+        p["b"], p["m"] = (np.broadcast_to(np.asarray(w, dtype=float), (n,)) for w in wear)
     found = [as_cycle_source(s) for s in schedules]
     if any(s is None for s in found) or not all(isinstance(q.wear, LinearWear) for q in params):
         raise ValueError(

@@ -97,6 +97,10 @@ M_REF = 0.01
 second order: α changes by m·ΔD ≈ 0.6 % during a start)."""
 
 
+NEWTON_STEPS = 8
+"""Newton steps inverting Φ for every value (then only for those not converged)."""
+
+
 def _coeffs(p: DriveParams, current: ArrayLike) -> tuple[Array, Array, Array]:
     """``β = B1·B2``, ``S = B1·r2² + B2·r1²`` and ``K = r1·Km·I·B2`` of the slow flow."""
     beta = np.asarray(p.B1 * p.B2, dtype=float)
@@ -164,16 +168,34 @@ def smooth_time(
     return (phi(alpha_a, beta, s) - phi(alpha_b, beta, s)) / (m * params.c * k * k)
 
 
-def _alpha_from_phi(target: Array, start: Array, beta: Array, s: Array) -> Array:
-    """Solve Φ(α) = target for α ≤ start (Newton in ln α; Φ is increasing)."""
-    u = np.log(start)
+def _alpha_from_phi(target: ArrayLike, start: ArrayLike, beta: Array, s: Array) -> Array:
+    """α ≤ start with Φ(α) = target: Newton in ln α from start.
+
+    Φ(e^u) is increasing and convex in u, so Newton from above decreases monotonically
+    to the root. :data:`NEWTON_STEPS` steps for all, then more only where a value's own
+    last step was not yet negligible: whether a value iterates again depends on that
+    value alone, so a unit's result does not depend on the units computed with it.
+    """
+    target_b, start_b = np.broadcast_arrays(np.asarray(target, float), np.asarray(start, float))
+    tgt = target_b.ravel()
+    u = np.log(start_b).ravel()
+    for _ in range(NEWTON_STEPS):
+        u = u - _newton_step(u, tgt, beta, s)
+    step = _newton_step(u, tgt, beta, s)
+    todo = np.nonzero(np.abs(step) > 1e-14)[0]
     for _ in range(60):
-        a = np.exp(u)
-        step = (phi(a, beta, s) - target) / (beta + s * a) ** 2
-        u = np.minimum(u - step, np.log(start))
-        if np.all(np.abs(step) < 1e-13):
+        if not todo.size:
             break
-    return np.exp(u)
+        u[todo] -= step[todo]
+        step[todo] = _newton_step(u[todo], tgt[todo], beta, s)
+        todo = todo[np.abs(step[todo]) > 1e-14]
+    return np.exp(u).reshape(target_b.shape)
+
+
+def _newton_step(u: Array, target: Array, beta: Array, s: Array) -> Array:
+    a = np.exp(u)
+    q = beta + s * a
+    return np.asarray((phi(a, beta, s) - target) / (q * q))
 
 
 def alpha_after(

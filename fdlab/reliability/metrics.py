@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._docs import fill_doc
+
 __all__ = [
     "AlphaLambda",
     "alpha_lambda",
@@ -129,6 +131,19 @@ class AlphaLambda:
         }
 
 
+_doc = fill_doc(
+    predictions="""
+        t : array_like (K,)
+            Prediction times [s], increasing.
+        rul : array_like (K,)
+            Predicted RUL at each of them [s].
+        eol : float
+            True end of life [s].
+    """
+)
+
+
+@_doc
 def alpha_lambda(
     t: ArrayLike,
     rul: ArrayLike,
@@ -143,12 +158,7 @@ def alpha_lambda(
 
     Parameters
     ----------
-    t : array_like (K,)
-        Prediction times [s], increasing.
-    rul : array_like (K,)
-        Predicted RUL at each of them [s].
-    eol : float
-        True end of life [s].
+    {predictions}
     alpha : float
         Half-width of the cone relative to the true RUL [–].
     lambdas : tuple of float
@@ -182,17 +192,13 @@ def alpha_lambda(
     )
 
 
+@_doc
 def prognostic_horizon(t: ArrayLike, rul: ArrayLike, eol: float, alpha: float = 0.05) -> float:
     """``EOL − t_i`` [s] for the first prediction t_i after which all stay within ±α·EOL.
 
     Parameters
     ----------
-    t : array_like (K,)
-        Prediction times [s], increasing.
-    rul : array_like (K,)
-        Predicted RUL at each of them [s].
-    eol : float
-        True end of life [s].
+    {predictions}
     alpha : float
         Half-width of the band relative to EOL [–] (5 % by default).
 

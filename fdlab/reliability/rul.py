@@ -197,8 +197,8 @@ def rul_samples(
     if np.any(m <= 0) or np.any(b <= 0):
         raise ValueError("b and m samples must be > 0")
     current = usage.amplitude
-    m_ref = _linear_law(PAPER)[1]
-    p_ref = params.with_values(m=m_ref, b=_linear_law(PAPER)[0])
+    b_ref, m_ref = _linear_law(PAPER)
+    p_ref = params.with_values(m=m_ref, b=b_ref)
     scale = m / m_ref  # time runs m/m_ref faster for slope m
     a_fail = (1.0 - threshold) * b
     n = a.size
@@ -292,11 +292,11 @@ def settle_sharp_stage(
         return a
     w = np.asarray(speeds, dtype=float)
     state0 = np.column_stack([np.full(a.size, w[0]), np.full(a.size, w[1]), (b - a) / m])
-    units = [params.with_values(b=float(bi), m=float(mi)) for bi, mi in zip(b, m, strict=True)]
     final: dict[str, Array] = {}
     full_lives(
-        units,
+        [params] * a.size,
         [DutyCycle(current, math.inf, 1.0)] * a.size,
+        wear=(b, m),
         horizon=np.full(a.size, float(duration)),
         initial_state=state0,
         final_state=final,

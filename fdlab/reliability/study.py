@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from .._choices import RUL_SCENARIOS as SCENARIOS
 from .._choices import Filter, RULScenario
+from .._docs import fill_doc
 from .._random import RNGLike, seed_sequence
 from ..estimation.filters import FilterConfig
 from ..estimation.life import LIFE, run_life
@@ -37,6 +38,7 @@ from .rul import (
     SHARP_STAGE_S,
     RULPrediction,
     WearLawEstimator,
+    _linear_law,
     contact_energy,
     predict_rul,
     reduced_model_error,
@@ -127,7 +129,7 @@ class RULStudy:
         return {
             "filter": self.track.filter_kind,
             "formulation": self.track.formulation,
-            "unit": {"b": self.unit.wear.alpha0, "m": -float(self.unit.wear.dalpha_dD(0.0))},
+            "unit": dict(zip(("b", "m"), _linear_law(self.unit), strict=True)),
             **self.metrics(),
             "predictions": [p.as_hours for p in self.predictions],
             "wear_law_final": (
@@ -264,6 +266,25 @@ def unit_for(scenario: str, unit_seed: int = 0) -> DriveParams:
     raise ValueError(f"scenario must be one of {SCENARIOS}, got {scenario!r}")
 
 
+_doc = fill_doc(
+    unit="""
+        scenario : {"paper-square", "internal"}
+            See the module doc.
+        unit_seed : int
+            Seed of the unit's m, b (``internal``).
+        kind : {"ekf", "ukf"}
+            The filter.
+    """,
+    prediction="""
+        usage : CycleSource
+            Assumed future usage.
+        n_samples : int
+            RUL samples per prediction, ≥ 10.
+    """,
+)
+
+
+@_doc
 def track_unit(
     scenario: RULScenario = "internal",
     unit_seed: int = 0,
@@ -274,12 +295,7 @@ def track_unit(
 
     Parameters
     ----------
-    scenario : {"paper-square", "internal"}
-        See the module doc.
-    unit_seed : int
-        Seed of the unit's m, b (``internal``).
-    kind : {"ekf", "ukf"}
-        The filter.
+    {unit}
     rng : int, Generator, SeedSequence or None
         Randomness of the sensor noise (default ``unit_seed``).
     """
@@ -300,6 +316,7 @@ def track_unit(
     return unit, track
 
 
+@_doc
 def predict_along(
     track: TrackResult,
     unit: DriveParams,
@@ -320,10 +337,7 @@ def predict_along(
         The true unit (recorded in the study).
     scenario : {"paper-square", "internal"}
         The unit's scenario (recorded in the study).
-    usage : CycleSource
-        Assumed future usage.
-    n_samples : int
-        RUL samples per prediction, ≥ 10.
+    {prediction}
     rng : int, Generator, SeedSequence or None
         Randomness of the RUL sampling and of the model error.
     spread_scale : float, optional
@@ -349,7 +363,8 @@ def predict_along(
     gen = np.random.default_rng(rng)
     model_rng = gen.spawn(1)[0]
     model_sigma = reduced_model_error(usage=usage, params=PAPER)
-    energy = contact_energy(track.t, track.x, track.alpha_hat, track.current, PAPER)
+    # the wear law is learned from α̂ against the contact energy when it is unknown
+    energy = None if known else contact_energy(track.t, track.x, track.alpha_hat, track.current)
     law = WearLawEstimator(c=PAPER.c)
     preds: list[RULPrediction] = []
     laws: list[tuple[float, float, float, float]] = []
@@ -361,10 +376,9 @@ def predict_along(
         if not random_law:  # what is left of the assumed usage's current on phase
             th = float(usage.cycles(j, j + 1)[0][0])
             remaining = max(t_on + th - t_k, 0.0)
-        if known:
+        if energy is None:
             d = gen.normal(track.x[k, 2], np.sqrt(track.P[k, 2, 2]), n_samples)
-            b = np.full(n_samples, PAPER.wear.alpha0)
-            m = np.full(n_samples, -float(PAPER.wear.dalpha_dD(0.0)))
+            b, m = (np.full(n_samples, v) for v in _linear_law(PAPER))
             alpha = b - m * d
         else:
             law.update(float(energy[k]), float(track.alpha_hat[k]), float(track.alpha_sigma[k]))
@@ -390,6 +404,7 @@ def predict_along(
     return RULStudy(scenario, unit, track, preds, eol, laws, wall, model_sigma, spread_scale)
 
 
+@_doc
 def run_rul(
     scenario: RULScenario = "internal",
     unit_seed: int = 0,
@@ -408,16 +423,8 @@ def run_rul(
 
     Parameters
     ----------
-    scenario : {"paper-square", "internal"}
-        See the module doc.
-    unit_seed : int
-        Seed of the unit's m, b (``internal``).
-    kind : {"ekf", "ukf"}
-        The filter.
-    usage : CycleSource
-        Assumed future usage.
-    n_samples : int
-        RUL samples per prediction, ≥ 10.
+    {unit}
+    {prediction}
     rng : int, Generator, SeedSequence or None
         Root of the randomness (default ``unit_seed``): its first child drives the sensor
         noise, its second the RUL sampling.
