@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._choices import FILTERS, Filter, Formulation
+from .._random import RNGLike
 from ..params import PAPER, DriveParams, alpha_from_dbar, dbar_from_alpha
 from ._docs import shared_parameters
 from .baseline import direct_alpha
@@ -27,7 +28,6 @@ from .process import STATE_NAMES
 from .sensors import corrupt
 from .startup import (
     STARTUP,
-    Seed,
     StartupScenario,
     StartupStudy,
     _fresh,
@@ -91,7 +91,7 @@ class BaselineStudy:
 def baseline_study(
     runs: int = 50,
     *,
-    rng: Seed = None,
+    rng: RNGLike = None,
     scenario: StartupScenario = STARTUP,
     window: float | None = None,
     params: DriveParams = PAPER,
@@ -147,7 +147,7 @@ _TABLE_KEYS = ("filter", "formulation", "runs", "alpha_rmse", "dbar_rmse", "alph
 def comparison_table(
     runs: int = 50,
     *,
-    rng: Seed = None,
+    rng: RNGLike = None,
     scenario: StartupScenario = STARTUP,
     formulation: Formulation = "unknown",
     params: DriveParams = PAPER,
@@ -278,7 +278,7 @@ def estimate_startup(
     formulation: Formulation = "unknown",
     runs: int = 50,
     *,
-    rng: Seed = None,
+    rng: RNGLike = None,
     scenario: StartupScenario = STARTUP,
     params: DriveParams = PAPER,
 ) -> StartupReport:

@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._choices import Filter, Formulation
+from .._random import RNGLike
 from ..inputs import FIG10, Schedule
 from ..params import PAPER, DriveParams
 from ..simulation import simulate
@@ -53,7 +54,6 @@ from .track import BLOCK, NONE, RAW, TrackResult, assemble_track
 __all__ = ["LifeScenario", "LIFE", "run_life", "LifeStudy", "life_study"]
 
 Array = NDArray[np.float64]
-Seed = int | np.random.Generator | np.random.SeedSequence | None
 
 
 @dataclass(frozen=True)
@@ -136,7 +136,7 @@ def _segment_grid(
 def run_life(
     config: FilterConfig,
     scenario: LifeScenario = LIFE,
-    rng: Seed = None,
+    rng: RNGLike = None,
     *,
     params: DriveParams = PAPER,
     true_params: DriveParams | None = None,
@@ -361,7 +361,7 @@ def life_study(
     formulation: Formulation = "known",
     runs: int = 1,
     *,
-    rng: Seed = None,
+    rng: RNGLike = None,
     scenario: LifeScenario | None = None,
     params: DriveParams = PAPER,
     progress: bool = False,

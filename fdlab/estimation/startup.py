@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from .. import inputs, model
 from .._choices import Filter, Formulation
+from .._random import RNGLike
 from ..params import PAPER, DriveParams
 from ..simulation import simulate
 from .consistency import Consistency, check_consistency
@@ -47,7 +48,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-Seed = int | np.random.Generator | np.random.SeedSequence | None
 
 
 @dataclass(frozen=True)
@@ -147,7 +147,7 @@ def startup_truth(
     scenario: StartupScenario = STARTUP,
     runs: int | None = None,
     *,
-    rng: Seed = None,
+    rng: RNGLike = None,
     generators: Sequence[np.random.Generator] | None = None,
     params: DriveParams = PAPER,
 ) -> tuple[Array, Array, Array]:
@@ -202,7 +202,7 @@ def startup_truth(
 def run_startup(
     config: FilterConfig,
     scenario: StartupScenario = STARTUP,
-    rng: Seed = None,
+    rng: RNGLike = None,
     *,
     truth: tuple[Array, Array, Array] | None = None,
     params: DriveParams = PAPER,
@@ -389,14 +389,14 @@ class StartupStudy:
 
 
 def _run_generators(
-    rng: Seed, runs: int
+    rng: RNGLike, runs: int
 ) -> tuple[list[np.random.Generator], list[np.random.Generator]]:
     """Run i: truth and sensor-noise generators from the i-th child spawned from ``rng``."""
     pairs = [child.spawn(2) for child in np.random.default_rng(rng).spawn(runs)]
     return [a for a, _ in pairs], [b for _, b in pairs]
 
 
-def _replay(rng: Seed) -> np.random.SeedSequence:
+def _replay(rng: RNGLike) -> np.random.SeedSequence:
     """Return a seed that several studies can each replay (spawning mutates a SeedSequence)."""
     if isinstance(rng, np.random.Generator):
         raise ValueError(
@@ -415,7 +415,7 @@ def startup_study(
     formulation: Formulation = "unknown",
     runs: int = 50,
     *,
-    rng: Seed = None,
+    rng: RNGLike = None,
     scenario: StartupScenario = STARTUP,
     config: FilterConfig | None = None,
     burn_in: float = BURN_IN,
