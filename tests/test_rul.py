@@ -3,6 +3,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from quoted import assert_quoted
 
 from fdlab import inputs
 from fdlab.cli import main
@@ -59,6 +60,9 @@ def test_rul_a_second_after_a_switch_on_runs_the_rest_of_the_sharp_stage(
     ).median
     assert (t0 + plain - full) / (full - t0) == pytest.approx(plain_err, rel=0.01)
     assert (t0 + settled - full) / (full - t0) == pytest.approx(settled_err, rel=0.02)
+    # as the README quotes them (benchmarks/bench_settle.py)
+    assert_quoted((t0 + plain - full) / (full - t0), "settle", f"cycle{cycle}.plain")
+    assert_quoted((t0 + settled - full) / (full - t0), "settle", f"cycle{cycle}.settled")
 
 
 def test_steady_usage_rul_scales_as_one_over_m():
